@@ -1,0 +1,153 @@
+# The registry of the chapter's figures: each figure module registers a Figure.
+"""The chapter's figures as runnable experiments.
+
+Every module in this package defines one or more figures with
+:func:`register`.  A figure's ``run(duration=None, **options)`` builds its
+Diagram(s), simulates, and returns a :class:`FigureRun`: the Diagram to draw,
+the named simulation results, the chapter's predictions against the
+measurements, and a plot function.  :func:`drake_manip.figures.runner.run_figure`
+writes a run's files (DOT, SVG, plot, logs, summary) under ``out/<name>/``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import re
+from dataclasses import dataclass, field
+from typing import Callable
+
+__all__ = ["Comparison", "Figure", "FigureRun", "all_figures", "get_figure", "register"]
+
+OPTION_NAMES = ("omega", "zeta", "period", "model")
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One line of the prediction-against-measurement table.
+
+    Args:
+        quantity: What is compared, e.g. "damped frequency omega_d [rad/s]".
+        predicted: The chapter's value.
+        measured: The simulation's value.
+        tolerance: Allowed |measured - predicted| for relation "=".
+        relation: "=" (within tolerance), "<" or ">" (measured against predicted).
+        equation: The chapter equation the prediction comes from.
+    """
+
+    quantity: str
+    predicted: float
+    measured: float
+    tolerance: float = 1e-6
+    relation: str = "="
+    equation: str = ""
+
+    def __post_init__(self):
+        if self.relation not in ("=", "<", ">"):
+            raise ValueError(f"relation must be '=', '<' or '>', got {self.relation!r}")
+
+    @property
+    def agrees(self) -> bool:
+        if self.relation == "<":
+            return self.measured < self.predicted
+        if self.relation == ">":
+            return self.measured > self.predicted
+        return abs(self.measured - self.predicted) <= self.tolerance
+
+    def as_dict(self) -> dict:
+        return dict(quantity=self.quantity, predicted=self.predicted, measured=self.measured,
+                    tolerance=self.tolerance, relation=self.relation, equation=self.equation,
+                    agrees=self.agrees)
+
+
+@dataclass
+class FigureRun:
+    """What a figure's run returns.
+
+    Args:
+        diagram: The Diagram whose picture is the chapter's block diagram.
+        results: Named :class:`~drake_manip.simulation.SimulationResult` runs.
+        comparisons: Predictions against measurements.
+        plot: Draws the response into a matplotlib Figure.
+        notes: Free text for the summary (settings used).
+    """
+
+    diagram: object
+    results: dict
+    comparisons: list
+    plot: Callable
+    notes: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A chapter figure: its identity and the function that reproduces it.
+
+    Args:
+        name: Short name used on the command line and as the output folder,
+            e.g. "fig7_09".
+        number: The chapter's figure number(s), e.g. "7.9" or "7.5-7.8".
+        title: One line saying what the figure shows.
+        section: The chapter section, e.g. "7.3".
+        equations: Equation numbers the figure reproduces.
+        run: ``run(duration=None, **options) -> FigureRun``.
+        options: Which of ``omega``, ``zeta``, ``period``, ``model`` ``run`` accepts.
+        default_duration: Simulated time [s] when none is given.
+    """
+
+    name: str
+    number: str
+    title: str
+    section: str
+    equations: tuple
+    run: Callable
+    options: tuple = ()
+    default_duration: float = 5.0
+
+    def __post_init__(self):
+        if not re.fullmatch(r"[a-z0-9_]+", self.name):
+            raise ValueError(f"name must be lower-case letters, digits and '_', got {self.name!r}")
+        unknown = set(self.options) - set(OPTION_NAMES)
+        if unknown:
+            raise ValueError(f"options must be among {OPTION_NAMES}, got {sorted(unknown)}")
+
+    @property
+    def sort_key(self):
+        return tuple(int(x) for x in re.findall(r"\d+", self.number)[:3]) + (self.name,)
+
+
+_REGISTRY: dict[str, Figure] = {}
+
+
+def register(figure: Figure) -> Figure:
+    """Adds a figure to the registry (each name once)."""
+    if figure.name in _REGISTRY and _REGISTRY[figure.name] is not figure:
+        raise ValueError(f"a figure named {figure.name!r} is registered already")
+    _REGISTRY[figure.name] = figure
+    return figure
+
+
+def _load_all():
+    for info in pkgutil.iter_modules(__path__):
+        if info.name not in ("runner",) and not info.name.startswith("_"):
+            importlib.import_module(f"{__name__}.{info.name}")
+
+
+def all_figures() -> list[Figure]:
+    """Every registered figure, in chapter order."""
+    _load_all()
+    return sorted(_REGISTRY.values(), key=lambda f: f.sort_key)
+
+
+def get_figure(name: str) -> Figure:
+    """The figure called ``name`` (e.g. "fig7_09").
+
+    Raises:
+        ValueError: No such figure; the message lists the figures there are.
+    """
+    _load_all()
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        names = ", ".join(f.name for f in all_figures())
+        raise ValueError(f"unknown figure {name!r}; the figures are: {names}") from None

@@ -1,0 +1,90 @@
+# Running a figure and writing its files: DOT, SVG, plot, logs, summary.
+"""Writes a figure's outputs under ``<out>/<figure name>/``:
+
+- ``diagram.dot`` and ``diagram.svg``: the control structure;
+- ``response.png``: the simulated response against the chapter's prediction;
+- ``<run>.npz``: the logged signals of every run;
+- ``summary.json``: the prediction-against-measurement table.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..graphviz import diagram_dot, render_dot
+from . import Figure, FigureRun
+
+__all__ = ["FigureOutput", "run_figure", "write_figure"]
+
+
+@dataclass
+class FigureOutput:
+    figure: Figure
+    run: FigureRun
+    files: dict
+    seconds: float
+
+
+def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> FigureOutput:
+    """Runs ``figure`` and, when ``out_dir`` is given, writes its files.
+
+    Args:
+        figure: The :class:`~drake_manip.figures.Figure`.
+        out_dir: Root output folder (the figure writes to ``out_dir/<name>``),
+            or None to write nothing.
+        duration: Simulated time [s] (default: the figure's own).
+        **options: ``omega``, ``zeta``, ``period``, ``model`` where the figure takes them.
+
+    Raises:
+        ValueError: An option the figure does not take.
+    """
+    given = {k: v for k, v in options.items() if v is not None}
+    unknown = set(given) - set(figure.options)
+    if unknown:
+        takes = ", ".join(figure.options) or "no options"
+        raise ValueError(f"figure {figure.name} does not take {', '.join(sorted(unknown))} (it takes {takes})")
+    start = time.perf_counter()
+    run = figure.run(duration=duration, **given)
+    seconds = time.perf_counter() - start
+    files = {} if out_dir is None else write_figure(figure, run, Path(out_dir) / figure.name)
+    return FigureOutput(figure, run, files, seconds)
+
+
+def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
+    """Writes the files of one figure run into ``folder``; returns them by kind."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    files = {}
+    dot = diagram_dot(run.diagram, max_depth=1)
+    files["dot"] = folder / "diagram.dot"
+    files["dot"].write_text(dot)
+    files["svg"] = folder / "diagram.svg"
+    files["svg"].write_bytes(render_dot(dot, "svg"))
+
+    fig = plt.figure(figsize=(8, 5))
+    try:
+        run.plot(fig)
+        fig.suptitle(f"Fig {figure.number}: {figure.title}", fontsize=11)
+        fig.tight_layout()
+        files["plot"] = folder / "response.png"
+        fig.savefig(files["plot"], dpi=110)
+    finally:
+        plt.close(fig)
+
+    for name, result in run.results.items():
+        files[f"log:{name}"] = result.save_npz(folder / f"{name}.npz")
+
+    summary = dict(name=figure.name, number=figure.number, title=figure.title,
+                   section=figure.section, equations=list(figure.equations),
+                   comparisons=[c.as_dict() for c in run.comparisons], notes=run.notes,
+                   files={k: p.name for k, p in files.items()})
+    files["summary"] = folder / "summary.json"
+    files["summary"].write_text(json.dumps(summary, indent=2, default=float))
+    return files
