@@ -46,7 +46,11 @@ to the right and z up). ``plane="horizontal"``: the world x-y plane, axes along 
 does no work on the joints.
 
 Every actuated joint has a URDF ``<transmission>`` (Drake ``JointActuator``, actuation in N or
-N m, gear ratio 1) and an effort limit (``effort_limit``, generous by default).
+N m) and an effort limit (``effort_limit``, generous by default). ``prismatic_1dof``,
+``two_link_arm`` and ``rp_arm`` take a motor ``rotor_inertia`` I_m and ``gear_ratio`` eta per
+actuator (default 0 and 1), written as ``<drake:rotor_inertia>`` and ``<drake:gear_ratio>`` in the
+transmission's ``<actuator>``: the plant then adds the reflected inertia eta^2 I_m to the diagonal
+of M(q) (7.50). The actuation stays the joint (link-side) torque.
 
 Example::
 
@@ -210,6 +214,9 @@ class PrismaticParams:
         coulomb: Coulomb friction force magnitude, N (>= 0). Only recorded here: the plant
             has no Coulomb friction; a separate friction system applies it.
         effort_limit: Actuator force limit, N (> 0).
+        rotor_inertia: Motor rotor inertia I_m, kg m^2 (>= 0), reflected to the joint as
+            gear_ratio^2 I_m (7.50).
+        gear_ratio: Reduction eta from motor angle to joint position, rad/m (> 0).
     """
 
     mass: float = 1.0
@@ -218,8 +225,10 @@ class PrismaticParams:
     spring_reference: float = 0.0
     coulomb: float = 0.0
     effort_limit: float = DEFAULT_EFFORT_LIMIT
+    rotor_inertia: float = 0.0
+    gear_ratio: float = 1.0
 
-    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("mass",)
+    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("mass", "rotor_inertia")
     _FRICTION_FIELDS: ClassVar[tuple[str, ...]] = ("damping", "coulomb")
 
     def __post_init__(self) -> None:
@@ -229,6 +238,8 @@ class PrismaticParams:
         _fix(self, "spring_reference", "finite", "m")
         _fix(self, "coulomb", "nonnegative", "N")
         _fix(self, "effort_limit", "positive", "N")
+        _fix(self, "rotor_inertia", "nonnegative", "kg m^2")
+        _fix(self, "gear_ratio", "positive", "rad/m")
 
 
 @dataclass(frozen=True)
@@ -244,6 +255,9 @@ class TwoLinkParams:
             (world x-y plane, no gravity torque).
         damping: Viscous damping per joint, N m s/rad (>= 0); a scalar applies to both.
         effort_limit: Torque limit per joint, N m (> 0); a scalar applies to both.
+        rotor_inertia: Motor rotor inertia I_m per joint, kg m^2 (>= 0); a scalar applies to
+            both. Reflected to the joint as gear_ratio^2 I_m (7.50).
+        gear_ratio: Gear ratio eta per joint (> 0); a scalar applies to both.
     """
 
     m1: float = 2.0
@@ -253,8 +267,10 @@ class TwoLinkParams:
     plane: str = "vertical"
     damping: _FloatOrSeq = (0.0, 0.0)
     effort_limit: _FloatOrSeq = (DEFAULT_EFFORT_LIMIT, DEFAULT_EFFORT_LIMIT)
+    rotor_inertia: _FloatOrSeq = (0.0, 0.0)
+    gear_ratio: _FloatOrSeq = (1.0, 1.0)
 
-    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("m1", "m2")
+    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("m1", "m2", "rotor_inertia")
     _FRICTION_FIELDS: ClassVar[tuple[str, ...]] = ("damping",)
 
     def __post_init__(self) -> None:
@@ -265,6 +281,8 @@ class TwoLinkParams:
         _set(self, "plane", _check_plane(type(self).__name__, self.plane))
         _fix_per_joint(self, "damping", 2, "nonnegative", "N m s/rad")
         _fix_per_joint(self, "effort_limit", 2, "positive", "N m")
+        _fix_per_joint(self, "rotor_inertia", 2, "nonnegative", "kg m^2")
+        _fix_per_joint(self, "gear_ratio", 2, "positive", "dimensionless")
 
 
 @dataclass(frozen=True)
@@ -284,6 +302,10 @@ class RPParams:
         plane: ``"vertical"`` or ``"horizontal"``, as for :class:`TwoLinkParams`.
         damping: Viscous damping per joint (N m s/rad, N s/m), >= 0; a scalar applies to both.
         effort_limit: Effort limit per joint (N m, N), > 0; a scalar applies to both.
+        rotor_inertia: Motor rotor inertia I_m per joint, kg m^2 (>= 0); a scalar applies to
+            both. Reflected to the joint as gear_ratio^2 I_m (7.50).
+        gear_ratio: Gear ratio eta per joint (dimensionless, rad/m), > 0; a scalar applies to
+            both.
     """
 
     m1: float = 1.0
@@ -296,8 +318,10 @@ class RPParams:
     plane: str = "vertical"
     damping: _FloatOrSeq = (0.0, 0.0)
     effort_limit: _FloatOrSeq = (DEFAULT_EFFORT_LIMIT, DEFAULT_EFFORT_LIMIT)
+    rotor_inertia: _FloatOrSeq = (0.0, 0.0)
+    gear_ratio: _FloatOrSeq = (1.0, 1.0)
 
-    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("m1", "m2", "izz1", "izz2")
+    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("m1", "m2", "izz1", "izz2", "rotor_inertia")
     _FRICTION_FIELDS: ClassVar[tuple[str, ...]] = ("damping",)
 
     def __post_init__(self) -> None:
@@ -316,6 +340,8 @@ class RPParams:
         _set(self, "plane", _check_plane(type(self).__name__, self.plane))
         _fix_per_joint(self, "damping", 2, "nonnegative", "N m s/rad, N s/m")
         _fix_per_joint(self, "effort_limit", 2, "positive", "N m, N")
+        _fix_per_joint(self, "rotor_inertia", 2, "nonnegative", "kg m^2")
+        _fix_per_joint(self, "gear_ratio", 2, "positive", "dimensionless, rad/m")
 
 
 @dataclass(frozen=True)
@@ -473,6 +499,30 @@ def _edit_inertial(
         inertia.set(name, _fmt(value))
 
 
+def _edit_actuator(root: ET.Element, joint: str, rotor_inertia: float, gear_ratio: float) -> None:
+    """Write the motor's rotor inertia and gear ratio into the joint's transmission.
+
+    Drake reads ``<drake:rotor_inertia>`` and ``<drake:gear_ratio>`` inside ``<actuator>``;
+    ``<mechanicalReduction>`` stays 1 (Drake ignores it and warns on other values). Default
+    values (0, 1) leave the file as it is.
+    """
+    if rotor_inertia == 0.0 and gear_ratio == 1.0:
+        return
+    transmission = next(
+        (t for t in root.findall("transmission")
+         if _el(t, "joint").get("name") == joint),
+        None,
+    )
+    if transmission is None:
+        raise ValueError(f"model file of robot {root.get('name')!r} has no transmission for {joint!r}")
+    actuator = _el(transmission, "actuator")
+    for tag, value in (("rotor_inertia", rotor_inertia), ("gear_ratio", gear_ratio)):
+        element = actuator.find(f"{{{_DRAKE_NS}}}{tag}")
+        if element is None:
+            element = ET.SubElement(actuator, f"{{{_DRAKE_NS}}}{tag}")
+        element.set("value", _fmt(value))
+
+
 def _set_plane(root: ET.Element, plane: str) -> None:
     rpy = _PLANE_RPY[plane]
     _el(root, "joint[@name='world_to_base']/origin").set("rpy", _xyz(*rpy))
@@ -481,6 +531,7 @@ def _set_plane(root: ET.Element, plane: str) -> None:
 def _edit_prismatic(root: ET.Element, p: PrismaticParams) -> None:
     _edit_inertial(root, "mass", mass=p.mass)
     _edit_joint(root, "x", damping=p.damping, effort=p.effort_limit)
+    _edit_actuator(root, "x", p.rotor_inertia, p.gear_ratio)
 
 
 def _edit_two_link(root: ET.Element, p: TwoLinkParams) -> None:
@@ -494,6 +545,7 @@ def _edit_two_link(root: ET.Element, p: TwoLinkParams) -> None:
         ball = _el(root, f"link[@name='{link}']/visual[@name='{link}_mass']")
         _el(ball, "origin").set("xyz", _xyz(length))
         _edit_joint(root, f"joint{i}", damping=p.damping[i - 1], effort=p.effort_limit[i - 1])
+        _edit_actuator(root, f"joint{i}", p.rotor_inertia[i - 1], p.gear_ratio[i - 1])
     _el(root, "joint[@name='joint2']/origin").set("xyz", _xyz(p.l1))
     _el(root, f"frame[@name='{END_EFFECTOR_FRAME}']").set("xyz", _xyz(p.l2))
 
@@ -512,6 +564,8 @@ def _edit_rp(root: ET.Element, p: RPParams) -> None:
         lower=p.d2_min,
         upper=p.d2_max,
     )
+    for i in (0, 1):
+        _edit_actuator(root, f"joint{i + 1}", p.rotor_inertia[i], p.gear_ratio[i])
 
 
 def _edit_flexible(root: ET.Element, p: FlexibleJointParams) -> None:
@@ -654,9 +708,12 @@ def scale_inertias_in_urdf(text: str, scale: float) -> str:
 
 
 def _scaled_params(params: ModelParams, mass_scale: float, include_damping: bool):
-    changes: dict[str, Any] = {
-        f: getattr(params, f) * mass_scale for f in type(params)._INERTIAL_FIELDS
-    }
+    def scaled(value):
+        if isinstance(value, tuple):
+            return tuple(x * mass_scale for x in value)
+        return value * mass_scale
+
+    changes: dict[str, Any] = {f: scaled(getattr(params, f)) for f in type(params)._INERTIAL_FIELDS}
     if not include_damping:
         for f in type(params)._FRICTION_FIELDS:
             value = getattr(params, f)
