@@ -227,6 +227,10 @@ def UnitMassServo_(T):
             output.SetFromVector(f)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
+            # Only the continuous PID law has continuous state (the integral);
+            # Diagrams call this on every subsystem, stateful or not.
+            if self._period is not None or not self._has_integral:
+                return
             integral = context.get_continuous_state_vector().CopyToVector()
             e, _ = self._errors(context)
             derivatives.get_mutable_vector().SetFromVector(
