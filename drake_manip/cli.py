@@ -1,38 +1,396 @@
-# The drake-manip command line: list, run and demo the chapter's figures.
-"""Command line interface (``drake-manip`` and ``python -m drake_manip``)."""
+# The drake-manip command line: list, run, draw and demo the chapter's figures.
+"""Command line interface (``drake-manip`` and ``python -m drake_manip``).
+
+Commands:
+
+``drake-manip list [--format text|markdown]``
+    Every registered figure with its title, chapter section and equations.
+``drake-manip run FIG [--duration S] [--out DIR] [--period S] [--omega W] [--zeta Z] [--model NAME] [--csv]``
+    Builds and simulates one figure, writes ``DIR/FIG/`` (diagram.dot,
+    diagram.svg, response.png, the logs as .npz, summary.json) and prints the
+    chapter's predictions against the measurements.
+``drake-manip diagram FIG [--format svg|png|dot] [--depth N|all] [--out PATH]``
+    The figure's control structure alone, as a picture.
+``drake-manip demo [FIG ...] [--out DIR]``
+    Every figure (or the ones named), with a progress bar on stderr, then the
+    summary table and the gallery ``DIR/index.html``.
+
+Exit status: 0 when everything ran and every prediction was met, 1 when a
+prediction was not met or a simulation failed, 2 for a bad command line (an
+unknown figure, a bad number, an output folder that cannot be written).
+Errors are one line on stderr.
+"""
 
 from __future__ import annotations
 
 import argparse
+import difflib
+import math
 import sys
+import tempfile
+import time
+from pathlib import Path
 
-__all__ = ["main"]
+__all__ = ["figures_markdown", "main"]
+
+PROG = "drake-manip"
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
 
-def _demo(args) -> int:
-    from .figures import all_figures
+class CommandError(Exception):
+    """A failure reported as one line on stderr with an exit status."""
+
+    def __init__(self, message: str, status: int = EXIT_USAGE):
+        super().__init__(message)
+        self.status = status
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _one_line(text) -> str:
+    return " ".join(str(text).split())
+
+
+# ---------------------------------------------------------------------------------------------
+# Argument types: each rejects a bad value with a message naming what was expected.
+
+def _number(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{what} expected, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{what} expected, got {text!r}")
+    return value
+
+
+def _positive(unit: str):
+    def parse(text: str) -> float:
+        value = _number(text, f"a positive number [{unit}]")
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"a positive number [{unit}] expected, got {text!r}")
+        return value
+    parse.__name__ = "positive number"
+    return parse
+
+
+def _nonnegative(text: str) -> float:
+    value = _number(text, "a non-negative number")
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a non-negative number expected, got {text!r}")
+    return value
+
+
+def _depth(text: str):
+    if text == "all":
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"a non-negative integer or 'all' expected, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a non-negative integer or 'all' expected, got {text!r}")
+    return value
+
+
+def _add_figure_options(parser):
+    group = parser.add_argument_group("figure options (where the figure takes them)")
+    group.add_argument("--omega", type=_positive("rad/s"), metavar="W",
+                       help="closed-loop natural frequency omega [rad/s] (7.27, 7.28)")
+    group.add_argument("--zeta", type=_nonnegative, metavar="Z",
+                       help="closed-loop damping ratio zeta (7.28)")
+    group.add_argument("--period", type=_positive("s"), metavar="S",
+                       help="controller sampling period [s] (default: a continuous law)")
+    group.add_argument("--model", metavar="NAME", help="robot model to control")
+
+
+def _options(args) -> dict:
+    return {k: getattr(args, k) for k in ("omega", "zeta", "period", "model")}
+
+
+def _parser() -> argparse.ArgumentParser:
+    from . import __version__
+
+    parser = _Parser(prog=PROG, description="Khatib's Manipulator Control (CS223A chapter 7) "
+                     "as executable Drake block diagrams.",
+                     epilog="Exit status: 0 all predictions met, 1 a prediction not met or a "
+                     "simulation failed, 2 a bad command line.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("list", help="every figure with its title, section and equations")
+    p.add_argument("--format", choices=("text", "markdown"), default="text",
+                   help="plain text (default) or a Markdown table")
+
+    p = sub.add_parser("run", help="simulate one figure, write its files, compare with the chapter")
+    p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
+    p.add_argument("--duration", type=_positive("s"), metavar="S",
+                   help="simulated time [s] (default: the figure's own)")
+    p.add_argument("--out", default="out", metavar="DIR",
+                   help="output folder; the figure writes DIR/FIG/ (default: out)")
+    p.add_argument("--csv", action="store_true",
+                   help="also write every logged signal as CSV in DIR/FIG/csv/<run>/")
+    _add_figure_options(p)
+
+    p = sub.add_parser("diagram", help="the figure's control structure alone, as a picture")
+    p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
+    p.add_argument("--format", choices=("svg", "png", "dot"), default="svg",
+                   help="picture format (default: svg)")
+    p.add_argument("--depth", type=_depth, default=1, metavar="N",
+                   help="levels of nested diagrams to expand, or 'all' (default: 1)")
+    p.add_argument("--out", metavar="PATH",
+                   help="output file, '-' for stdout (default: FIG.<format> here)")
+    _add_figure_options(p)
+
+    p = sub.add_parser("demo", help="run every figure, print the summary table, write the gallery")
+    p.add_argument("figures", nargs="*", metavar="FIG", help="figures to run (default: all)")
+    p.add_argument("--out", default="out", metavar="DIR",
+                   help="output folder; also gets index.html (default: out)")
+    return parser
+
+
+# ---------------------------------------------------------------------------------------------
+# Shared pieces.
+
+def _figure(name: str):
+    from . import figures
+
+    try:
+        return figures.get_figure(name)
+    except ValueError:
+        names = [f.name for f in figures.all_figures()]
+        close = difflib.get_close_matches(name, names, n=1)
+        hint = f"; did you mean {close[0]}?" if close else ""
+        listed = ", ".join(names) if names else "none are registered"
+        raise CommandError(f"unknown figure {name!r}{hint} (the figures: {listed})") from None
+
+
+def _writable_dir(path) -> Path:
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise CommandError(f"cannot write to output folder {str(folder)!r}: it is a file")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as err:
+        raise CommandError(
+            f"cannot write to output folder {str(folder)!r}: {err.strerror or err}") from None
+    return folder
+
+
+def _comparison_line(c) -> str:
+    eq = f" ({c.equation})" if c.equation else ""
+    if c.relation == "=":
+        test = (f"|difference| {abs(c.measured - c.predicted):.2g} "
+                f"{'<=' if c.agrees else '>'} tolerance {c.tolerance:.2g}")
+    else:
+        test = f"expected measured {c.relation} predicted"
+    verdict = "agrees" if c.agrees else "DISAGREES"
+    return (f"{c.quantity}{eq}: predicted {c.predicted:.6g}, measured {c.measured:.6g} "
+            f"[{test}] -> {verdict}")
+
+
+def _heading(figure) -> str:
+    eqs = ", ".join(figure.equations)
+    return (f"Fig {figure.number} ({figure.name}, section {figure.section}): {figure.title}"
+            + (f" [equations {eqs}]" if eqs else ""))
+
+
+# ---------------------------------------------------------------------------------------------
+# Commands.
+
+def figures_markdown(figures=None) -> str:
+    """The Markdown table of the figures (the one README.md shows).
+
+    Args:
+        figures: The figures to list (default: every registered figure).
+    """
+    if figures is None:
+        from . import figures as registry
+
+        figures = registry.all_figures()
+    lines = ["| Figure | Name | Section | Equations | What it shows |",
+             "|---|---|---|---|---|"]
+    for f in figures:
+        eqs = ", ".join(f"({e})" for e in f.equations)
+        lines.append(f"| {f.number} | `{f.name}` | {f.section} | {eqs} | {f.title} |")
+    return "\n".join(lines) + "\n"
+
+
+def _cmd_list(args) -> int:
+    from . import figures
+
+    figs = figures.all_figures()
+    if args.format == "markdown":
+        sys.stdout.write(figures_markdown(figs))
+        return EXIT_OK
+    if not figs:
+        print("no figures are registered")
+        return EXIT_OK
+    width = max(len(f.name) for f in figs)
+    for f in figs:
+        print(f"{f.name:<{width}}  Fig {f.number}: {f.title}")
+        eqs = ", ".join(f"({e})" for e in f.equations) or "none"
+        opts = " ".join(f"--{o}" for o in f.options) or "none"
+        print(f"{'':<{width}}  section {f.section}; equations {eqs}; options {opts}; "
+              f"default duration {f.default_duration:g} s")
+    return EXIT_OK
+
+
+def _cmd_run(args) -> int:
     from .figures.runner import run_figure
 
-    rows = []
-    for fig in all_figures():
-        out = run_figure(fig, args.out)
-        for c in out.run.comparisons:
-            rows.append((fig.number, c.quantity, c.predicted, c.measured, c.agrees))
-    print(f"{'figure':<10} {'quantity':<48} {'predicted':>12} {'measured':>12}  ok")
-    for number, q, p, m, ok in rows:
-        print(f"{number:<10} {q:<48} {p:>12.6g} {m:>12.6g}  {'yes' if ok else 'NO'}")
-    return 0 if all(r[-1] for r in rows) else 1
+    figure = _figure(args.figure)
+    out = _writable_dir(args.out)
+    output = run_figure(figure, out, duration=args.duration, **_options(args))
+    folder = out / figure.name
+    written = [Path(p).name for p in output.files.values()]
+    if args.csv:
+        for name, result in output.run.results.items():
+            result.save_csv(folder / "csv" / name)
+            written.append(f"csv/{name}/")
+    print(_heading(figure))
+    for c in output.run.comparisons:
+        print("  " + _comparison_line(c))
+    print(f"wrote {folder}/: {' '.join(written)} (simulated in {output.seconds:.2f} s)")
+    return EXIT_OK if all(c.agrees for c in output.run.comparisons) else EXIT_FAILED
+
+
+def _cmd_diagram(args) -> int:
+    from .export import figure_picture
+
+    figure = _figure(args.figure)
+    data = figure_picture(figure, args.format, max_depth=args.depth, **_options(args))
+    if args.out == "-":
+        sys.stdout.flush()
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+        return EXIT_OK
+    path = Path(args.out) if args.out else Path(f"{figure.name}.{args.format}")
+    if path.is_dir():
+        path = path / f"{figure.name}.{args.format}"
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(data)
+    except OSError as err:
+        raise CommandError(f"cannot write {str(path)!r}: {err.strerror or err}") from None
+    print(f"wrote {path}")
+    return EXIT_OK
+
+
+class _Progress:
+    """A plain-text progress bar on a stream (redrawn in place on a terminal)."""
+
+    def __init__(self, total: int, stream=None, width: int = 24):
+        self.total, self.width = total, width
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.start = time.perf_counter()
+
+    def show(self, done: int, label: str):
+        filled = self.width * done // max(self.total, 1)
+        bar = "#" * filled + "." * (self.width - filled)
+        text = f"[{bar}] {done:>{len(str(self.total))}}/{self.total} {label}"
+        if self.tty:
+            self.stream.write("\r" + text.ljust(78))
+        else:
+            self.stream.write(text + "\n")
+        self.stream.flush()
+
+    def finish(self):
+        self.show(self.total, f"done in {time.perf_counter() - self.start:.1f} s")
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _table(rows) -> list[str]:
+    head = ("figure", "quantity", "predicted", "measured", "agrees")
+    cells = [head] + [(r[0], r[1], r[2], r[3], r[4]) for r in rows]
+    w = [max(len(c[i]) for c in cells) for i in range(5)]
+    fmt = lambda c: (f"{c[0]:<{w[0]}}  {c[1]:<{w[1]}}  {c[2]:>{w[2]}}  {c[3]:>{w[3]}}  "
+                     f"{c[4]}").rstrip()
+    return [fmt(head), "  ".join("-" * x for x in w)] + [fmt(c) for c in cells[1:]]
+
+
+def _cmd_demo(args) -> int:
+    from . import figures
+    from .figures.runner import run_figure
+    from .gallery import write_gallery
+
+    figs = [_figure(n) for n in args.figures] if args.figures else figures.all_figures()
+    out = _writable_dir(args.out)
+    if not figs:
+        raise CommandError("no figures are registered", EXIT_FAILED)
+    progress = _Progress(len(figs))
+    rows, failed, written = [], [], []
+    for i, figure in enumerate(figs):
+        progress.show(i, f"running {figure.name}")
+        try:
+            output = run_figure(figure, out)
+        except Exception as err:  # one figure's failure is reported, the others still run
+            failed.append(figure.name)
+            rows.append((figure.name, f"failed: {type(err).__name__}: {_one_line(err)}",
+                         "-", "-", "NO"))
+            continue
+        written.append(figure.name)
+        if not output.run.comparisons:
+            rows.append((figure.name, "(no prediction to compare)", "-", "-", "-"))
+        for c in output.run.comparisons:
+            rows.append((figure.name, c.quantity, f"{c.predicted:.6g}", f"{c.measured:.6g}",
+                         "yes" if c.agrees else "NO"))
+    progress.finish()
+    for line in _table(rows):
+        print(line)
+    compared = [r for r in rows if r[4] in ("yes", "NO") and not r[1].startswith("failed:")]
+    met = sum(r[4] == "yes" for r in compared)
+    print(f"{met} of {len(compared)} predictions met; {len(written)} of {len(figs)} figures ran"
+          + (f" (failed: {', '.join(failed)})" if failed else ""))
+    if written:
+        print(f"gallery: {write_gallery(out, names=written)}")
+    return EXIT_OK if not failed and met == len(compared) else EXIT_FAILED
+
+
+_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "demo": _cmd_demo}
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="drake-manip", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser("demo", help="run every figure and print the prediction table")
-    demo.add_argument("--out", default="out")
-    args = parser.parse_args(argv)
-    if args.command == "demo":
-        return _demo(args)
-    return 2
+    """Runs the command line; returns the exit status (see the module docstring)."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # --help, --version, or a usage error already printed
+        return stop.code if isinstance(stop.code, int) else EXIT_USAGE
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+    from .simulation import SimulationDiverged
+
+    try:
+        return _COMMANDS[args.command](args)
+    except CommandError as err:
+        message, status = str(err), err.status
+    except ValueError as err:
+        message, status = _one_line(err), EXIT_USAGE
+    except SimulationDiverged as err:
+        message, status = _one_line(err), EXIT_FAILED
+    except OSError as err:
+        where = f": {err.filename}" if err.filename else ""
+        message, status = f"{err.strerror or _one_line(err)}{where}", EXIT_USAGE
+    except KeyboardInterrupt:
+        message, status = "interrupted", 130
+    except Exception as err:  # any other failure: one line, never a traceback
+        message, status = f"{type(err).__name__}: {_one_line(err)}", EXIT_FAILED
+    sys.stdout.flush()
+    print(f"{PROG} {args.command}: error: {message}", file=sys.stderr)
+    return status
 
 
 if __name__ == "__main__":
