@@ -44,13 +44,25 @@ def check_control_model(control_model, plant=None, *, name="control_model"):
                 raise ValueError(f"{name} has {what}() = {a}, but the plant has {b}")
 
 
+def _float_matrix(matrix) -> np.ndarray:
+    """The float values of a float or AutoDiffXd matrix."""
+    matrix = np.asarray(matrix)
+    if matrix.dtype != object:
+        return matrix.astype(float)
+    return np.array([[e.value() if hasattr(e, "value") else float(e) for e in row]
+                     for row in matrix], dtype=float).reshape(matrix.shape)
+
+
 def actuation_pseudoinverse(plant) -> np.ndarray:
     """Returns B^+ with u = B^+ tau for the plant's actuation matrix B.
+
+    B (a constant selection matrix) is returned as floats for a plant of any
+    scalar type, so float and AutoDiffXd controllers share it.
 
     Raises:
         ValueError: The plant is not fully actuated (B has rank < nv).
     """
-    B = plant.MakeActuationMatrix()
+    B = _float_matrix(plant.MakeActuationMatrix())
     nv = plant.num_velocities()
     if B.shape[1] == 0 or np.linalg.matrix_rank(B) < nv:
         raise ValueError(

@@ -17,7 +17,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ._checks import as_gain_vector, check_sampling_period
+from ._checks import as_gain_vector, check_sampling_period, check_size
 from .control_model import ControlModel, actuation_pseudoinverse, check_control_model
 
 __all__ = ["PDController", "PDController_"]
@@ -59,6 +59,8 @@ def PDController_(T):
         def _construct(self, kp, kv, *, control_model=None, gravity_compensation=False,
                        num_dofs=None, sampling_period=None, converter=None):
             LeafSystem_[T].__init__(self, converter)
+            if num_dofs is not None:
+                num_dofs = check_size("num_dofs", num_dofs)
             if control_model is not None:
                 check_control_model(control_model)
                 n = control_model.num_velocities()
@@ -66,10 +68,14 @@ def PDController_(T):
                     raise ValueError(
                         "control_model must have num_positions() == num_velocities() "
                         f"for joint PD, got {control_model.num_positions()} and {n}")
+                if num_dofs is not None and num_dofs != n:
+                    raise ValueError(
+                        f"num_dofs must be the control model's num_velocities() = {n}, "
+                        f"got {num_dofs}")
             elif gravity_compensation:
                 raise ValueError("gravity_compensation=True needs a control_model")
             elif num_dofs is not None:
-                n = int(num_dofs)
+                n = num_dofs
             else:
                 n = np.size(kp) if np.ndim(kp) else np.size(kv)
             if n < 1:

@@ -1,0 +1,122 @@
+# Tests of the control-model mixin, its checks and the actuation pseudoinverse.
+"""Tests of :mod:`drake_manip.control_model`.
+
+The mixin is exercised through a small LeafSystem that outputs M^(q) of its
+control model; the expected M(q) is the closed form of the two-link
+point-mass arm, B^+ is compared with numpy's pinv.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import RevoluteJoint, SpatialInertia
+from pydrake.systems.framework import LeafSystem
+
+from drake_manip.control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from drake_manip.models import make_plant
+
+
+class _MassMatrixOutput(LeafSystem, ControlModel):
+    """Outputs M^(q) (row-major) of its control model, read through the mixin."""
+
+    def __init__(self, control_model):
+        LeafSystem.__init__(self)
+        n = control_model.num_velocities()
+        port = self.DeclareVectorInputPort("estimated_state", 2 * n)
+        self._declare_control_model(control_model, port)
+        self.DeclareVectorOutputPort("mass_matrix", n * n, self._calc,
+                                     prerequisites_of_calc={self.all_input_ports_ticket()})
+
+    def _calc(self, context, output):
+        model_context = self._control_context(context)
+        output.SetFromVector(self.control_model.CalcMassMatrix(model_context).ravel())
+
+
+def _mass_matrix_closed_form(q2, m1=2.0, m2=1.0, l1=1.0, l2=1.0):
+    """M(q) of the planar RR arm with point masses at the link ends."""
+    c2 = math.cos(q2)
+    m22 = m2 * l2**2
+    m12 = m2 * (l2**2 + l1 * l2 * c2)
+    m11 = (m1 + m2) * l1**2 + m2 * (l2**2 + 2 * l1 * l2 * c2)
+    return np.array([[m11, m12], [m12, m22]])
+
+
+def _two_joint_plant(actuated=("j1", "j2")):
+    plant = MultibodyPlant(0.0)
+    inertia = SpatialInertia.SolidSphereWithMass(1.0, 0.1)
+    b1 = plant.AddRigidBody("b1", inertia)
+    b2 = plant.AddRigidBody("b2", inertia)
+    joints = {
+        "j1": plant.AddJoint(RevoluteJoint("j1", plant.world_frame(), b1.body_frame(), [0, 0, 1])),
+        "j2": plant.AddJoint(RevoluteJoint("j2", b1.body_frame(), b2.body_frame(), [0, 0, 1])),
+    }
+    for name in actuated:
+        plant.AddJointActuator(f"{name}_actuator", joints[name])
+    plant.Finalize()
+    return plant
+
+
+def test_mixin_sets_the_control_context_from_the_estimated_state():
+    model, _ = make_plant("two_link_arm")
+    system = _MassMatrixOutput(model)
+    assert system.control_model is model
+    for q2 in (0.0, 0.8, -2.4):
+        context = system.CreateDefaultContext()
+        system.get_input_port().FixValue(context, [0.3, q2, 0.0, 0.0])
+        M = np.reshape(system.get_output_port().Eval(context), (2, 2))
+        np.testing.assert_allclose(M, _mass_matrix_closed_form(q2), atol=1e-12)
+
+
+def test_mixin_context_is_per_context_and_follows_the_input():
+    model, _ = make_plant("two_link_arm")
+    system = _MassMatrixOutput(model)
+    a, b = system.CreateDefaultContext(), system.CreateDefaultContext()
+    system.get_input_port().FixValue(a, [0.0, 0.5, 0.0, 0.0])
+    system.get_input_port().FixValue(b, [0.0, 1.9, 0.0, 0.0])
+    out = system.get_output_port()
+    for _ in range(2):
+        np.testing.assert_allclose(np.reshape(out.Eval(a), (2, 2)), _mass_matrix_closed_form(0.5), atol=1e-12)
+        np.testing.assert_allclose(np.reshape(out.Eval(b), (2, 2)), _mass_matrix_closed_form(1.9), atol=1e-12)
+    system.get_input_port().FixValue(a, [0.0, -1.0, 0.0, 0.0])
+    np.testing.assert_allclose(np.reshape(out.Eval(a), (2, 2)), _mass_matrix_closed_form(-1.0), atol=1e-12)
+    # The controller's model context is its own, not the model's default context.
+    np.testing.assert_allclose(model.GetPositions(model.CreateDefaultContext()), [0.0, 0.0])
+
+
+def test_actuation_pseudoinverse_identity_and_permutation():
+    np.testing.assert_array_equal(actuation_pseudoinverse(_two_joint_plant()), np.eye(2))
+    reversed_plant = _two_joint_plant(actuated=("j2", "j1"))
+    B = reversed_plant.MakeActuationMatrix()
+    np.testing.assert_allclose(actuation_pseudoinverse(reversed_plant), np.linalg.pinv(B), atol=1e-15)
+    np.testing.assert_allclose(actuation_pseudoinverse(reversed_plant), [[0, 1], [1, 0]], atol=1e-15)
+
+
+def test_actuation_pseudoinverse_of_an_autodiff_plant_is_float():
+    plant_ad = _two_joint_plant(actuated=("j2", "j1")).ToAutoDiffXd()
+    Binv = actuation_pseudoinverse(plant_ad)
+    assert Binv.dtype == float
+    np.testing.assert_allclose(Binv, [[0, 1], [1, 0]], atol=1e-15)
+    tau = np.array([AutoDiffXd(1.0, [1.0, 0.0]), AutoDiffXd(2.0, [0.0, 1.0])])
+    u = Binv @ tau
+    assert u[0].value() == 2.0 and u[0].derivatives().tolist() == [0.0, 1.0]
+
+
+@pytest.mark.parametrize("actuated, count", [(("j1",), 1), ((), 0)])
+def test_actuation_pseudoinverse_needs_full_actuation(actuated, count):
+    with pytest.raises(ValueError, match=f"the plant has {count} actuators for 2 velocities"):
+        actuation_pseudoinverse(_two_joint_plant(actuated=actuated))
+
+
+def test_check_control_model():
+    two_link, _ = make_plant("two_link_arm")
+    check_control_model(two_link, two_link)  # matching sizes: no error
+    prismatic, _ = make_plant("prismatic_1dof")
+    with pytest.raises(ValueError, match=r"control_model has num_positions\(\) = 1, but the plant has 2"):
+        check_control_model(prismatic, two_link)
+    with pytest.raises(ValueError, match=r"my_model must be finalized"):
+        check_control_model(MultibodyPlant(0.0), name="my_model")
+    with pytest.raises(ValueError, match="control_model must be a MultibodyPlant, got float"):
+        check_control_model(1.0)
