@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
+from pydrake.polynomial import Polynomial
 from pydrake.trajectories import PiecewisePolynomial
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -60,8 +61,11 @@ def cubic_segment(t0, t1, x0, x1, v0=0.0, v1=0.0) -> PiecewisePolynomial:
 def quintic_segment(t0, t1, x0, x1, v0=0.0, v1=0.0, a0=0.0, a1=0.0) -> PiecewisePolynomial:
     """A quintic from (x0, v0, a0) at t0 to (x1, v1, a1) at t1.
 
-    The six boundary conditions fix the quintic; it is handed to Drake as the
-    Lagrange interpolant of six of its samples, which is that same polynomial.
+    The six boundary conditions fix the quintic.  Its coefficients are solved
+    on the normalised interval tau = (t - t0) / (t1 - t0) in [0, 1] and handed
+    to Drake as the polynomial in local time t - t0 (how PiecewisePolynomial
+    stores its segments), so the boundary values hold to rounding whatever t0.
+    From rest to rest it is x0 + (x1 - x0)(10 tau^3 - 15 tau^4 + 6 tau^5).
     """
     _check_times(t0, t1)
     x0, x1 = _column("x0", x0), _column("x1", x1)
@@ -70,21 +74,21 @@ def quintic_segment(t0, t1, x0, x1, v0=0.0, v1=0.0, a0=0.0, a1=0.0) -> Piecewise
         raise ValueError(f"x1 must have the size of x0 ({n}), got {x1.shape[0]}")
     v0, v1, a0, a1 = (np.broadcast_to(_column(k, v), (n, 1)).ravel()
                       for k, v in (("v0", v0), ("v1", v1), ("a0", a0), ("a1", a1)))
-    T = t1 - t0
-    # Coefficients in s = t - t0 of c0 + c1 s + ... + c5 s^5.
+    T = float(t1) - float(t0)
+    # Coefficients d of d0 + d1 tau + ... + d5 tau^5; derivatives in tau are T times those in t.
     A = np.array([
         [1, 0, 0, 0, 0, 0],
         [0, 1, 0, 0, 0, 0],
         [0, 0, 2, 0, 0, 0],
-        [1, T, T**2, T**3, T**4, T**5],
-        [0, 1, 2 * T, 3 * T**2, 4 * T**3, 5 * T**4],
-        [0, 0, 2, 6 * T, 12 * T**2, 20 * T**3],
-    ])
-    rhs = np.vstack([x0.ravel(), v0, a0, x1.ravel(), v1, a1])
-    coeffs = np.linalg.solve(A, rhs)  # 6 x n
-    s = np.linspace(0.0, T, 6)
-    samples = np.vander(s, 6, increasing=True) @ coeffs  # 6 x n
-    return PiecewisePolynomial.LagrangeInterpolatingPolynomial(t0 + s, samples.T)
+        [1, 1, 1, 1, 1, 1],
+        [0, 1, 2, 3, 4, 5],
+        [0, 0, 2, 6, 12, 20],
+    ], dtype=float)
+    rhs = np.vstack([x0.ravel(), T * v0, T**2 * a0, x1.ravel(), T * v1, T**2 * a1])
+    d = np.linalg.solve(A, rhs)  # 6 x n
+    coeffs = d / (T ** np.arange(6))[:, None]  # in s = t - t0
+    polynomials = np.array([[Polynomial(coeffs[:, i])] for i in range(n)])
+    return PiecewisePolynomial([polynomials], [float(t0), float(t1)])
 
 
 def via_points(times, positions, *, zero_end_velocities=True) -> PiecewisePolynomial:
@@ -93,14 +97,24 @@ def via_points(times, positions, *, zero_end_velocities=True) -> PiecewisePolyno
     Args:
         times: Increasing break times, length k >= 2.
         positions: Array of shape (n, k) (or (k,) for one axis).
-        zero_end_velocities: Start and end at rest (clamped spline).
+        zero_end_velocities: Start and end at rest (clamped spline); False
+            gives Drake's not-a-knot spline, which needs 3 or more points.
+
+    Raises:
+        ValueError: Times not increasing, positions of the wrong shape.
     """
     times = np.asarray(times, dtype=float)
     pos = np.atleast_2d(np.asarray(positions, dtype=float))
     if times.ndim != 1 or times.size < 2 or np.any(np.diff(times) <= 0):
         raise ValueError(f"times must be increasing with at least 2 entries, got {times.tolist()}")
-    if pos.shape[1] != times.size:
+    if pos.ndim != 2 or pos.shape[1] != times.size:
         raise ValueError(f"positions must have {times.size} columns (one per time), got shape {pos.shape}")
+    if not np.all(np.isfinite(pos)):
+        raise ValueError(f"positions must be finite, got {positions!r}")
+    if not zero_end_velocities and times.size < 3:
+        raise ValueError(
+            "times must have at least 3 entries when zero_end_velocities=False "
+            f"(a not-a-knot spline), got {times.size}")
     if zero_end_velocities:
         zero = np.zeros((pos.shape[0], 1))
         return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, pos, zero, zero)
