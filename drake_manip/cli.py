@@ -198,7 +198,7 @@ def _comparison_line(c) -> str:
 
 
 def _heading(figure) -> str:
-    eqs = ", ".join(figure.equations)
+    eqs = ", ".join(f"({e})" for e in figure.equations)
     return (f"Fig {figure.number} ({figure.name}, section {figure.section}): {figure.title}"
             + (f" [equations {eqs}]" if eqs else ""))
 
