@@ -1,0 +1,265 @@
+# The computed-torque controller of Fig 7.19: unit-mass servo (7.67) + joint-space decoupling (7.64).
+"""Joint-space dynamic control, the computed-torque controller of Fig 7.19.
+
+.. math::
+
+    \\tau' = \\ddot q_d - k'_v (\\dot q - \\dot q_d) - k'_p (q - q_d)
+             [- k'_i \\textstyle\\int (q - q_d)\\,dt]        \\qquad (7.67)
+
+    \\tau = \\hat M(q)\\, \\tau' + \\hat v(q, \\dot q) + \\hat g(q)   \\qquad (7.64)
+
+With perfect estimates every joint's error obeys its own
+e'' + k'_v e' + k'_p e = 0 (7.68), decoupled from the others.
+:class:`ComputedTorqueController` is a small Diagram of the two parts,
+:class:`~drake_manip.servo.UnitMassServo` and
+:class:`~drake_manip.decoupling.JointSpaceDecoupling`, with an optional
+``Saturation`` at the actuators' effort limits; it exports the ports of
+Drake's ``InverseDynamicsController``, so either can take the other's place.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import MatrixGain, Saturation
+
+from ._checks import as_gain_vector
+from .control_model import check_control_model
+from .decoupling import JointSpaceDecoupling
+from .servo import UnitMassServo
+
+__all__ = ["ComputedTorqueController", "actuator_effort_limits", "integral_authority_limit"]
+
+
+def actuator_effort_limits(plant) -> np.ndarray:
+    """The effort limits of ``plant``'s actuators, in actuator order [N m or N].
+
+    Raises:
+        ValueError: The plant has no actuators, or an actuator has no finite
+            positive limit.
+    """
+    if plant.num_actuators() == 0:
+        raise ValueError("the control model has no actuators, hence no effort limits")
+    limits = np.array([plant.get_joint_actuator(i).effort_limit()
+                       for i in plant.GetJointActuatorIndices()], dtype=float)
+    if not np.all(np.isfinite(limits) & (limits > 0)):
+        raise ValueError(
+            f"effort_limits='model' needs finite positive actuator effort limits, got {limits.tolist()}")
+    return limits
+
+
+def integral_authority_limit(control_model, effort_limits, ki, *, positions=None) -> np.ndarray:
+    """Anti-windup bound on the servo's integral: the integral term may ask for
+    at most the torque the actuators can give.
+
+    The PID term of (7.67) adds -k'_i z to tau', hence about -M^_ii k'_i z_i
+    to joint i's torque; bounding |z_i| by
+
+        z_max,i = tau_max,i / (k'_i M^_ii(q_0)),  tau_max = |B| u_max,
+
+    keeps that contribution within the actuator's range, so the integral
+    cannot wind up while the actuators saturate.
+
+    Args:
+        control_model: The controller's MultibodyPlant.
+        effort_limits: u_max per actuator.
+        ki: Unit-mass integral gains k'_i per joint (zero entries get no bound,
+            returned as +inf).
+        positions: q_0 at which M^ is evaluated (default: the model's default
+            positions).
+
+    Returns:
+        z_max per joint [rad s or m s].
+    """
+    nv = control_model.num_velocities()
+    ki = as_gain_vector("ki", ki, nv)
+    context = control_model.CreateDefaultContext()
+    if positions is not None:
+        control_model.SetPositions(context, np.asarray(positions, dtype=float))
+    M = control_model.CalcMassMatrix(context)
+    tau_max = np.abs(control_model.MakeActuationMatrix()) @ np.asarray(effort_limits, dtype=float)
+    with np.errstate(divide="ignore"):
+        z_max = np.where(ki > 0, tau_max / (np.where(ki > 0, ki, 1.0) * np.diag(M)), np.inf)
+    return z_max
+
+
+class ComputedTorqueController(Diagram):
+    """Computed-torque control (Fig 7.19): servo (7.67) + decoupling (7.64).
+
+    .. pydrake_system::
+
+        name: ComputedTorqueController
+        input_ports:
+        - estimated_state
+        - desired_state
+        - desired_acceleration (optional, zero when unconnected)
+        output_ports:
+        - generalized_force
+        - actuation
+
+    The unit-mass gains are those of the servo: k'_p = omega^2, k'_v =
+    2 zeta omega (7.27, 7.28), or given directly.  Drake's
+    ``InverseDynamicsController(plant, kp, ki, kd, True)`` with kp = k'_p,
+    kd = k'_v, ki = k'_i computes the same torque (its integral state is
+    the negative of this servo's, int (q_d - q) dt).
+
+    Args:
+        control_model: Finalized MultibodyPlant of the estimates M^, v^, g^;
+            it needs num_positions() == num_velocities().
+        omega: Closed-loop natural frequency [rad/s], scalar or per joint.
+        zeta: Damping ratio, scalar or per joint (default 1).
+        kp: k'_p [1/s^2] instead of omega.
+        kv: k'_v [1/s] instead of omega.
+        ki: k'_i [1/s^3] of the PID law (7.43); default zero (no integral state).
+        effort_limits: None (no saturation), ``"model"`` (the control model's
+            actuator effort limits) or u_max per actuator: the actuation is
+            clipped to [-u_max, u_max] by Drake's ``Saturation``.
+        integral_limit: Anti-windup bound on |int e dt| per joint: the servo
+            clamps the integral there and stops integrating outward.  Default:
+            with effort limits, k'_i > 0 and ``anti_windup``,
+            :func:`integral_authority_limit`; otherwise none.
+        anti_windup: Derive the integral bound from the effort limits when
+            ``integral_limit`` is not given (default True; False lets the
+            integral grow while the actuators saturate, for comparison).
+        sampling_period: None for a continuous law; else the period [s] at
+            which tau is computed and held (the decoupling is the sampled
+            block; the servo feeds it the current state's tau' at each sample).
+
+    Raises:
+        ValueError: A bad gain, model, limit or period (the message names it).
+    """
+
+    def __init__(self, control_model, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None,
+                 effort_limits=None, integral_limit=None, anti_windup=True,
+                 sampling_period=None):
+        super().__init__()
+        check_control_model(control_model)
+        nq, nv = control_model.num_positions(), control_model.num_velocities()
+        if nq != nv:
+            raise ValueError(
+                "control_model must have num_positions() == num_velocities() for a joint "
+                f"servo, got {nq} and {nv}")
+        builder = DiagramBuilder()
+        self._decoupling = JointSpaceDecoupling(control_model, sampling_period=sampling_period)
+        if effort_limits is None:
+            self._effort_limits = None
+        else:
+            if isinstance(effort_limits, str):
+                if effort_limits != "model":
+                    raise ValueError(
+                        f"effort_limits must be None, 'model' or one limit per actuator, got {effort_limits!r}")
+                limits = actuator_effort_limits(control_model)
+            else:
+                limits = as_gain_vector("effort_limits", effort_limits,
+                                        control_model.num_actuators(), positive=True)
+            self._effort_limits = limits
+            # Reaches the decoupling's actuation port, or raises if there is none.
+            self._decoupling.get_output_port_actuation()
+        probe_ki = (np.zeros(nv) if ki is None else as_gain_vector("ki", ki, nv))
+        if (integral_limit is None and anti_windup and self._effort_limits is not None
+                and np.any(probe_ki > 0)):
+            bound = integral_authority_limit(control_model, self._effort_limits, probe_ki)
+            # Joints without an integral keep a finite (unused) bound for the servo.
+            integral_limit = np.where(np.isfinite(bound), bound, 1.0)
+        self._servo = UnitMassServo(nv, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
+                                    integral_limit=integral_limit)
+        self._integral_limit = (None if integral_limit is None
+                                else as_gain_vector("integral_limit", integral_limit, nv, positive=True))
+        self._period = self._decoupling.sampling_period
+
+        servo = builder.AddNamedSystem("servo tau' (7.67)", self._servo)
+        decoupling = builder.AddNamedSystem("decoupling M^ tau' + v^ + g^ (7.64)", self._decoupling)
+        builder.Connect(servo.get_output_port_commanded_acceleration(),
+                        decoupling.get_input_port_commanded_acceleration())
+        builder.ExportInput(servo.get_input_port_estimated_state(), "estimated_state")
+        builder.ConnectInput("estimated_state", decoupling.get_input_port_estimated_state())
+        builder.ExportInput(servo.get_input_port_desired_state(), "desired_state")
+        builder.ExportInput(servo.get_input_port_desired_acceleration(), "desired_acceleration")
+
+        self._saturation = None
+        if self._effort_limits is None:
+            builder.ExportOutput(decoupling.get_output_port_generalized_force(), "generalized_force")
+            if self._decoupling._Binv is not None:
+                builder.ExportOutput(decoupling.get_output_port_actuation(), "actuation")
+        else:
+            self._saturation = builder.AddNamedSystem(
+                "effort limits", Saturation(-self._effort_limits, self._effort_limits))
+            builder.Connect(decoupling.get_output_port_actuation(),
+                            self._saturation.get_input_port())
+            B = control_model.MakeActuationMatrix()
+            if B.shape == (nv, nv) and np.array_equal(B, np.eye(nv)):
+                builder.ExportOutput(self._saturation.get_output_port(), "generalized_force")
+            else:
+                to_tau = builder.AddNamedSystem("B u", MatrixGain(B))
+                builder.Connect(self._saturation.get_output_port(), to_tau.get_input_port())
+                builder.ExportOutput(to_tau.get_output_port(), "generalized_force")
+            builder.ExportOutput(self._saturation.get_output_port(), "actuation")
+        builder.BuildInto(self)
+        self.set_name("computed torque")
+
+    def get_input_port_estimated_state(self):
+        return self.GetInputPort("estimated_state")
+
+    def get_input_port_desired_state(self):
+        return self.GetInputPort("desired_state")
+
+    def get_input_port_desired_acceleration(self):
+        return self.GetInputPort("desired_acceleration")
+
+    def get_output_port_generalized_force(self):
+        return self.GetOutputPort("generalized_force")
+
+    def get_output_port_actuation(self):
+        """The actuation u (saturated when effort limits are set).
+
+        Raises:
+            RuntimeError: The control model is not fully actuated.
+        """
+        if not self.HasOutputPort("actuation"):
+            raise RuntimeError(
+                "this ComputedTorqueController's control model is not fully actuated, "
+                "so it has no actuation output (use generalized_force)")
+        return self.GetOutputPort("actuation")
+
+    @property
+    def servo(self):
+        """The :class:`~drake_manip.servo.UnitMassServo` inside."""
+        return self._servo
+
+    @property
+    def decoupling(self):
+        """The :class:`~drake_manip.decoupling.JointSpaceDecoupling` inside."""
+        return self._decoupling
+
+    @property
+    def saturation(self):
+        """The ``Saturation`` at the effort limits, or None."""
+        return self._saturation
+
+    @property
+    def control_model(self):
+        return self._decoupling.control_model
+
+    @property
+    def gains(self):
+        """The unit-mass gains (k'_p, k'_v, k'_i) as float arrays."""
+        return self._servo.gains
+
+    @property
+    def effort_limits(self):
+        """u_max per actuator, or None."""
+        return None if self._effort_limits is None else self._effort_limits.copy()
+
+    @property
+    def integral_limit(self):
+        """The anti-windup bound on |int e dt| per joint, or None."""
+        return None if self._integral_limit is None else self._integral_limit.copy()
+
+    @property
+    def sampling_period(self):
+        """The sampling period [s], or None for a continuous law."""
+        return self._period
+
+    def servo_context(self, root_context):
+        """The servo's Context inside ``root_context`` (e.g. to set its integral)."""
+        return self._servo.GetMyMutableContextFromRoot(root_context)
