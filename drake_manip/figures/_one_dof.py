@@ -8,9 +8,11 @@ at a target accuracy of 1e-10 and log every millisecond.
 
 from __future__ import annotations
 
+import numpy as np
+
 from .._checks import check_nonnegative, check_positive
 
-__all__ = ["PRECISE", "duration_or_default", "omega_option", "zeta_option"]
+__all__ = ["PRECISE", "duration_or_default", "integrate_rk4", "omega_option", "zeta_option"]
 
 PRECISE = dict(integrator="runge_kutta5", accuracy=1e-10)
 """Keyword arguments of :meth:`ControlLoop.simulate` for the figures' runs."""
@@ -29,3 +31,34 @@ def omega_option(omega, default: float) -> float:
 def zeta_option(zeta, default: float) -> float:
     """The damping-ratio option."""
     return default if zeta is None else check_nonnegative("zeta", zeta)
+
+
+def integrate_rk4(rate, x0, t_end: float, step: float, *, breaks=()):
+    """Integrates x' = rate(t, x) with the classical fourth-order Runge-Kutta scheme.
+
+    An independent numerical solution of the chapter's equations, for the
+    predictions no closed form gives.  The step is shortened to land on every
+    time in ``breaks`` (where the right-hand side is not smooth, e.g. the end
+    of a trajectory segment).
+
+    Returns:
+        ``(t, x)``: times and states, one row per step.
+    """
+    marks = sorted({0.0, float(t_end), *(float(b) for b in breaks if 0.0 < b < t_end)})
+    times, states = [0.0], [np.asarray(x0, dtype=float)]
+    for a, b in zip(marks[:-1], marks[1:]):
+        n = max(1, int(np.ceil((b - a) / step - 1e-9)))
+        h = (b - a) / n
+        x = states[-1]
+        # Stages on a break see the side of the segment being integrated.
+        start, end = np.nextafter(a, b), np.nextafter(b, a)
+        for i in range(n):
+            t = a + i * h
+            k1 = rate(start if i == 0 else t, x)
+            k2 = rate(t + h / 2, x + h / 2 * k1)
+            k3 = rate(t + h / 2, x + h / 2 * k2)
+            k4 = rate(end if i == n - 1 else t + h, x + h * k3)
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            times.append(a + (i + 1) * h)
+            states.append(x)
+    return np.asarray(times), np.asarray(states)

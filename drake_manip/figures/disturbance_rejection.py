@@ -1,0 +1,209 @@
+# Fig 7.13 and 7.14: a constant disturbance at the plant input, rejected by PD (7.38-7.42) and PID (7.43-7.45).
+"""Disturbance rejection (section 7.4, Fig 7.13 and 7.14; integral control, 7.4.2).
+
+A constant force f_dist enters at the input of the mass, m x'' + b x' = f + f_dist
+(7.38), as a step (a :class:`~drake_manip.disturbance.Step` source into the
+plant's applied force, kept apart from the actuation).
+
+Fig 7.13 (``fig7_13``): the goal servo with the model-based portion.  The
+error obeys e'' + k'_v e' + k'_p e = f_dist / m (7.39) and comes to rest at
+e = f_dist / (m k'_p) = f_dist / k_p (7.40, 7.41); doubling omega (k'_p four
+times larger) divides it by four.
+
+Fig 7.14 (``fig7_14``): the 1-DOF prismatic arm at rest at its goal when the
+disturbance steps in.  Under PD (7.42) it comes to rest at x = x_d + f_dist / k_p;
+under PID (7.43) the error obeys e''' + k'_v e'' + k'_p e' + k'_i e = 0 (7.45)
+and returns to zero.  The PID gains put the closed-loop roots at the PD
+design's -zeta omega +- i omega sqrt(1 - zeta^2) and at -omega:
+k'_p = (2 zeta + 1) omega^2, k'_v = (2 zeta + 1) omega, k'_i = omega^3.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import InputPortSelection, OutputPortSelection
+from pydrake.systems.primitives import Linearize
+
+from ..disturbance import Step
+from ..friction import FrictionModel
+from ..gains import (analyze_second_order, disturbance_steady_state_error, pid_characteristic_roots,
+                     unit_mass_gains)
+from ..one_dof import build_one_dof_loop
+from ..plotting import finish_axes, plot_prediction, plot_simulated
+from . import Comparison, Figure, FigureRun, register
+from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+
+__all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_servo", "pid_gains",
+           "run_fig7_13", "run_fig7_14"]
+
+MASS = 2.0  # kg
+DAMPING = 0.5  # N s/m (compensated by the model-based portion in Fig 7.13)
+F_DIST = 4.0  # N
+GOAL = 0.5  # m
+
+
+def pid_gains(omega: float, zeta: float):
+    """(k'_p, k'_v, k'_i) with roots -zeta omega +- i omega sqrt(1 - zeta^2) and -omega of (7.45)."""
+    return (2 * zeta + 1) * omega**2, (2 * zeta + 1) * omega, omega**3
+
+
+def build_servo(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST):
+    """Fig 7.13: goal servo, model-based portion, mass with friction and a disturbance step."""
+    return build_one_dof_loop(
+        name=f"Fig 7.13 disturbance rejection (omega = {omega:g})", controller="servo",
+        plant_params=dict(mass=MASS, damping=DAMPING), omega=omega, zeta=zeta,
+        friction_estimate=FrictionModel(viscous=DAMPING), desired=GOAL,
+        disturbance=(Step(step_time, f_dist),))
+
+
+def build_pd(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST):
+    """Fig 7.14 under PD: f = -k_p (x - x_d) - k_v x' with k_p = m omega^2, k_v = 2 m zeta omega."""
+    return build_one_dof_loop(
+        name="Fig 7.14 prismatic arm, PD", controller="pd", plant_params=dict(mass=MASS),
+        omega=omega, zeta=zeta, desired=GOAL, disturbance=(Step(step_time, f_dist),))
+
+
+def build_pid(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST):
+    """Fig 7.14 under PID: the servo (7.43) with :func:`pid_gains` and the model-based portion."""
+    kp1, kv1, ki1 = pid_gains(omega, zeta)
+    return build_one_dof_loop(
+        name="Fig 7.14 prismatic arm, PID", controller="servo", plant_params=dict(mass=MASS),
+        kp=kp1, kv=kv1, ki=ki1, desired=GOAL, disturbance=(Step(step_time, f_dist),))
+
+
+def _step_response(analysis, t, t0, rest):
+    """Response of x'' + k'_v x' + k'_p x = k'_p rest from rest at 0 starting at t0 (zero before)."""
+    return np.where(t >= t0, analysis.response(np.maximum(t - t0, 0.0), 0.0, 0.0, x_eq=rest), 0.0)
+
+
+def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
+    """Goal move, then a disturbance step; omega and 2 omega; the rest error against (7.41)."""
+    duration = duration_or_default(duration, FIGURE_7_13.default_duration)
+    omega = omega_option(omega, 8.0)
+    zeta = zeta_option(zeta, 1.0)
+    step_time = min(1.0, duration / 3)
+    results, errors, predicted, rest = {}, {}, {}, {}
+    comparisons = []
+    loop = None
+    for key, w in (("omega", omega), ("two_omega", 2 * omega)):
+        lp = build_servo(w, zeta, step_time)
+        loop = loop or lp
+        kp1, kv1 = unit_mass_gains(w, zeta)
+        res = lp.simulate(duration, positions=[0.0], velocities=[0.0], **PRECISE)
+        s = res["state"]
+        e = s["x"] - GOAL
+        unit = analyze_second_order(1.0, kv1, kp1)
+        rest[key] = disturbance_steady_state_error(F_DIST, mass=MASS, kp_prime=kp1)  # (7.41)
+        # (7.39): the goal response plus the response to f_dist / m from the step on.
+        predicted[key] = unit.response(s.time, -GOAL, 0.0) + _step_response(unit, s.time, step_time,
+                                                                             rest[key])
+        results[key], errors[key] = res, (s.time, e)
+        comparisons += [
+            Comparison(f"steady-state error f_dist / k_p, omega = {w:g} rad/s [m]", rest[key],
+                       float(e[-1]), 1e-6, "=", "7.41"),
+            Comparison(f"max |e - closed form of (7.39)|, omega = {w:g} rad/s [m]", 0.0,
+                       float(np.max(np.abs(e - predicted[key]))), 1e-6, "=", "7.39"),
+        ]
+    comparisons.append(Comparison("ratio of the rest errors, omega / 2 omega", 4.0,
+                                  float(errors["omega"][1][-1] / errors["two_omega"][1][-1]), 1e-4,
+                                  "=", "7.41"))
+
+    def plot(fig):
+        ax = fig.add_subplot(1, 1, 1)
+        for key, w in (("omega", omega), ("two_omega", 2 * omega)):
+            t, e = errors[key]
+            plot_simulated(ax, t, e, f"e = x - x_d, omega = {w:g} rad/s")
+            plot_prediction(ax, t, predicted[key], "closed form (7.39)" if key == "omega" else None)
+            ax.axhline(rest[key], color="gray", linestyle=":", linewidth=1.0)
+            ax.annotate(f"f_dist / k_p = {rest[key]:.4g} m (7.41)", (t[-1], rest[key]),
+                        textcoords="offset points", xytext=(-150, 4), fontsize=7)
+        ax.axvline(step_time, color="gray", linewidth=0.6)
+        ax.set_ylim(-0.05, 2.5 * rest["omega"])
+        finish_axes(ax, "error e = x - x_d [m]", fontsize=7, loc="upper left",
+                    title=(f"m = {MASS:g} kg, goal {GOAL:g} m, f_dist = {F_DIST:g} N from "
+                           f"t = {step_time:g} s, zeta = {zeta:g}"))
+
+    return FigureRun(diagram=loop.diagram, results=results, comparisons=comparisons, plot=plot,
+                     notes=dict(mass=MASS, damping=DAMPING, f_dist=F_DIST, goal=GOAL, omega=omega,
+                                zeta=zeta, step_time=step_time, **PRECISE))
+
+
+def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
+    """The arm at its goal, a disturbance step; PD rests at x_d + f_dist / k_p, PID at x_d."""
+    duration = duration_or_default(duration, FIGURE_7_14.default_duration)
+    omega = omega_option(omega, 8.0)
+    zeta = zeta_option(zeta, 1.0)
+    step_time = min(0.5, duration / 4)
+    pd, pid = build_pd(omega, zeta, step_time), build_pid(omega, zeta, step_time)
+    kp = pd.info["kp"]
+    kp1, kv1, ki1 = pid_gains(omega, zeta)
+    res_pd = pd.simulate(duration, positions=[GOAL], velocities=[0.0], **PRECISE)
+    res_pid = pid.simulate(duration, positions=[GOAL], velocities=[0.0], **PRECISE)
+    s_pd, s_pid = res_pd["state"], res_pid["state"]
+
+    x_rest_pd = GOAL + disturbance_steady_state_error(F_DIST, kp)  # Fig 7.14: x = x_d + f_dist / k_p
+    closed = analyze_second_order(MASS, pd.info["kv"], kp)  # (7.42) with f_dist
+    x_pd = GOAL + _step_response(closed, s_pd.time, step_time, x_rest_pd - GOAL)
+
+    def pid_error(t, y):  # (7.44) as a first-order system in (integral of e, e, e')
+        z, e, de = y
+        f = F_DIST if t >= step_time else 0.0
+        return np.array([e, de, f / MASS - kv1 * de - kp1 * e - ki1 * z])
+
+    t_rk, y_rk = integrate_rk4(pid_error, [0.0, 0.0, 0.0], duration, 1e-3, breaks=(step_time,))
+    e_pid = s_pid["x"] - GOAL
+    e_pid_pred = np.interp(s_pid.time, t_rk, y_rk[:, 1])
+
+    context = pid.create_context(positions=[GOAL], velocities=[0.0])
+    linear = Linearize(pid.diagram, context, InputPortSelection.kNoInput, OutputPortSelection.kNoOutput)
+    poles = np.sort_complex(np.linalg.eigvals(linear.A()))
+    roots = pid_characteristic_roots(kp1, kv1, ki1)  # s^3 + k'_v s^2 + k'_p s + k'_i (7.45)
+    # Match each pole with its nearest root (a triple root at zeta = 1 is ill-conditioned: compare
+    # the characteristic polynomials' coefficients instead).
+    coefficients = np.real(np.poly(poles))
+    comparisons = [
+        Comparison("PD: rest position x_d + f_dist / k_p [m]", x_rest_pd, float(s_pd["x"][-1]), 1e-6,
+                   "=", "7.41, 7.42"),
+        Comparison("PD: max |x - closed form of (7.42) with f_dist| [m]", 0.0,
+                   float(np.max(np.abs(s_pd["x"] - x_pd))), 1e-6, "=", "7.42"),
+        Comparison("PID: steady-state error [m]", 0.0, float(e_pid[-1]), 1e-6, "=", "7.45"),
+        Comparison("PID: max |e - RK4 of (7.44)| [m]", 0.0,
+                   float(np.max(np.abs(e_pid - e_pid_pred))), 1e-6, "=", "7.44"),
+        Comparison("PID: max |coefficient of Linearize's char. polynomial - (1, k'_v, k'_p, k'_i)|",
+                   0.0, float(np.max(np.abs(coefficients - [1.0, kv1, kp1, ki1]))), 1e-6, "=",
+                   "7.45"),
+    ]
+
+    def plot(fig):
+        ax = fig.add_subplot(1, 1, 1)
+        plot_simulated(ax, s_pd.time, s_pd["x"], f"PD: k_p = {kp:.4g} N/m")
+        plot_simulated(ax, s_pid.time, s_pid["x"],
+                       f"PID: k'_p = {kp1:.4g}, k'_v = {kv1:.4g}, k'_i = {ki1:.4g}")
+        plot_prediction(ax, s_pd.time, x_pd, "closed form (7.42)")
+        plot_prediction(ax, t_rk, GOAL + y_rk[:, 1], "RK4 of (7.44)", color="gray")
+        ax.axhline(GOAL, color="gray", linewidth=0.6)
+        ax.axhline(x_rest_pd, color="gray", linestyle=":", linewidth=1.0)
+        ax.annotate(f"x_d + f_dist / k_p = {x_rest_pd:.5g} m", (s_pd.time[-1], x_rest_pd),
+                    textcoords="offset points", xytext=(-140, 4), fontsize=7)
+        ax.axvline(step_time, color="gray", linewidth=0.6)
+        finish_axes(ax, "position x [m]", fontsize=7, loc="center right",
+                    title=(f"m = {MASS:g} kg at x_d = {GOAL:g} m, f_dist = {F_DIST:g} N from "
+                           f"t = {step_time:g} s, omega = {omega:g} rad/s, zeta = {zeta:g}"))
+
+    return FigureRun(diagram=pid.diagram, results=dict(pd=res_pd, pid=res_pid), comparisons=comparisons,
+                     plot=plot,
+                     notes=dict(mass=MASS, f_dist=F_DIST, goal=GOAL, omega=omega, zeta=zeta,
+                                step_time=step_time, kp=kp, kp_prime=kp1, kv_prime=kv1, ki_prime=ki1,
+                                pid_roots=[str(r) for r in roots], poles=[str(p) for p in poles],
+                                **PRECISE))
+
+
+FIGURE_7_13 = register(Figure(
+    name="fig7_13", number="7.13", title="Disturbance rejection: steady-state error f_dist / k_p",
+    section="7.4", equations=("7.38", "7.39", "7.40", "7.41"),
+    run=run_fig7_13, options=("omega", "zeta"), default_duration=4.0))
+
+FIGURE_7_14 = register(Figure(
+    name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID",
+    section="7.4.2", equations=("7.41", "7.42", "7.43", "7.44", "7.45"),
+    run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0))
