@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
+from pydrake.systems.analysis import GetIntegrationSchemes, ResetIntegratorFromFlags, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput
 
@@ -77,10 +77,19 @@ class SimulationResult:
         return list(self.signals)
 
     def save_npz(self, path) -> Path:
-        """Saves every signal as ``<name>/time``, ``<name>/values``, ``<name>/labels``."""
+        """Saves every signal as ``<name>/time``, ``<name>/values``, ``<name>/labels``.
+
+        The run's ``final_time`` is saved as ``final_time``.  Like numpy, a
+        ``.npz`` suffix is appended when ``path`` has none.
+
+        Returns:
+            The path of the written file.
+        """
         path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_name(path.name + ".npz")
         path.parent.mkdir(parents=True, exist_ok=True)
-        arrays = {}
+        arrays = {"final_time": np.array(float(self.final_time))}
         for name, s in self.signals.items():
             arrays[f"{name}/time"] = s.time
             arrays[f"{name}/values"] = s.values
@@ -91,11 +100,15 @@ class SimulationResult:
     @classmethod
     def load_npz(cls, path) -> "SimulationResult":
         """Reads a file written by :meth:`save_npz`."""
-        data = np.load(path)
-        names = sorted({k.rsplit("/", 1)[0] for k in data.files})
-        signals = {n: Signal(data[f"{n}/time"], data[f"{n}/values"],
-                             tuple(str(x) for x in data[f"{n}/labels"])) for n in names}
-        final = max((s.time[-1] for s in signals.values() if s.time.size), default=0.0)
+        with np.load(path) as data:
+            # Signal arrays are "<name>/<field>"; keys without "/" are run data.
+            names = sorted({k.rsplit("/", 1)[0] for k in data.files if "/" in k})
+            signals = {n: Signal(data[f"{n}/time"], data[f"{n}/values"],
+                                 tuple(str(x) for x in data[f"{n}/labels"])) for n in names}
+            if "final_time" in data.files:
+                final = float(data["final_time"])
+            else:
+                final = max((s.time[-1] for s in signals.values() if s.time.size), default=0.0)
         return cls(signals, float(final))
 
     def save_csv(self, directory) -> list[Path]:
@@ -105,6 +118,7 @@ class SimulationResult:
         paths = []
         for name, s in self.signals.items():
             p = directory / f"{name}.csv"
+            p.parent.mkdir(parents=True, exist_ok=True)  # a name "a/b" writes a/b.csv
             with p.open("w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(("time",) + s.labels)
@@ -223,7 +237,7 @@ class ControlLoop:
             integrator: Drake integrator scheme ("runge_kutta3", "runge_kutta5",
                 "implicit_euler", ...), used for continuous state.
             accuracy: Target accuracy of error-controlled integrators.
-            max_step: Largest integration step [s] (default: Drake's).
+            max_step: Largest integration step [s] (default: min(0.1 s, duration / 50)).
             fixed_step: Run the integrator at ``max_step`` without error control.
             divergence_limit: A plant state whose magnitude passes this, or a
                 non-finite one, stops the run.
@@ -231,8 +245,14 @@ class ControlLoop:
 
         Raises:
             SimulationDiverged: The state left the finite range or passed the limit.
+            ValueError: A non-positive duration, accuracy, max_step or
+                divergence_limit, an unknown integrator, or positions or
+                velocities of the wrong length or not finite.
         """
         duration = check_positive("duration", duration)
+        schemes = GetIntegrationSchemes()
+        if integrator not in schemes:
+            raise ValueError(f"integrator must be one of {schemes}, got {integrator!r}")
         check_positive("accuracy", accuracy)
         check_positive("divergence_limit", divergence_limit)
         if context is None:
@@ -264,10 +284,26 @@ class ControlLoop:
             if failure:
                 raise SimulationDiverged(failure["message"], result=result, **failure["where"]) from None
             t = context.get_time()
+            state, signal, value = self._describe_state(context)
             raise SimulationDiverged(
-                f"simulation of '{self.diagram.get_name()}' failed at t = {t:.6g} s: {err}",
-                time=t, signal=None, value=None, result=result) from err
+                f"simulation of '{self.diagram.get_name()}' failed at t = {t:.6g} s "
+                f"with plant state {state}: {err}",
+                time=t, signal=signal, value=value, result=result) from err
         return self._collect(context)
+
+    def _describe_state(self, root_context, max_entries=8):
+        """The plant state as "name = value, ..." and its first non-finite entry."""
+        plant = self.plant
+        names = plant.GetStateNames(add_model_instance_prefix=False)
+        x = plant.GetPositionsAndVelocities(plant.GetMyContextFromRoot(root_context))
+        bad = np.flatnonzero(~np.isfinite(x))
+        if bad.size:
+            i = int(bad[0])
+            return f"{names[i]} = {x[i]:.6g}", names[i], float(x[i])
+        text = ", ".join(f"{n} = {v:.6g}" for n, v in zip(names[:max_entries], x[:max_entries]))
+        if len(names) > max_entries:
+            text += ", ..."
+        return text, None, None
 
     def _monitor(self, limit, failure):
         plant = self.plant
@@ -302,4 +338,7 @@ def _vector(name, value, size):
     arr = np.atleast_1d(np.asarray(value, dtype=float))
     if arr.shape != (size,):
         raise ValueError(f"{name} must have length {size}, got shape {arr.shape}")
+    # MultibodyPlant aborts the process (not an exception) on a non-finite state.
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
     return arr
