@@ -49,9 +49,12 @@ def save_diagram(diagram, path, *, fmt: str | None = None, max_depth: int | None
 
     Returns:
         The written path.
+
+    Raises:
+        ValueError: An unknown format or a bad ``max_depth``.
     """
     path = Path(path)
-    fmt = fmt or path.suffix.lstrip(".").lower()
+    fmt = (fmt or path.suffix.lstrip(".")).lower()
     if fmt not in _FORMATS:
         raise ValueError(f"fmt must be one of {_FORMATS} (or a path with that suffix), got {fmt!r}")
     dot = diagram_dot(diagram, max_depth=max_depth)
