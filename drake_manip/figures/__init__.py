@@ -48,11 +48,12 @@ class Comparison:
 
     @property
     def agrees(self) -> bool:
+        # bool(): numpy scalars compare to numpy.bool_, which JSON cannot write.
         if self.relation == "<":
-            return self.measured < self.predicted
+            return bool(self.measured < self.predicted)
         if self.relation == ">":
-            return self.measured > self.predicted
-        return abs(self.measured - self.predicted) <= self.tolerance
+            return bool(self.measured > self.predicted)
+        return bool(abs(self.measured - self.predicted) <= self.tolerance)
 
     def as_dict(self) -> dict:
         return dict(quantity=self.quantity, predicted=self.predicted, measured=self.measured,
@@ -113,7 +114,10 @@ class Figure:
 
     @property
     def sort_key(self):
-        return tuple(int(x) for x in re.findall(r"\d+", self.number)[:3]) + (self.name,)
+        """Chapter order: the figure number's integers, then the name."""
+        # The numbers are a tuple of their own, so "7.9" and "7.9-7.10" compare
+        # as (7, 9) < (7, 9, 7, 10) instead of comparing a name with an int.
+        return (tuple(int(x) for x in re.findall(r"\d+", self.number)), self.name)
 
 
 _REGISTRY: dict[str, Figure] = {}

@@ -14,6 +14,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..graphviz import diagram_dot, render_dot
 from . import Figure, FigureRun
 
@@ -86,5 +88,16 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
                    comparisons=[c.as_dict() for c in run.comparisons], notes=run.notes,
                    files={k: p.name for k, p in files.items()})
     files["summary"] = folder / "summary.json"
-    files["summary"].write_text(json.dumps(summary, indent=2, default=float))
+    files["summary"].write_text(json.dumps(summary, indent=2, default=_json_value))
     return files
+
+
+def _json_value(value):
+    """JSON form of the numpy values a figure's notes and comparisons may hold."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    return float(value)
