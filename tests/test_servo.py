@@ -86,12 +86,10 @@ def test_default_zeta_is_critical_damping():
     assert kp[0] == 25.0 and kv[0] == 10.0 and ki[0] == 0.0
 
 
-def test_closed_loop_poles_match_design():
-    """Servo on a unit mass (a double integrator): poles -zeta w +- i w sqrt(1 - zeta^2)."""
-    omega, zeta = 4.0, 0.4
+def _servo_on_unit_mass(servo):
+    """Closes ``servo`` around x'' = f' (integrators for v and q, state [q; v] by a Multiplexer)."""
     builder = DiagramBuilder()
-    servo = builder.AddSystem(UnitMassServo(1, omega=omega, zeta=zeta))
-    # Unit mass as x'' = f': integrators for v and q, state output [q; v] by a Multiplexer.
+    servo = builder.AddSystem(servo)
     v_int = builder.AddSystem(Integrator(1))
     q_int = builder.AddSystem(Integrator(1))
     mux = builder.AddSystem(Multiplexer([1, 1]))
@@ -102,12 +100,28 @@ def test_closed_loop_poles_match_design():
     builder.Connect(v_int.get_output_port(), mux.get_input_port(1))
     builder.Connect(mux.get_output_port(), servo.get_input_port_estimated_state())
     builder.Connect(goal.get_output_port(), servo.get_input_port_desired_state())
-    diagram = builder.Build()
-    lin = Linearize(diagram, diagram.CreateDefaultContext())
-    poles = np.sort_complex(np.linalg.eigvals(lin.A()))
+    return builder.Build()
+
+
+def _poles(diagram):
+    lin = Linearize(diagram, diagram.CreateDefaultContext())  # AutoDiffXd conversion
+    return np.sort_complex(np.linalg.eigvals(lin.A()))
+
+
+def test_closed_loop_poles_match_design():
+    """Servo on a unit mass: poles -zeta w +- i w sqrt(1 - zeta^2)."""
+    omega, zeta = 4.0, 0.4
+    poles = _poles(_servo_on_unit_mass(UnitMassServo(1, omega=omega, zeta=zeta)))
     wd = omega * np.sqrt(1 - zeta**2)
     np.testing.assert_allclose(poles, np.sort_complex([-zeta * omega - 1j * wd, -zeta * omega + 1j * wd]),
                                atol=1e-12)
+
+
+def test_pid_closed_loop_poles():
+    """PID on a unit mass: roots of s^3 + k'_v s^2 + k'_p s + k'_i (7.45)."""
+    kp, kv, ki = 16.0, 6.0, 10.0
+    poles = _poles(_servo_on_unit_mass(UnitMassServo(1, kp=kp, kv=kv, ki=ki, integral_limit=100.0)))
+    np.testing.assert_allclose(poles, np.sort_complex(np.roots([1.0, kv, kp, ki])), atol=1e-9)
 
 
 # ----------------------------------------------------------------------------- integral
