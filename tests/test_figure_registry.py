@@ -198,3 +198,8 @@ def test_run_figure_writes_its_files(registry, tmp_path):
     assert comparison["predicted"] == pytest.approx(1.5) and comparison["measured"] == pytest.approx(1.5)
     assert summary["notes"] == {"omega": 3.0, "samples": [0, 1, 2], "gain": 0.5}
     assert summary["files"]["svg"] == "diagram.svg"
+
+
+def test_comparison_rejects_negative_tolerance():
+    with pytest.raises(ValueError, match="tolerance must be non-negative"):
+        Comparison("x", 1.0, 1.0, tolerance=-1e-3)

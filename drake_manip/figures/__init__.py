@@ -45,6 +45,8 @@ class Comparison:
     def __post_init__(self):
         if self.relation not in ("=", "<", ">"):
             raise ValueError(f"relation must be '=', '<' or '>', got {self.relation!r}")
+        if not self.tolerance >= 0:
+            raise ValueError(f"tolerance must be non-negative, got {self.tolerance!r}")
 
     @property
     def agrees(self) -> bool:
