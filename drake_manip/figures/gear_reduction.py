@@ -1,0 +1,170 @@
+# Fig 7.15: gear reduction, and PD gains designed with and without the reflected motor inertia (7.46-7.52).
+"""Gear reduction (section 7.5, Fig 7.15).
+
+A motor drives a carriage through a ball screw of lead 5 mm, a reduction
+eta = 2 pi / lead [rad/m] (7.46, 7.47): the carriage (I_L = 1 kg, the
+``prismatic_1dof`` model) feels the effective inertia I_L + eta^2 I_m and
+the effective damping b_L + eta^2 b_m (7.50); the plant's actuator carries
+the rotor inertia and gear ratio, so eta^2 I_m is in M(q), and the
+:class:`~drake_manip.actuation.GearReduction` block turns the motor torque
+into the link force.  A PD acts on the carriage position; its force command
+goes to the motor as tau_m = tau_L / eta.
+
+Three runs from rest to a 1 cm step:
+
+- gains designed with the effective inertia, k_p = (I_L + eta^2 I_m) omega^2,
+  k_v = (I_L + eta^2 I_m) 2 zeta omega (7.51, 7.52): the designed response;
+- the same unit-mass gains scaled by the link inertia alone: the closed loop
+  runs at omega sqrt(I_L / I_eff) with damping ratio zeta sqrt(I_L / I_eff),
+  as (7.23, 7.24) predict with the effective inertia;
+- the 7.51 design with motor damping b_m: the response of (7.50) with the
+  effective damping b_L + eta^2 b_m.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.systems.primitives import ConstantVectorSource, Gain
+
+from ..actuation import GearReduction, reflected_inertias
+from ..gains import analyze_second_order
+from ..measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
+from ..measurements import overshoot
+from ..models import make_plant
+from ..pd import PDController
+from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..simulation import LoopBuilder
+from . import Comparison, Figure, FigureRun, register
+from ._one_dof import PRECISE, duration_or_default, omega_option, zeta_option
+
+__all__ = ["FIGURE", "GEAR_RATIO", "build", "run"]
+
+LINK_INERTIA = 1.0  # I_L: the carriage's mass [kg]
+ROTOR_INERTIA = 2e-6  # I_m [kg m^2]
+GEAR_RATIO = 2 * math.pi / 0.005  # eta [rad/m]: a 5 mm lead
+MOTOR_DAMPING = 2e-6  # b_m [N m s/rad]
+STEP = 0.01  # [m]
+
+
+def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 7.15 gear reduction"):
+    """The geared 1-DOF loop: goal -> PD (link side) -> 1/eta -> gear reduction -> carriage.
+
+    Returns:
+        The :class:`~drake_manip.simulation.ControlLoop`; ``info`` holds the
+        effective inertia and damping (7.50) and the gains.
+    """
+    plant, loaded = make_plant("prismatic_1dof", mass=LINK_INERTIA, rotor_inertia=ROTOR_INERTIA,
+                               gear_ratio=GEAR_RATIO)
+    loop = LoopBuilder(name)
+    loop.add("carriage (I_L, eta^2 I_m in M)", plant)
+    goal = loop.add("goal x_d", ConstantVectorSource([STEP, 0.0]))
+    pd = loop.add("PD tau_L = -k_p e - k_v e'", PDController(kp, kv, num_dofs=1))
+    command = loop.add("motor command tau_m = tau_L / eta", Gain(1.0 / GEAR_RATIO, 1))
+    gear = loop.add("gear reduction tau_L = eta tau_m", GearReduction(plant, motor_damping=motor_damping))
+    loop.connect(plant.get_state_output_port(), pd.get_input_port_estimated_state())
+    loop.connect(goal.get_output_port(), pd.get_input_port_desired_state())
+    loop.connect(pd.get_output_port_generalized_force(), command.get_input_port())
+    loop.connect(command.get_output_port(), gear.get_input_port_motor_torque())
+    loop.connect(plant.get_state_output_port(), gear.get_input_port_estimated_state())
+    loop.connect(gear.get_output_port_actuation(), plant.get_actuation_input_port())
+    loop.log("state", plant.get_state_output_port(), ("x", "xdot"), publish_period=1e-3)
+    loop.log("motor_torque", command.get_output_port(), ("tau_m",), publish_period=1e-3)
+    i_eff = LINK_INERTIA + float(reflected_inertias(plant)[0])
+    b_eff = loaded.params.damping + float(gear.reflected_damping[0])
+    return loop.build(plant, kp=kp, kv=kv, effective_inertia=i_eff, effective_damping=b_eff)
+
+
+def _measured_omega_zeta(t, x, xdot, rest):
+    zeros = crossing_times(t, x, rest)
+    _, peaks = extrema(t, x, xdot)
+    if zeros.size < 2 or peaks.size < 2:
+        return float("nan"), float("nan")
+    wd = damped_frequency(zeros[:4])
+    z = damping_ratio_from_extrema(peaks[:3], rest)
+    return wd / math.sqrt(1.0 - z * z), z
+
+
+def run(duration=None, omega=None, zeta=None) -> FigureRun:
+    """Runs the three designs of Fig 7.15 and compares them with (7.50-7.52)."""
+    duration = duration_or_default(duration, FIGURE.default_duration)
+    omega = omega_option(omega, 8.0)
+    zeta = zeta_option(zeta, 0.5)
+    i_eff = LINK_INERTIA + GEAR_RATIO**2 * ROTOR_INERTIA  # (7.50)
+    designs = {
+        "effective": build(i_eff * omega**2, i_eff * 2 * zeta * omega,
+                           name="Fig 7.15 gains from I_L + eta^2 I_m"),  # (7.51, 7.52)
+        "link_only": build(LINK_INERTIA * omega**2, LINK_INERTIA * 2 * zeta * omega,
+                           name="Fig 7.15 gains from I_L alone"),
+        "motor_damping": build(i_eff * omega**2, i_eff * 2 * zeta * omega,
+                               motor_damping=MOTOR_DAMPING,
+                               name="Fig 7.15 gains from I_eff, motor damping"),
+    }
+    results, predicted = {}, {}
+    for key, loop in designs.items():
+        results[key] = loop.simulate(duration, positions=[0.0], velocities=[0.0], **PRECISE)
+        s = results[key]["state"]
+        # (7.50) with the PD: I_eff x'' + (k_v + b_eff) x' + k_p x = k_p x_d.
+        closed = analyze_second_order(loop.info["effective_inertia"],
+                                      loop.info["kv"] + loop.info["effective_damping"],
+                                      loop.info["kp"])
+        predicted[key] = (closed, closed.response(s.time, 0.0, 0.0, x_eq=STEP))
+    designed = analyze_second_order(1.0, 2 * zeta * omega, omega**2)
+    s_eff, s_link, s_damp = (results[k]["state"] for k in designs)
+    x_designed = designed.response(s_eff.time, 0.0, 0.0, x_eq=STEP)
+    plant = designs["effective"].plant
+    M = float(plant.CalcMassMatrix(plant.CreateDefaultContext())[0, 0])
+    w_link, z_link = _measured_omega_zeta(s_link.time, s_link["x"], s_link["xdot"], STEP)
+    closed_link = predicted["link_only"][0]
+
+    def pct(value):
+        return 100.0 * value
+
+    comparisons = [
+        Comparison("effective inertia M = I_L + eta^2 I_m [kg]", i_eff, M, 1e-9, "=", "7.50"),
+        Comparison("gains from I_eff: max |x - designed response| [m]", 0.0,
+                   float(np.max(np.abs(s_eff["x"] - x_designed))), 1e-8, "=", "7.51, 7.52"),
+        Comparison("gains from I_eff: overshoot [%]", pct(overshoot(x_designed, 0.0, STEP)),
+                   pct(overshoot(s_eff["x"], 0.0, STEP)), 1e-3, "=", "7.51, 7.52"),
+        Comparison(f"gains from I_L alone: omega [rad/s] (designed {omega:g})",
+                   closed_link.omega_n, w_link, 1e-4, "=", "7.23, 7.50"),
+        Comparison(f"gains from I_L alone: zeta (designed {zeta:g})", closed_link.zeta, z_link,
+                   1e-4, "=", "7.24, 7.50"),
+        Comparison("gains from I_L alone: overshoot [%]",
+                   pct(overshoot(predicted["link_only"][1], 0.0, STEP)),
+                   pct(overshoot(s_link["x"], 0.0, STEP)), 1e-3, "=", "7.24, 7.50"),
+        Comparison("motor damping: max |x - (7.50) with b_L + eta^2 b_m| [m]", 0.0,
+                   float(np.max(np.abs(s_damp["x"] - predicted["motor_damping"][1]))), 1e-8, "=",
+                   "7.50"),
+    ]
+
+    def plot(fig):
+        ax = fig.add_subplot(1, 1, 1)
+        mm = 1e3
+        plot_simulated(ax, s_eff.time, mm * s_eff["x"], "gains from I_L + eta^2 I_m (7.51, 7.52)")
+        plot_simulated(ax, s_link.time, mm * s_link["x"], "gains from I_L alone")
+        plot_simulated(ax, s_damp.time, mm * s_damp["x"], "I_eff gains, motor damping b_m",
+                       alpha=0.8)
+        plot_prediction(ax, s_eff.time, mm * x_designed, f"design omega = {omega:g}, zeta = {zeta:g}")
+        plot_prediction(ax, s_link.time, mm * predicted["link_only"][1],
+                        "(7.50): I_eff with the I_L gains", color="gray")
+        plot_prediction(ax, s_damp.time, mm * predicted["motor_damping"][1],
+                        "(7.50): effective damping b_L + eta^2 b_m", color="C2")
+        ax.axhline(mm * STEP, color="gray", linewidth=0.6)
+        finish_axes(ax, "carriage position x [mm]", fontsize=7, loc="lower right",
+                    title=f"I_L = {LINK_INERTIA:g} kg, eta^2 I_m = {i_eff - LINK_INERTIA:.3g} kg "
+                          f"(eta = {GEAR_RATIO:.4g} rad/m)")
+
+    return FigureRun(
+        diagram=designs["effective"].diagram, results=results, comparisons=comparisons, plot=plot,
+        notes=dict(link_inertia=LINK_INERTIA, rotor_inertia=ROTOR_INERTIA, gear_ratio=GEAR_RATIO,
+                   motor_damping=MOTOR_DAMPING, effective_inertia=i_eff, omega=omega, zeta=zeta,
+                   gains={k: dict(kp=v.info["kp"], kv=v.info["kv"]) for k, v in designs.items()},
+                   **PRECISE))
+
+
+FIGURE = register(Figure(
+    name="fig7_15", number="7.15", title="Gear reduction: gains with the reflected motor inertia",
+    section="7.5", equations=("7.46", "7.47", "7.48", "7.49", "7.50", "7.51", "7.52"),
+    run=run, options=("omega", "zeta"), default_duration=5.0))
