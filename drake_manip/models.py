@@ -1,7 +1,7 @@
 # The chapter's robots: URDF files in models/, their parameters, and loaders into MultibodyPlant.
 """Robot models of CS223A chapter 7 ("Manipulator Control") for Drake.
 
-Four models ship as URDF files in the repository's ``models/`` directory (registered as the
+Five models ship as URDF files in the repository's ``models/`` directory (registered as the
 ROS package ``drake_manip`` by ``models/package.xml``). They hold no meshes, only primitive
 visual geometry, and no collision geometry. The files hold the default parameters; the loaders
 here edit the XML text (``xml.etree.ElementTree``) before parsing to apply overrides, so no
@@ -36,6 +36,16 @@ override ever needs the files to change.
     (1 actuator, 2 velocities): the spring is the unmodelled structural mode of section
     7.4.1. Both axes are world z and both centres of mass lie on the axis: no gravity effect.
     Frame ``end_effector`` is at the tip of the drawn bar, on ``link``.
+``iiwa14`` (section 7.7), :class:`Iiwa14Params`
+    A 7-DOF spatial arm in the style of the KUKA LBR iiwa 14 R820, standing at the world
+    origin with joint 1 vertical: bodies ``iiwa_link_0`` (fixed base) to ``iiwa_link_7``,
+    revolute joints ``iiwa_joint_1`` ... ``iiwa_joint_7`` with actuators
+    ``iiwa_joint_<i>_actuator``; frame ``end_effector`` at the centre of the flange on
+    ``iiwa_link_7`` (z out of the flange). Kinematics, masses, centres of mass, rotational
+    inertias, position limits, effort limits (320, 320, 176, 176, 110, 40, 40 N m), velocity
+    limits and joint damping (0.5 N m s/rad) are those of Drake's iiwa14 description
+    (``manipulation/models/iiwa_description/urdf/iiwa14_no_collision.urdf``). At q = 0 the arm
+    points straight up (a singular configuration: joints 1, 3, 5, 7 are collinear).
 
 Planar arms (``two_link_arm``, ``rp_arm``) are built in the x-y plane of their ``base`` body
 with joint axes along ``base`` z; the fixed joint ``world_to_base`` places that plane in the
@@ -79,6 +89,8 @@ __all__ = [
     "PACKAGE_NAME",
     "PLANES",
     "FlexibleJointParams",
+    "IIWA14_JOINTS",
+    "Iiwa14Params",
     "LoadedModel",
     "ModelParams",
     "PrismaticParams",
@@ -382,7 +394,42 @@ class FlexibleJointParams:
         return flexible_joint_resonance(self)
 
 
-ModelParams = Union[PrismaticParams, TwoLinkParams, RPParams, FlexibleJointParams]
+IIWA14_JOINTS = tuple(f"iiwa_joint_{i}" for i in range(1, 8))
+"""Joint names of ``iiwa14``, base to flange (actuator ``<joint>_actuator`` each)."""
+
+
+@dataclass(frozen=True)
+class Iiwa14Params:
+    """Parameters of ``iiwa14``: the 7-DOF arm (KUKA LBR iiwa 14 R820 inertial data).
+
+    The link masses and inertias are fixed by the file (scale them with
+    :func:`make_control_model`'s ``mass_scale``); these are the joint-side parameters.
+
+    Args:
+        damping: Viscous damping per joint, N m s/rad (>= 0); a scalar applies to all seven.
+        effort_limit: Torque limit per joint, N m (> 0); the published 320, 320, 176, 176,
+            110, 40, 40 by default.
+        rotor_inertia: Motor rotor inertia I_m per joint, kg m^2 (>= 0), reflected to the
+            joint as gear_ratio^2 I_m (7.50); 0 by default (Drake's description has none).
+        gear_ratio: Gear ratio eta per joint (> 0).
+    """
+
+    damping: _FloatOrSeq = (0.5,) * 7
+    effort_limit: _FloatOrSeq = (320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0)
+    rotor_inertia: _FloatOrSeq = (0.0,) * 7
+    gear_ratio: _FloatOrSeq = (1.0,) * 7
+
+    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("rotor_inertia",)
+    _FRICTION_FIELDS: ClassVar[tuple[str, ...]] = ("damping",)
+
+    def __post_init__(self) -> None:
+        _fix_per_joint(self, "damping", 7, "nonnegative", "N m s/rad")
+        _fix_per_joint(self, "effort_limit", 7, "positive", "N m")
+        _fix_per_joint(self, "rotor_inertia", 7, "nonnegative", "kg m^2")
+        _fix_per_joint(self, "gear_ratio", 7, "positive", "dimensionless")
+
+
+ModelParams = Union[PrismaticParams, TwoLinkParams, RPParams, FlexibleJointParams, Iiwa14Params]
 """Any of the models' parameter classes."""
 
 
@@ -577,6 +624,12 @@ def _edit_flexible(root: ET.Element, p: FlexibleJointParams) -> None:
     _edit_joint(root, "deflection", damping=p.damping)
 
 
+def _edit_iiwa14(root: ET.Element, p: Iiwa14Params) -> None:
+    for i, joint in enumerate(IIWA14_JOINTS):
+        _edit_joint(root, joint, damping=p.damping[i], effort=p.effort_limit[i])
+        _edit_actuator(root, joint, p.rotor_inertia[i], p.gear_ratio[i])
+
+
 @dataclass(frozen=True)
 class _Spec:
     params_type: type
@@ -588,6 +641,7 @@ _CATALOG: dict[str, _Spec] = {
     "two_link_arm": _Spec(TwoLinkParams, _edit_two_link),
     "rp_arm": _Spec(RPParams, _edit_rp),
     "flexible_joint": _Spec(FlexibleJointParams, _edit_flexible),
+    "iiwa14": _Spec(Iiwa14Params, _edit_iiwa14),
 }
 
 _DRAKE_NS = "http://drake.mit.edu"

@@ -103,7 +103,7 @@ def rp_g(q, p):
 
 
 def test_catalog_and_files():
-    assert model_names() == ("prismatic_1dof", "two_link_arm", "rp_arm", "flexible_joint")
+    assert model_names() == ("prismatic_1dof", "two_link_arm", "rp_arm", "flexible_joint", "iiwa14")
     assert (MODELS_DIR / "package.xml").is_file()
     for name in model_names():
         path = model_path(name)

@@ -1,0 +1,36 @@
+# Small dense solves for the controllers' inner loops: numpy's LAPACK kernels without the wrapper overhead.
+"""Dense linear algebra for per-step controller computations.
+
+A controller at 1 kHz solves a 7 x 7 system and a 6 x 6 symmetric
+eigenproblem every step; ``np.linalg.solve`` and ``np.linalg.eigh`` spend
+more time checking their arguments (about 3-4 us) than in LAPACK.  This
+module calls the generalized ufuncs those functions are built on (numpy's
+``linalg._umath_linalg``, present in numpy 1.x and 2.x) when they are there,
+and the public functions otherwise.  Arguments must be finite float64 arrays
+of matching shapes; the callers guarantee it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["eigh", "solve"]
+
+try:
+    from numpy.linalg import _umath_linalg as _kernels
+except ImportError:  # pragma: no cover
+    _kernels = None
+
+if _kernels is not None and hasattr(_kernels, "solve") and hasattr(_kernels, "eigh_lo"):
+
+    def solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """X with A X = B (A square, B a matrix with A's rows)."""
+        return _kernels.solve(A, B)
+
+    def eigh(A: np.ndarray):
+        """(eigenvalues ascending, eigenvectors) of the symmetric matrix A (lower triangle)."""
+        return _kernels.eigh_lo(A)
+
+else:  # pragma: no cover
+    solve = np.linalg.solve
+    eigh = np.linalg.eigh

@@ -1,0 +1,813 @@
+# Operational space dynamic control (section 7.7): F = Lambda^ F' + mu^ + p^, tau = J^T F, with a null-space posture task.
+"""Operational space dynamics and control (7.75-7.85, Fig 7.21).
+
+In the coordinates x of a task (an end-effector position, pose, or chosen
+axes; :class:`~drake_manip.task_space.OperationalTask`) the arm's dynamics are
+
+.. math::  \\Lambda(q) \\ddot x + \\mu(q, \\dot q) + p(q) = F  \\qquad (7.76)
+
+with the task inertia Lambda = (J M^-1 J^T)^-1 (equal to J^-T M J^-1 for a
+square J, 7.79), mu = Jbar^T v(q, q') - Lambda J' q' (7.81) and p = Jbar^T g(q)
+(7.82), Jbar = M^-1 J^T Lambda the dynamically consistent inverse of J
+(Khatib 1987).  The model-based portion of the controller
+
+.. math::  F = \\hat\\Lambda F' + \\hat\\mu + \\hat p, \\qquad
+           \\tau = J^T F + N^T \\tau_0, \\quad N = I - \\bar J J  \\qquad (7.83)
+
+makes every task axis a unit mass, 1 x'' = F' (7.84), which the servo of
+:mod:`drake_manip.task_space` drives with F' = x''_d - k'_v e' - k'_p e (7.85).
+On a redundant arm the null-space torque tau_0 = M^ a_0 + v^ + g^ runs a
+joint posture task a_0 = -k'_p0 (q - q_0) - k'_v0 q' without disturbing the
+task: J M^-1 N^T = 0.  Expanded, both terms together are
+
+.. math::  \\tau = \\hat M a_0 + \\hat h + J^T \\hat\\Lambda (F' - \\dot J \\dot q - J a_0),
+           \\qquad \\hat h = \\hat v + \\hat g,
+
+which is what the systems compute: one solve with M for M^-1 J^T, one
+symmetric m x m solve for Lambda (F' - ...), never an explicit inverse.
+h^ comes from the control model's inverse dynamics at zero acceleration
+(Coriolis and centrifugal terms, gravity, joint damping and springs).
+
+Near a singularity J M^-1 J^T loses rank.  Its eigenvalues are the squared
+singular values sigma_i^2 of the mass-weighted Jacobian J L^-T (M = L L^T);
+with r = sigma_min / sigma_max, a scale-free measure (the inverse condition
+number), Lambda is regularized as (J M^-1 J^T + delta^2 I)^-1 with
+
+    delta^2 = 0                                        for r >= r_0,
+    delta^2 = r_0^2 sigma_max^2 (1 - (r / r_0)^2)^2     for r < r_0,
+
+zero away from the singularity, smooth as it is entered, and bounding
+Lambda's eigenvalues by 1 / (r_0^2 sigma_max^2) at it.  Torques are then
+saturated at the control model's actuator effort limits.
+
+A subset of the task axes can be force controlled (``force_axes``): there F'
+is replaced by a commanded task force F_d, F = Lambda Omega F' + Omega_bar F_d
++ mu + p, for hybrid position/force control (Fig 7.28).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces_
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem_, ValueProducer
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from . import _linalg
+from ._checks import as_gain_vector, check_positive, check_sampling_period
+from .control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from .servo import servo_gains
+from .orientation import relative_rotation_vector
+from .task_space import POSE_SIZE, OperationalTask, task_kinematics
+
+__all__ = [
+    "DEFAULT_SINGULARITY_THRESHOLD",
+    "OperationalSpaceController",
+    "OperationalSpaceController_",
+    "OperationalSpaceDecoupling",
+    "OperationalSpaceDecoupling_",
+    "OperationalSpaceTerms",
+    "effort_limits",
+    "operational_space_terms",
+    "singularity_damping",
+    "task_scaling",
+]
+
+DEFAULT_SINGULARITY_THRESHOLD = 0.01
+"""Default r_0: Lambda is regularized when sigma_min / sigma_max of J L^-T drops below it."""
+
+
+def _value(x):
+    return x.value() if hasattr(x, "value") else x
+
+
+def _values(a):
+    a = np.asarray(a)
+    if a.dtype != object:
+        return a
+    return np.vectorize(_value, otypes=[float])(a)
+
+
+def singularity_damping(eigenvalues, threshold=DEFAULT_SINGULARITY_THRESHOLD) -> float:
+    """delta^2 added to the scaled J M^-1 J^T before it is inverted (module docstring).
+
+    Args:
+        eigenvalues: Eigenvalues sigma_i^2 of D J M^-1 J^T D (floats, ascending).
+        threshold: r_0 in (0, 1): the inverse condition number sigma_min /
+            sigma_max below which damping starts.
+
+    Returns:
+        delta^2 >= 0 (0 away from singularities).
+    """
+    lam_min = eigenvalues[0]
+    lam_max = eigenvalues[-1]
+    if not lam_max > 0.0:
+        return 1.0  # J = 0: nothing to invert; any positive damping keeps the solve defined.
+    r2 = max(float(lam_min), 0.0) / float(lam_max)
+    t2 = threshold * threshold
+    if r2 >= t2:
+        return 0.0
+    return t2 * float(lam_max) * (1.0 - r2 / t2) ** 2
+
+
+def task_scaling(Lambda_inv, selection) -> np.ndarray:
+    """Per-axis scale d making D J M^-1 J^T D free of units (D = diag(d)).
+
+    Rotational task axes (rad) and translational ones (m) carry different
+    units: rotational entries of J M^-1 J^T are in 1/(kg m^2), translational
+    ones in 1/kg.  A rotational axis is scaled by the length
+    L = sqrt(mean translational diagonal / mean rotational diagonal) of the
+    current J M^-1 J^T, a translational axis by 1, so the eigenvalue ratio of
+    D J M^-1 J^T D does not change with the units or with the ratio of the
+    wrist's to the arm's inertia, only with how close J is to losing rank.
+    A task with only one kind of axis gets d = 1.
+
+    Args:
+        Lambda_inv: J M^-1 J^T (float values), m x m.
+        selection: The task's selection matrix S, m x 6.
+
+    Returns:
+        d, length m.
+    """
+    w_rot = np.sqrt(np.sum(selection[:, :3] ** 2, axis=1))
+    w_trans = np.sqrt(np.sum(selection[:, 3:] ** 2, axis=1))
+    if not (np.any(w_rot > 0.0) and np.any(w_trans > 0.0)):
+        return np.ones(selection.shape[0])
+    diag = np.diag(Lambda_inv)
+    tr_rot = (w_rot**2) @ diag / np.sum(w_rot**2)
+    tr_trans = (w_trans**2) @ diag / np.sum(w_trans**2)
+    if not (tr_rot > 0.0 and tr_trans > 0.0):
+        return np.ones(selection.shape[0])
+    return w_rot * np.sqrt(tr_trans / tr_rot) + w_trans
+
+
+def _cholesky_solve(A, B):
+    """Solves A X = B for symmetric positive definite A; works on object (AutoDiffXd) arrays."""
+    n = A.shape[0]
+    L = np.zeros_like(A)
+    for j in range(n):
+        s = A[j, j] - L[j, :j] @ L[j, :j]
+        L[j, j] = np.sqrt(s) if A.dtype != object else s ** 0.5
+        for i in range(j + 1, n):
+            L[i, j] = (A[i, j] - L[i, :j] @ L[j, :j]) / L[j, j]
+    vector = B.ndim == 1
+    Y = np.array(B, copy=True).reshape(n, -1)
+    for i in range(n):  # forward substitution L Y = B
+        Y[i] = (Y[i] - L[i, :i] @ Y[:i]) / L[i, i]
+    for i in reversed(range(n)):  # back substitution L^T X = Y
+        Y[i] = (Y[i] - L[i + 1:, i] @ Y[i + 1:]) / L[i, i]
+    return Y.ravel() if vector else Y
+
+
+def _spd_solve(A, B):
+    if A.dtype == object or np.asarray(B).dtype == object:
+        return _cholesky_solve(np.asarray(A, dtype=object), np.asarray(B, dtype=object))
+    return np.linalg.solve(A, B)
+
+
+def effort_limits(plant) -> np.ndarray:
+    """Per-velocity torque limits from the plant's actuators (inf where none).
+
+    Args:
+        plant: A finalized MultibodyPlant.
+
+    Returns:
+        Array of length num_velocities(): each actuated single-DOF joint's
+        actuator effort limit, inf for unactuated velocities.
+    """
+    limits = np.full(plant.num_velocities(), np.inf)
+    for index in plant.GetJointActuatorIndices():
+        actuator = plant.get_joint_actuator(index)
+        joint = actuator.joint()
+        for k in range(joint.num_velocities()):
+            limits[joint.velocity_start() + k] = actuator.effort_limit()
+    return limits
+
+
+def _clamp(x, limit):
+    out = np.array(x, copy=True)
+    for i in range(len(out)):
+        if limit[i] == np.inf:
+            continue
+        if _value(out[i]) > limit[i]:
+            out[i] = out[i] * 0.0 + limit[i]
+        elif _value(out[i]) < -limit[i]:
+            out[i] = out[i] * 0.0 - limit[i]
+    return out
+
+
+@dataclass(frozen=True)
+class OperationalSpaceTerms:
+    """The operational space dynamics of one task at one state (7.76-7.82).
+
+    Attributes:
+        J: Task Jacobian S J_V, m x n.
+        Jdot_v: J' q', m.
+        M: Joint-space mass matrix, n x n.
+        h: v(q, q') + g(q): Coriolis/centrifugal, gravity, damping and springs, n.
+        g: g(q) = -tau_g(q), the gravity part of h, n.
+        Lambda_inv: J M^-1 J^T, m x m.
+        Lambda: (Lambda_inv + delta^2 D^-2)^-1, the task inertia (7.79), m x m.
+        damping: delta^2 (0 away from singularities).
+        scaling: d of :func:`task_scaling` (D = diag(d)).
+        Jbar: M^-1 J^T Lambda, the dynamically consistent inverse, n x m.
+        N: I - Jbar J, the null-space projector, n x n (its transpose acts on torques).
+        mu: Jbar^T (h - g) - Lambda J' q' (7.81), m.
+        p: Jbar^T g (7.82), m.
+    """
+
+    J: np.ndarray
+    Jdot_v: np.ndarray
+    M: np.ndarray
+    h: np.ndarray
+    g: np.ndarray
+    Lambda_inv: np.ndarray
+    Lambda: np.ndarray
+    damping: float
+    scaling: np.ndarray
+    Jbar: np.ndarray
+    N: np.ndarray
+    mu: np.ndarray
+    p: np.ndarray
+
+    def force(self, commanded_acceleration) -> np.ndarray:
+        """F = Lambda F' + mu + p (7.83) for a task acceleration F'."""
+        return self.Lambda @ np.asarray(commanded_acceleration) + self.mu + self.p
+
+    def torque(self, commanded_acceleration, null_space_torque=None) -> np.ndarray:
+        """tau = J^T F + N^T tau_0."""
+        tau = self.J.T @ self.force(commanded_acceleration)
+        if null_space_torque is not None:
+            tau = tau + self.N.T @ np.asarray(null_space_torque)
+        return tau
+
+
+def _bias_and_gravity(plant, context, forces):
+    """(h, g) with h = C v - tau_g + (damping, springs) and g = -tau_g."""
+    plant.CalcForceElementsContribution(context, forces)
+    h = plant.CalcInverseDynamics(context, np.zeros(plant.num_velocities()), forces)
+    return h, -plant.CalcGravityGeneralizedForces(context)
+
+
+def operational_space_terms(plant, context, task, *,
+                            singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD):
+    """Computes Lambda, mu, p, Jbar and N of ``task`` at the state in ``context``.
+
+    This is the analysis counterpart of :class:`OperationalSpaceDecoupling`
+    (it forms every matrix); use it to inspect the task dynamics or to combine
+    the task inertias of several arms (Fig 7.20).
+
+    Args:
+        plant: A finalized MultibodyPlant (float).
+        context: Its Context with q and v set.
+        task: An :class:`~drake_manip.task_space.OperationalTask`.
+        singularity_threshold: r_0 of the regularization.
+
+    Returns:
+        An :class:`OperationalSpaceTerms`.
+    """
+    frame = task.find_frame(plant)
+    point = np.asarray(task.point)
+    S = task.selection
+    _, _, J6, A6 = task_kinematics(plant, context, frame, point)
+    J, Jdot_v = S @ J6, S @ A6
+    M = plant.CalcMassMatrix(context)
+    h, g = _bias_and_gravity(plant, context, MultibodyForces_[float](plant))
+    Minv_JT = np.linalg.solve(M, J.T)
+    Lambda_inv = J @ Minv_JT
+    Lambda_inv = 0.5 * (Lambda_inv + Lambda_inv.T)
+    d = task_scaling(Lambda_inv, S)
+    scaled = Lambda_inv * np.outer(d, d)
+    delta2 = singularity_damping(np.linalg.eigvalsh(scaled), singularity_threshold)
+    Lambda = np.outer(d, d) * np.linalg.inv(scaled + delta2 * np.eye(len(d)))
+    Jbar = Minv_JT @ Lambda
+    N = np.eye(M.shape[0]) - Jbar @ J
+    mu = Jbar.T @ (h - g) - Lambda @ Jdot_v
+    p = Jbar.T @ g
+    return OperationalSpaceTerms(J=J, Jdot_v=Jdot_v, M=M, h=h, g=g, Lambda_inv=Lambda_inv,
+                                 Lambda=Lambda, damping=delta2, scaling=d, Jbar=Jbar, N=N, mu=mu, p=p)
+
+
+class _Law:
+    """The control law shared by the decoupling and the full controller (one scalar type)."""
+
+    def __init__(self, T, plant, task, *, posture, posture_kp, posture_kv, force_axes,
+                 singularity_threshold, torque_limits):
+        self.scalar = T is float
+        self.plant = plant
+        self.task = task
+        self.frame = task.find_frame(plant)
+        self.W = plant.world_frame()
+        self.point = np.asarray(task.point)
+        self.has_point = bool(np.any(self.point != 0.0))
+        S = task.selection
+        self.S = S
+        m = task.num_axes
+        # Axis-aligned tasks pick rows instead of multiplying by S.
+        picks = [int(np.flatnonzero(row)[0]) for row in S if np.count_nonzero(row) == 1]
+        self.rows = np.array(picks) if len(picks) == m and np.all(np.abs(S).sum(axis=1) == 1) else None
+        self.full = self.rows is not None and m == 6 and np.array_equal(self.rows, np.arange(6))
+        self.nq = plant.num_positions()
+        self.nv = plant.num_velocities()
+        self.posture = posture
+        self.posture_kp, self.posture_kv = posture_kp, posture_kv
+        self.has_posture = posture_kp is not None and self.nv > m
+        self.force_rows = np.asarray(force_axes, dtype=int)
+        self.motion_mask = np.ones(m)
+        self.motion_mask[self.force_rows] = 0.0
+        self.threshold = singularity_threshold
+        self.limits = torque_limits
+        self.saturate = torque_limits is not None and bool(np.any(np.isfinite(torque_limits)))
+        self.forces = MultibodyForces_[T](plant)
+        self.zero_v = np.zeros(self.nv)
+        self.w_rot = np.sqrt(np.sum(S[:, :3] ** 2, axis=1))
+        self.w_trans = np.sqrt(np.sum(S[:, 3:] ** 2, axis=1))
+        self.mixed = bool(np.any(self.w_rot > 0.0) and np.any(self.w_trans > 0.0))
+        if self.mixed:  # weights of the block means in task_scaling
+            self.w_rot2 = self.w_rot**2 / np.sum(self.w_rot**2)
+            self.w_trans2 = self.w_trans**2 / np.sum(self.w_trans**2)
+        self.ones = np.ones(m)
+        self.eye = np.eye(m)
+
+    def select(self, v6):
+        """S v6 for a 6-vector or a 6 x n matrix."""
+        if self.full:
+            return v6
+        if self.rows is not None:
+            return v6[self.rows]
+        return self.S @ v6
+
+    def kinematics(self, c):
+        """(X_WE, J6, A6) of the task frame at the control model context c."""
+        plant = self.plant
+        X = self.frame.CalcPoseInWorld(c)
+        J6 = plant.CalcJacobianSpatialVelocity(
+            c, JacobianWrtVariable.kV, self.frame, self.point, self.W, self.W)
+        A6 = plant.CalcBiasSpatialAcceleration(
+            c, JacobianWrtVariable.kV, self.frame, self.point, self.W, self.W).get_coeffs()
+        return X, J6, A6
+
+    def errors(self, X, J6, v, x_desired, V_desired):
+        """(e, e') on the task axes: S [e_o; p - p_d] and S (J v - V_d)."""
+        p = X.translation()
+        if self.has_point:
+            p = p + X.rotation().matrix() @ self.point
+        qd = x_desired[:4]
+        qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
+        e_o = relative_rotation_vector(X.rotation().ToQuaternion().wxyz(), qd)
+        e6 = np.concatenate([e_o, p - x_desired[4:]])
+        V6 = J6 @ v
+        if V_desired is not None:
+            V6 = V6 - V_desired
+        return self.select(e6), self.select(V6)
+
+    def _scaling(self, diag):
+        """d of :func:`task_scaling` from the diagonal of J M^-1 J^T (floats)."""
+        if not self.mixed:
+            return self.ones
+        tr_rot = self.w_rot2 @ diag
+        tr_trans = self.w_trans2 @ diag
+        if not (tr_rot > 0.0 and tr_trans > 0.0):
+            return self.ones
+        return self.w_rot * math.sqrt(tr_trans / tr_rot) + self.w_trans
+
+    def torque(self, c, J6, A6, f_prime, q_posture, task_force):
+        """tau = M a_0 + h + J^T Lambda (F' - J' v - J a_0) [+ J^T F_force], saturated."""
+        plant = self.plant
+        J = self.select(J6)
+        r = f_prime * self.motion_mask if len(self.force_rows) else f_prime
+        r = r - self.select(A6)
+        M = plant.CalcMassMatrix(c)
+        plant.CalcForceElementsContribution(c, self.forces)
+        tau = plant.CalcInverseDynamics(c, self.zero_v, self.forces)
+        if self.has_posture:
+            x = plant.GetPositionsAndVelocities(c)
+            a0 = -self.posture_kp * (x[:self.nq] - q_posture) - self.posture_kv * x[self.nq:]
+            tau = tau + M @ a0
+            r = r - J @ a0
+        if self.scalar:
+            Lambda_inv = J @ _linalg.solve(M, J.T)
+            if self.mixed:
+                d = self._scaling(Lambda_inv.diagonal())
+                lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
+                delta2 = singularity_damping(lam, self.threshold)
+                F = d * (U @ ((U.T @ (d * r)) / (lam + delta2)))
+            else:
+                lam, U = _linalg.eigh(Lambda_inv)
+                delta2 = singularity_damping(lam, self.threshold)
+                F = U @ ((U.T @ r) / (lam + delta2))
+        else:
+            Lambda_inv = J @ _cholesky_solve(M, J.T)
+            d = self._scaling(_values(np.diag(Lambda_inv)))
+            scaled = Lambda_inv * np.outer(d, d)
+            delta2 = singularity_damping(np.linalg.eigvalsh(_values(scaled)), self.threshold)
+            F = d * _cholesky_solve(scaled + delta2 * self.eye, d * r)
+        if task_force is not None:
+            F = F + task_force
+        tau = tau + J.T @ F
+        if self.saturate:
+            if self.scalar:
+                tau = np.minimum(np.maximum(tau, -self.limits), self.limits)
+            else:
+                tau = _clamp(tau, self.limits)
+        return tau
+
+
+def _check_task(task):
+    task = OperationalTask() if task is None else task
+    if not isinstance(task, OperationalTask):
+        raise ValueError(f"task must be an OperationalTask, got {type(task).__name__}")
+    return task
+
+
+def _resolve_force_axes(task, force_axes):
+    if force_axes is None or len(force_axes) == 0:
+        return ()
+    rows = []
+    for a in force_axes:
+        if isinstance(a, str):
+            if a not in task.labels:
+                raise ValueError(f"force_axes entry {a!r} is not an axis of the task {task.labels}")
+            rows.append(task.labels.index(a))
+        elif isinstance(a, (int, np.integer)) and 0 <= a < task.num_axes:
+            rows.append(int(a))
+        else:
+            raise ValueError(
+                f"force_axes must name axes of the task {task.labels} or index them "
+                f"(0..{task.num_axes - 1}), got {a!r}")
+    if len(set(rows)) != len(rows):
+        raise ValueError(f"force_axes must not repeat an axis, got {force_axes!r}")
+    return tuple(rows)
+
+
+def _resolve_torque_limits(control_model, torque_limits):
+    nv = control_model.num_velocities()
+    if torque_limits is None:
+        return None
+    if isinstance(torque_limits, str):
+        if torque_limits != "model":
+            raise ValueError(f"torque_limits must be 'model', None or {nv} positive numbers, got {torque_limits!r}")
+        return effort_limits(control_model)
+    limits = np.asarray(torque_limits, dtype=float)
+    if limits.ndim == 0:
+        limits = np.full(nv, float(limits))
+    if limits.shape != (nv,) or np.any(~(limits > 0.0)):
+        raise ValueError(f"torque_limits must be 'model', None or {nv} positive numbers, got {torque_limits!r}")
+    return limits
+
+
+def _resolve_posture(control_model, posture, posture_omega, posture_zeta, posture_kp, posture_kv):
+    nq, nv = control_model.num_positions(), control_model.num_velocities()
+    if posture_omega is None and posture_kp is None:
+        return None, None, None
+    if nq != nv:
+        raise ValueError(
+            f"a posture task needs num_positions() == num_velocities(), the control model has {nq} and {nv}")
+    kp, kv, _ = servo_gains(nv, omega=posture_omega, zeta=posture_zeta, kp=posture_kp, kv=posture_kv)
+    if posture is None:
+        posture = control_model.GetPositions(control_model.CreateDefaultContext())
+    posture = np.asarray(posture, dtype=float)
+    if posture.shape != (nq,) or not np.all(np.isfinite(posture)):
+        raise ValueError(f"posture must be {nq} finite joint positions, got {posture!r}")
+    return posture, kp, kv
+
+
+def _common_args(control_model, task, posture, posture_omega, posture_zeta, posture_kp,
+                 posture_kv, force_axes, singularity_threshold, torque_limits, sampling_period):
+    check_control_model(control_model)
+    task = _check_task(task)
+    task.find_frame(control_model)
+    if task.num_axes > control_model.num_velocities():
+        raise ValueError(
+            f"task has {task.num_axes} axes but the control model only {control_model.num_velocities()} "
+            "velocities; choose fewer axes")
+    posture, kp0, kv0 = _resolve_posture(control_model, posture, posture_omega, posture_zeta,
+                                         posture_kp, posture_kv)
+    threshold = check_positive("singularity_threshold", singularity_threshold)
+    if threshold >= 1.0:
+        raise ValueError(f"singularity_threshold must be in (0, 1), got {singularity_threshold!r}")
+    return dict(task=task, posture=posture, posture_kp=kp0, posture_kv=kv0,
+                force_axes=_resolve_force_axes(task, force_axes),
+                singularity_threshold=threshold,
+                torque_limits=_resolve_torque_limits(control_model, torque_limits),
+                sampling_period=check_sampling_period(sampling_period))
+
+
+class _OutputsMixin:
+    """Ports shared by both systems: posture and force inputs, torque outputs."""
+
+    def _declare_common(self, T, control_model, args, inputs_ticket_extra=()):
+        self._args = args
+        self._T = T
+        nq, nv = control_model.num_positions(), control_model.num_velocities()
+        self._law = _Law(T, control_model, args["task"], posture=args["posture"],
+                         posture_kp=args["posture_kp"], posture_kv=args["posture_kv"],
+                         force_axes=args["force_axes"],
+                         singularity_threshold=args["singularity_threshold"],
+                         torque_limits=args["torque_limits"])
+        self._posture_port = self.DeclareVectorInputPort("desired_posture", nq)
+        k = len(args["force_axes"])
+        self._force_port = self.DeclareVectorInputPort("desired_force", k) if k else None
+        self._Binv = (actuation_pseudoinverse(control_model)
+                      if control_model.num_actuators() else None)
+        if self._Binv is not None and np.array_equal(self._Binv, np.eye(nv)):
+            self._Binv_is_identity = True
+        else:
+            self._Binv_is_identity = False
+        self._period = args["sampling_period"]
+        if self._period is None:
+            self._tau_cache = self.DeclareCacheEntry(
+                "generalized_force",
+                ValueProducer(allocate=AbstractValue.Make(np.zeros(nv, dtype=object)).Clone,
+                              calc=self._calc_tau_cache),
+                prerequisites_of_calc={self.all_input_ports_ticket()})
+            tickets = {self._tau_cache.ticket()}
+            self._tau_port = self.DeclareVectorOutputPort(
+                "generalized_force", nv, self._copy_tau, prerequisites_of_calc=tickets)
+            if self._Binv is not None:
+                self._u_port = self.DeclareVectorOutputPort(
+                    "actuation", self._Binv.shape[0], self._copy_u, prerequisites_of_calc=tickets)
+        else:
+            self._held_tau = self.DeclareDiscreteState(nv)
+            self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+            self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
+            if self._Binv is not None:
+                self._held_u = self.DeclareDiscreteState(self._Binv.shape[0])
+                self._u_port = self.DeclareStateOutputPort("actuation", self._held_u)
+
+    def get_input_port_desired_posture(self):
+        return self._posture_port
+
+    def get_input_port_desired_force(self):
+        if self._force_port is None:
+            raise RuntimeError("this controller has no force_axes, hence no desired_force input")
+        return self._force_port
+
+    def get_output_port_generalized_force(self):
+        return self._tau_port
+
+    def get_output_port_actuation(self):
+        if self._Binv is None:
+            raise RuntimeError("the control model has no actuators, hence no actuation output")
+        return self._u_port
+
+    @property
+    def task(self):
+        """The :class:`~drake_manip.task_space.OperationalTask`."""
+        return self._args["task"]
+
+    @property
+    def sampling_period(self):
+        return self._period
+
+    @property
+    def torque_limits(self):
+        """Per-velocity torque limits, or None."""
+        limits = self._args["torque_limits"]
+        return None if limits is None else limits.copy()
+
+    def _posture_and_force(self, context):
+        law = self._law
+        q0 = None
+        if law.has_posture:
+            q0 = (self._posture_port.Eval(context) if self._posture_port.HasValue(context)
+                  else law.posture)
+        F = None
+        if self._force_port is not None:
+            Fd = self._force_port.Eval(context)
+            F = np.zeros(law.task.num_axes, dtype=Fd.dtype)
+            F[law.force_rows] = Fd
+        return q0, F
+
+    def _calc_tau_cache(self, context, value):
+        value.set_value(self._tau(context))
+
+    def _copy_tau(self, context, output):
+        output.SetFromVector(self._tau_cache.Eval(context))
+
+    def _copy_u(self, context, output):
+        tau = self._tau_cache.Eval(context)
+        output.SetFromVector(tau if self._Binv_is_identity else self._Binv @ tau)
+
+    def _update(self, context, discrete_state):
+        tau = self._tau(context)
+        discrete_state.get_mutable_vector(self._held_tau).SetFromVector(tau)
+        if self._Binv is not None:
+            discrete_state.get_mutable_vector(self._held_u).SetFromVector(
+                tau if self._Binv_is_identity else self._Binv @ tau)
+
+
+_COMMON_DOC_ARGS = """
+            posture: Default posture q_0 of the null-space task (default: the
+                control model's default positions); ``desired_posture``
+                overrides it when connected.
+            posture_omega: Closed-loop frequency of the posture task [rad/s]
+                (default 5); None together with ``posture_kp=None`` turns the
+                posture task off.
+            posture_zeta: Its damping ratio (default 1).
+            posture_kp, posture_kv: Unit-mass posture gains instead of omega.
+            force_axes: Task axes (labels or indices) under force control: F'
+                is ignored there and the ``desired_force`` input (one entry per
+                force axis, in task coordinates, N or N m) is applied instead.
+            singularity_threshold: r_0 in (0, 1) of the Lambda regularization.
+            torque_limits: ``"model"`` (default: the control model's actuator
+                effort limits), None (no saturation), or per-velocity limits.
+            sampling_period: None for a continuous law, else the period [s] of
+                a sampled controller whose torque is held between samples.
+"""
+
+
+@TemplateSystem.define("OperationalSpaceDecoupling_", T_list=[float, AutoDiffXd])
+def OperationalSpaceDecoupling_(T):
+    class Impl(LeafSystem_[T], ControlModel, _OutputsMixin):
+        __doc__ = """Operational-space decoupling, the model-based portion of Fig 7.21 (7.83).
+
+            F = Lambda^ F' + mu^ + p^,   tau = J^T F + N^T (M^ a_0 + h^)
+
+        with Lambda = (J M^-1 J^T + delta^2 I)^-1, delta^2 > 0 only near
+        singularities, and the null-space posture acceleration
+        a_0 = -k'_p0 (q - q_0) - k'_v0 q'.  With a perfect control model and no
+        saturation every task axis is a unit mass: x'' = F' (7.84).
+
+        .. pydrake_system::
+
+            name: OperationalSpaceDecoupling
+            input_ports:
+            - estimated_state
+            - commanded_acceleration
+            - desired_posture (optional)
+            - desired_force (with force_axes)
+            output_ports:
+            - generalized_force
+            - actuation (with actuators)
+
+        Args:
+            control_model: A finalized MultibodyPlant giving M^, J, h^.
+            task: The :class:`~drake_manip.task_space.OperationalTask` (default:
+                the position of ``end_effector``); commanded_acceleration has
+                its m entries.""" + _COMMON_DOC_ARGS
+
+        def _construct(self, control_model, task=None, *, posture=None, posture_omega=5.0,
+                       posture_zeta=1.0, posture_kp=None, posture_kv=None, force_axes=(),
+                       singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD,
+                       torque_limits="model", sampling_period=None, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            args = _common_args(control_model, task, posture, posture_omega, posture_zeta,
+                                posture_kp, posture_kv, force_axes, singularity_threshold,
+                                torque_limits, sampling_period)
+            nx = control_model.num_positions() + control_model.num_velocities()
+            self._state = self.DeclareVectorInputPort("estimated_state", nx)
+            self._declare_control_model(control_model, self._state)
+            self._accel = self.DeclareVectorInputPort("commanded_acceleration", args["task"].num_axes)
+            self._declare_common(T, control_model, args)
+
+        def _construct_copy(self, other, converter=None):
+            a = other._args
+            Impl._construct(
+                self, other._control_model.ToScalarType[T](), a["task"], posture=a["posture"],
+                posture_omega=None, posture_kp=a["posture_kp"], posture_kv=a["posture_kv"],
+                force_axes=a["force_axes"], singularity_threshold=a["singularity_threshold"],
+                torque_limits=a["torque_limits"], sampling_period=a["sampling_period"],
+                converter=converter)
+
+        def get_input_port_estimated_state(self):
+            return self._state
+
+        def get_input_port_commanded_acceleration(self):
+            return self._accel
+
+        def _tau(self, context):
+            c = self._control_context(context)
+            _, J6, A6 = self._law.kinematics(c)
+            q0, F = self._posture_and_force(context)
+            return self._law.torque(c, J6, A6, self._accel.Eval(context), q0, F)
+
+    return Impl
+
+
+OperationalSpaceDecoupling = OperationalSpaceDecoupling_[None]
+
+
+@TemplateSystem.define("OperationalSpaceController_", T_list=[float, AutoDiffXd])
+def OperationalSpaceController_(T):
+    class Impl(LeafSystem_[T], ControlModel, _OutputsMixin):
+        __doc__ = """Operational space dynamic control (Fig 7.21): task servo and decoupling in one system.
+
+            F' = S A_d - k'_v S (V_WE - V_d) - k'_p S e              (7.85)
+            F  = Lambda^ F' + mu^ + p^,  tau = J^T F + N^T tau_0     (7.83)
+
+        e = [e_o; p_WP - p_d] with e_o the rotation vector of R_WE R_WD^T;
+        the same law as a :class:`~drake_manip.task_space.TaskKinematics`,
+        :class:`~drake_manip.task_space.TaskSpaceServo` and
+        :class:`OperationalSpaceDecoupling` wired together, evaluated in one
+        system (one kinematics pass per step).
+
+        .. pydrake_system::
+
+            name: OperationalSpaceController
+            input_ports:
+            - estimated_state
+            - X_WE_desired
+            - V_WE_desired (optional, zero)
+            - A_WE_desired (optional, zero)
+            - desired_posture (optional)
+            - desired_force (with force_axes)
+            output_ports:
+            - generalized_force
+            - actuation (with actuators)
+            - task_error
+
+        ``task_error`` is [e; e'] on the task's m axes (S e and S (V_WE - V_d)).
+
+        Args:
+            control_model: A finalized MultibodyPlant giving M^, J, h^.
+            task: The :class:`~drake_manip.task_space.OperationalTask` (default:
+                the position of ``end_effector``).
+            omega: Task-space closed-loop frequency per axis [rad/s] (7.27).
+            zeta: Task-space damping ratio (default 1, 7.28).
+            kp, kv: Unit-mass task gains k'_p, k'_v instead of omega.""" + _COMMON_DOC_ARGS
+
+        def _construct(self, control_model, task=None, *, omega=None, zeta=1.0, kp=None,
+                       kv=None, posture=None, posture_omega=5.0, posture_zeta=1.0,
+                       posture_kp=None, posture_kv=None, force_axes=(),
+                       singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD,
+                       torque_limits="model", sampling_period=None, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            args = _common_args(control_model, task, posture, posture_omega, posture_zeta,
+                                posture_kp, posture_kv, force_axes, singularity_threshold,
+                                torque_limits, sampling_period)
+            m = args["task"].num_axes
+            self._kp, self._kv, _ = servo_gains(m, omega=omega, zeta=zeta, kp=kp, kv=kv)
+            nx = control_model.num_positions() + control_model.num_velocities()
+            self._state = self.DeclareVectorInputPort("estimated_state", nx)
+            self._declare_control_model(control_model, self._state)
+            self._pose_d = self.DeclareVectorInputPort("X_WE_desired", POSE_SIZE)
+            self._velocity_d = self.DeclareVectorInputPort("V_WE_desired", 6)
+            self._acceleration_d = self.DeclareVectorInputPort("A_WE_desired", 6)
+            self._declare_common(T, control_model, args)
+            self._error_port = self.DeclareVectorOutputPort(
+                "task_error", 2 * m, self._calc_error,
+                prerequisites_of_calc={self.all_input_ports_ticket()})
+
+        def _construct_copy(self, other, converter=None):
+            a = other._args
+            Impl._construct(
+                self, other._control_model.ToScalarType[T](), a["task"], kp=other._kp,
+                kv=other._kv, posture=a["posture"], posture_omega=None,
+                posture_kp=a["posture_kp"], posture_kv=a["posture_kv"],
+                force_axes=a["force_axes"], singularity_threshold=a["singularity_threshold"],
+                torque_limits=a["torque_limits"], sampling_period=a["sampling_period"],
+                converter=converter)
+
+        def get_input_port_estimated_state(self):
+            return self._state
+
+        def get_input_port_X_WE_desired(self):
+            return self._pose_d
+
+        def get_input_port_V_WE_desired(self):
+            return self._velocity_d
+
+        def get_input_port_A_WE_desired(self):
+            return self._acceleration_d
+
+        def get_output_port_task_error(self):
+            return self._error_port
+
+        @property
+        def gains(self):
+            """The unit-mass task gains (k'_p, k'_v) per task axis."""
+            return self._kp.copy(), self._kv.copy()
+
+        def _desired_velocity(self, context):
+            return (self._velocity_d.Eval(context) if self._velocity_d.HasValue(context)
+                    else None)
+
+        def _calc_error(self, context, output):
+            law = self._law
+            c = self._control_context(context)
+            X, J6, _ = law.kinematics(c)
+            e, edot = law.errors(X, J6, self._control_model.GetVelocities(c),
+                                 self._pose_d.Eval(context), self._desired_velocity(context))
+            output.SetFromVector(np.concatenate([e, edot]))
+
+        def _tau(self, context):
+            law = self._law
+            c = self._control_context(context)
+            X, J6, A6 = law.kinematics(c)
+            e, edot = law.errors(X, J6, self._control_model.GetVelocities(c),
+                                 self._pose_d.Eval(context), self._desired_velocity(context))
+            f = -self._kv * edot - self._kp * e
+            if self._acceleration_d.HasValue(context):
+                f = f + law.select(self._acceleration_d.Eval(context))
+            q0, F = self._posture_and_force(context)
+            return law.torque(c, J6, A6, f, q0, F)
+
+    return Impl
+
+
+OperationalSpaceController = OperationalSpaceController_[None]
