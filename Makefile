@@ -3,6 +3,7 @@ PYTHON ?= python3.11
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+BENCH_STAMP := $(VENV)/.installed-bench
 
 .PHONY: demo test bench clean
 
@@ -14,11 +15,20 @@ $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
+$(BENCH_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[dev,bench]'
+	touch $(BENCH_STAMP)
+
 demo: $(STAMP)
 	$(PY) -m drake_manip demo --out out
 
 test: $(STAMP)
 	$(PY) -m pytest -q
+
+# Speed against Drake's C++ controllers and bdsim; writes benchmarks/RESULTS.md (several minutes).
+bench: $(BENCH_STAMP)
+	MPLBACKEND=Agg $(PY) -m benchmarks.run
 
 clean:
 	rm -rf out .pytest_cache

@@ -108,6 +108,9 @@ class LeverComputedTorque(ControlModel, LeafSystem):
         return x[:n] - xd[:n], x[n:] - xd[n:]
 
     def DoCalcTimeDerivatives(self, context, derivatives):
+        # Diagrams call this on every subsystem, stateless or not.
+        if self._integral != "continuous":
+            return
         e, _ = self._error(context)
         derivatives.get_mutable_vector().SetFromVector(e)
 

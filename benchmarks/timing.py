@@ -80,17 +80,19 @@ def paired(a: Samples, b: Samples, *, how: str = "ratio") -> dict:
 
     Args:
         a, b: Samples of two variants from the same :func:`interleaved` run.
-        how: ``"ratio"`` for a / b, ``"overhead"`` for (a - b) / b.
+        how: ``"ratio"`` for a / b, ``"overhead"`` for (a - b) / b, ``"difference"`` for a - b.
 
     Returns:
         ``{"wall": summary, "cpu": summary}`` of the per-repetition values.
     """
     if len(a.wall) != len(b.wall):
         raise ValueError(f"{a.name} and {b.name} have different numbers of repetitions")
-    if how not in ("ratio", "overhead"):
-        raise ValueError(f"how must be 'ratio' or 'overhead', got {how!r}")
+    if how not in ("ratio", "overhead", "difference"):
+        raise ValueError(f"how must be 'ratio', 'overhead' or 'difference', got {how!r}")
     out = {}
     for kind in ("wall", "cpu"):
         x, y = np.asarray(getattr(a, kind)), np.asarray(getattr(b, kind))
-        out[kind] = summarize(x / y if how == "ratio" else (x - y) / y)
+        values = {"ratio": lambda: x / y, "overhead": lambda: (x - y) / y,
+                  "difference": lambda: x - y}[how]()
+        out[kind] = summarize(values)
     return out

@@ -1,0 +1,315 @@
+# RESULTS.md from one benchmark run's results: machine, versions, medians, spreads, ratios, targets.
+"""The Markdown report of a benchmark run, and the scaling plot."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .sections import DRAKE, OPEN, OURS_CT
+
+__all__ = ["TARGETS", "evaluate_targets", "plot_scaling", "render"]
+
+TARGETS = (
+    ("computed torque / Drake, two-link arm, discrete 1 kHz", "<=", 1.0),
+    ("computed torque / Drake, two-link arm, continuous", "<=", 1.0),
+    ("computed torque / Drake, 7-DOF arm, discrete 1 kHz", "<=", 1.1),
+    ("computed torque / Drake, 7-DOF arm, continuous", "<=", 1.1),
+    ("operational space control, 7-DOF arm at 1 kHz: real-time factor", ">=", 10.0),
+    ("bdsim / ours, two-link computed torque at equal accuracy", ">=", 20.0),
+)
+"""Issue 6's targets: (what, comparison, bound)."""
+
+
+def _fmt(x, digits=3):
+    if x is None:
+        return "-"
+    if isinstance(x, str):
+        return x
+    if abs(x) >= 1000 or (abs(x) < 1e-3 and x != 0):
+        return f"{x:.{digits}g}"
+    return f"{x:.{digits}g}" if abs(x) < 1 else f"{x:.{digits + 1}g}"
+
+
+def _ms(summary):
+    return f"{summary['median'] * 1e3:.1f}"
+
+
+def _ratio_text(r):
+    if r is None:
+        return "-"
+    w = r["wall"]
+    return f"{w['median']:.3f} [{w['q1']:.3f}, {w['q3']:.3f}]"
+
+
+def evaluate_targets(results: dict) -> list[dict]:
+    """Each target with the measured value (median of the paired ratios), met / not met / not measured."""
+    sections = results["sections"]
+    measured = {}
+    for case in sections.get("controllers", {}).get("cases", []):
+        kind = "two-link arm" if case["dofs"] == 2 else f"{case['dofs']}-DOF arm"
+        ours = case["variants"].get(OURS_CT, {})
+        key = f"computed torque / Drake, {kind}, {case['plant']}"
+        if "unavailable" in ours:
+            measured[key] = (None, ours["unavailable"])
+        elif ours.get("ratio_to_drake") is None:
+            measured[key] = (None, "ours and Drake's results differ: ratio refused")
+        else:
+            measured[key] = (ours["ratio_to_drake"]["wall"]["median"], None)
+    osc = sections.get("operational_space", {})
+    if "real_time_factor" in osc:
+        measured[TARGETS[4][0]] = (osc["real_time_factor"]["median"], None)
+    elif osc:
+        measured[TARGETS[4][0]] = (None, osc.get("not_measured"))
+    bd = sections.get("bdsim", {})
+    if bd:
+        speed = (bd.get("speedups") or {}).get(OURS_CT)
+        if speed:
+            measured[TARGETS[5][0]] = (speed["bdsim_over_ours"]["wall"]["median"], None)
+        else:
+            why = bd.get("not_measured") or bd.get("refused") or (
+                (bd.get("unavailable") or {}).get(OURS_CT)) or "no setting met the accuracy limit"
+            measured[TARGETS[5][0]] = (None, why)
+    out = []
+    for what, op, bound in TARGETS:
+        value, why = measured.get(what, (None, "not measured in this run"))
+        met = None if value is None else (value <= bound if op == "<=" else value >= bound)
+        out.append({"target": what, "bound": f"{op} {bound:g}", "value": value, "met": met,
+                    "note": why})
+    return out
+
+
+def plot_scaling(scaling: dict, path: Path) -> Path | None:
+    """Controller cost per step against the number of joints (log-log), with the fitted power laws."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    drawn = False
+    for name, by_dofs in scaling["points"].items():
+        xs = sorted(int(n) for n, p in by_dofs.items() if "cost_per_step_us" in p)
+        if not xs:
+            continue
+        ys = [by_dofs[str(n)]["cost_per_step_us"] for n in xs]
+        lo = [by_dofs[str(n)]["cost_per_step_us"] - by_dofs[str(n)]["q1_us"] for n in xs]
+        hi = [by_dofs[str(n)]["q3_us"] - by_dofs[str(n)]["cost_per_step_us"] for n in xs]
+        fit = scaling["fits"].get(name)
+        label = name if fit is None else f"{name} (exponent {fit['exponent']:.2f})"
+        line = ax.errorbar(xs, ys, yerr=[np.maximum(lo, 0), np.maximum(hi, 0)], marker="o",
+                           capsize=3, linestyle="none", label=label)
+        if fit is not None:
+            grid = np.linspace(min(xs), max(xs), 50)
+            ax.plot(grid, fit["coefficient_us"] * grid ** fit["exponent"], linestyle="--",
+                    color=line[0].get_color())
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("degrees of freedom")
+    ax.set_ylabel("controller cost per 1 ms step [us] (closed loop - open loop)")
+    ax.set_title("Controller cost per step against DOF (discrete plant, 1 kHz)")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def _machine_lines(results):
+    m, v = results["machine"], results["versions"]
+    lines = [
+        f"- CPU: {m['cpu_model']}, {m['cores']} cores visible ({m['affinity']} usable by this process)",
+        f"- Load average (1, 5, 15 min) before: {', '.join(f'{x:.2f}' for x in m['load_before'])}; "
+        f"after: {', '.join(f'{x:.2f}' for x in m['load_after'])}",
+        f"- Wall time of the run: {m['run_seconds']:.0f} s",
+    ]
+    if m.get("other_load"):
+        lines.append("- **Measured with other load on the machine** (the load average before the run "
+                     "exceeded what this run alone puts on it); ratios are paired per repetition to "
+                     "cancel it, absolute times are inflated.")
+    lines.append("- Versions: " + ", ".join(f"{k} {val}" for k, val in v.items()))
+    return lines
+
+
+def _controllers_lines(sec):
+    lines = ["## 1-2. Our controllers against Drake's C++ InverseDynamicsController, and the open-loop floor",
+             "",
+             "Same plant (bare MultibodyPlant, no SceneGraph), same gains (k_p = 100, k_v = 20, k_i = 0), "
+             "same desired trajectory (Drake's C++ `Sine`), same initial state, Drake's default "
+             "`SimulatorConfig` (RK3, accuracy 1e-4, max step 0.1 s); times are of `AdvanceTo` over the "
+             "duration. Ratio: per repetition, median [quartiles]. Overhead: (closed - open) / open. "
+             "Same result: the final positions agree with Drake's controller (1e-6 rad discrete, 1e-3 "
+             "rad continuous, 1e-2 rad for a sampled controller); a ratio is only given if they do.",
+             ""]
+    for case in sec.get("cases", []):
+        lines += [f"### {case['arm']} ({case['dofs']} DOF), {case['plant']} plant, {case['duration']:g} s"
+                  + (f" ({case['steps']} steps)" if case["steps"] else ""), "",
+                  "| variant | median wall [ms] | spread (IQR/median) | median CPU [ms] | real-time factor "
+                  "| ratio to Drake | overhead over open loop | same result (max diff, rad) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for name, v in case["variants"].items():
+            if "unavailable" in v:
+                lines.append(f"| {name} | not measured: {v['unavailable']} | | | | | | |")
+                continue
+            ratio = _ratio_text(v.get("ratio_to_drake")) if name != DRAKE else "1"
+            over = _ratio_text(v.get("overhead_over_open_loop")) if name != OPEN else "0"
+            same = ("-" if name == OPEN else
+                    f"{'yes' if v['same_result'] else 'NO'} ({v['final_difference_from_drake']:.1e})")
+            lines.append(f"| {name} | {_ms(v['wall'])} | {v['wall']['spread']:.1%} | {_ms(v['cpu'])} | "
+                         f"{v['real_time_factor']:.1f} | {ratio} | {over} | {same} |")
+        lines.append("")
+    for item in sec.get("not_measured", []):
+        lines.append(f"- Not measured: {item}")
+    return lines + [""]
+
+
+def _levers_lines(sec):
+    lines = ["## Speed levers (issue 6, \"How to get there\")", "",
+             "Computed torque implemented as one Python LeafSystem with every lever "
+             "(`benchmarks.levers.LeverComputedTorque`, \"all levers\"), then with one lever off at a "
+             "time, and compositions of the library's and Drake's blocks; discrete plant at 1 kHz. "
+             "Cost per step: (closed - open) wall time / steps, median [quartiles] over paired "
+             "repetitions.", ""]
+    for case in sec.get("cases", []):
+        lines += [f"### {case['arm']} ({case['dofs']} DOF), {case['duration']:g} s, {case['steps']} steps", "",
+                  "| variant | median wall [ms] | cost per step [us] | ratio to all levers | ratio to Drake |",
+                  "|---|---|---|---|---|"]
+        for name, v in case["variants"].items():
+            if "unavailable" in v:
+                lines.append(f"| {name} | not measured: {v['unavailable']} | | | |")
+                continue
+            if name == OPEN:
+                lines.append(f"| {name} | {_ms(v['wall'])} | 0 | - | - |")
+                continue
+            c = v["cost_per_step_us"]["wall"]
+            lines.append(f"| {name} | {_ms(v['wall'])} | {c['median']:.1f} [{c['q1']:.1f}, {c['q3']:.1f}] | "
+                         f"{_ratio_text(v['ratio_to_all_levers'])} | {_ratio_text(v['ratio_to_drake'])} |")
+        lines.append("")
+    return lines
+
+
+def _bdsim_lines(sec):
+    lines = ["## 4. Against bdsim + roboticstoolbox-python (two-link computed torque, equal accuracy)", ""]
+    if not sec:
+        return lines + ["Not run in this configuration.", ""]
+    if "not_measured" in sec:
+        return lines + [f"Not measured: {sec['not_measured']}", ""]
+    v = sec["versions"]
+    chk = sec["physics_check"]
+    lines += [f"bdsim {v['bdsim']}, roboticstoolbox-python {v['roboticstoolbox-python']}, "
+              f"spatialmath-python {v['spatialmath-python']}, scipy {v['scipy']}. The bdsim diagram: "
+              "TIME -> FUNCTION (q_d, q_d', q_d'') -> SUM/GAIN servo -> rtb IDYN -> rtb FDYN (DHRobot, "
+              "point masses, gravity in the plane), integrated by scipy's solve_ivp.", "",
+              f"Physics cross-check over {chk['states']} random states (max abs difference, Drake vs rtb): "
+              f"M(q) {chk['mass_matrix']:.1e}, g(q) {chk['gravity']:.1e}, C(q,q')q' + g(q) {chk['bias']:.1e}; "
+              f"desired trajectory {chk['trajectory']:.1e}: "
+              f"{'agree' if sec['physics_agree'] else 'DISAGREE (no ratio reported)'}.", ""]
+    if "refused" in sec:
+        return lines + [sec["refused"], ""]
+    lines += [f"Accuracy: each run's positions within {sec['limit']:g} rad of the reference solution at 51 "
+              f"times over {sec['duration']:g} s (closed-form e'' + k_v e' + k_p e = 0; a Drake RK5 run at "
+              f"accuracy 1e-12 differs from it by {sec['reference_check']:.1e} rad). Each simulator and "
+              "method runs at the loosest tolerance of a ladder (1e-2 ... 1e-11; bdsim rtol = atol) that "
+              "meets the limit; the fastest passing setting of each is compared.", "",
+              "| simulator | setting | median wall [ms] | spread | max error [rad] |", "|---|---|---|---|---|"]
+    for key, c in sec["candidates"].items():
+        lines.append(f"| {c['simulator']} | {key.split(' | ', 1)[1]} | {_ms(c['wall'])} | "
+                     f"{c['wall']['spread']:.1%} | {c['max_error']:.1e} |")
+    lines += ["", f"Fastest bdsim setting: {sec['bdsim_best']}.", "",
+              "| ours | fastest setting | bdsim time / ours (median [quartiles]) |", "|---|---|---|"]
+    for name, s in sec["speedups"].items():
+        if s is None:
+            lines.append(f"| {name} | - | not measured |")
+        else:
+            lines.append(f"| {name} | {s['drake_setting'].split(' | ', 1)[1]} | {_ratio_text(s['bdsim_over_ours'])} |")
+    for name, why in (sec.get("unavailable") or {}).items():
+        lines.append(f"| {name} | not measured: {why} | |")
+    return lines + [""]
+
+
+def _scaling_lines(sec, plot_name):
+    lines = ["## 5. Scaling: controller cost per step against DOF", "",
+             f"Discrete plant at 1 kHz, {sec['duration']:g} s ({sec['steps']} steps); cost per step = "
+             "(closed - open) / steps, median over paired repetitions. 14 DOF = two 7-DOF arms in one "
+             "plant. Fit: cost = c n^p by least squares in log-log.", "",
+             "| controller | " + " | ".join(f"{n} DOF [us]" for n in (2, 7, 14)) + " | exponent p |",
+             "|---|---|---|---|---|"]
+    for name, by_dofs in sec["points"].items():
+        cells = []
+        for n in ("2", "7", "14"):
+            p = by_dofs.get(n)
+            if p is None:
+                cells.append("-")
+            elif "unavailable" in p:
+                cells.append("not measured")
+            else:
+                cells.append(f"{p['cost_per_step_us']:.1f} [{p['q1_us']:.1f}, {p['q3_us']:.1f}]")
+        fit = sec["fits"].get(name)
+        exponent = "-" if fit is None else f"{fit['exponent']:.2f}"
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {exponent} |")
+    lines.append("")
+    if plot_name:
+        lines += [f"![cost per step against DOF]({plot_name})", ""]
+    for item in sec.get("not_measured", []):
+        lines.append(f"- Not measured: {item}")
+    return lines + [""]
+
+
+def _profile_lines(sec):
+    lines = ["## Profiles (pyinstrument)", ""]
+    if "profiles" not in sec:
+        return lines + [f"Not measured: {sec.get('not_measured')}", ""]
+    for p in sec["profiles"]:
+        lines += [f"### {p['controller']}, {p['arm']}, {p['duration']:g} s at 1 kHz "
+                  f"(profile in `profiles/{p['file']}`)" if p["file"] else
+                  f"### {p['controller']}, {p['arm']}, {p['duration']:g} s at 1 kHz", "",
+                  "| function | self time [ms] | share |", "|---|---|---|"]
+        for t in p["top_self"]:
+            lines.append(f"| `{t['function']}` | {t['self_s'] * 1e3:.1f} | {t['share']:.1%} |")
+        lines.append("")
+    for item in sec.get("not_measured", []):
+        lines.append(f"- Not measured: {item}")
+    return lines + [""]
+
+
+def render(results: dict, *, plot_name: str | None = None, notes: str = "") -> str:
+    """The RESULTS.md text of one run."""
+    s = results["sections"]
+    lines = ["# drake_manip benchmarks", "",
+             f"Written by `make bench` (`python -m benchmarks.run`) on {results['finished']}; "
+             f"configuration `{results['config']['name']}`. Every number is from this one run; "
+             "ratios are paired per repetition (variants interleaved, order shuffled), then the median "
+             "and quartiles over the repetitions are given.", "", "## Machine", ""]
+    lines += _machine_lines(results) + ["", "## Targets (issue 6)", "",
+                                        "| target | bound | measured | met |", "|---|---|---|---|"]
+    for t in results["targets"]:
+        met = "not measured" if t["met"] is None else ("met" if t["met"] else "NOT met")
+        value = "-" if t["value"] is None else f"{t['value']:.3g}"
+        note = f" ({t['note']})" if t["note"] else ""
+        lines.append(f"| {t['target']} | {t['bound']} | {value} | {met}{note} |")
+    lines.append("")
+    if notes:
+        lines += [notes.strip(), ""]
+    if "controllers" in s:
+        lines += _controllers_lines(s["controllers"])
+    if "operational_space" in s:
+        osc = s["operational_space"]
+        lines += ["## 3. Operational space control, 7-DOF arm at 1 kHz", ""]
+        lines += ([f"Not measured: {osc['not_measured']}", ""] if "not_measured" in osc else
+                  [f"Real-time factor {osc['real_time_factor']['median']:.1f} "
+                   f"[{osc['real_time_factor']['q1']:.1f}, {osc['real_time_factor']['q3']:.1f}]", ""])
+    if "bdsim" in s:
+        lines += _bdsim_lines(s["bdsim"])
+    if "scaling" in s:
+        lines += _scaling_lines(s["scaling"], plot_name)
+    if "levers" in s:
+        lines += _levers_lines(s["levers"])
+    if "profile" in s:
+        lines += _profile_lines(s["profile"])
+    return "\n".join(lines).rstrip() + "\n"

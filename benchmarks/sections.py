@@ -1,0 +1,287 @@
+# The benchmark's sections: controllers against Drake's, speed levers, bdsim at equal accuracy, scaling.
+"""Each section function takes a :class:`benchmarks.run.Config` and returns a JSON-able dict.
+
+A section never reports a ratio between runs that do not compute the same thing:
+closed loops are checked against Drake's ``InverseDynamicsController`` on the final
+state, and the bdsim comparison against Drake's M(q), g(q) and trajectory and against
+the reference solution, before any ratio is formed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import accuracy, timing
+from .levers import LEVERS, lever_factory
+from .tasks import ArmSpec, TrackingTask, arm_with_dofs, build_loop, two_link_arm
+from .variants import (cpp_computed_torque, drake_inverse_dynamics, ours_computed_torque,
+                       python_servo_cpp_inverse_dynamics)
+
+__all__ = ["DRAKE", "OPEN", "OURS_CT", "arms", "bdsim_section", "controllers_section",
+           "levers_section", "operational_space_section", "scaling_section"]
+
+OPEN = "open loop (zero torque)"
+DRAKE = "Drake InverseDynamicsController (C++)"
+OURS_CT = "ours: ComputedTorqueController"
+OURS_CT_SAMPLED = "ours: ComputedTorqueController, sampled at 1 kHz"
+PY_CT = "Python computed torque, one LeafSystem (benchmarks.levers)"
+CPP_CT = "Drake primitives: MatrixGain servo + C++ InverseDynamics"
+PY_SERVO_CPP_ID = "ours: UnitMassServo + C++ InverseDynamics"
+
+PLANTS = {"discrete 1 kHz": 1e-3, "continuous": 0.0}
+SAME_LAW_TOLERANCE = {"discrete 1 kHz": 1e-6, "continuous": 1e-3}
+"""Largest final-position difference from Drake's controller (rad) for the same law."""
+SAMPLED_TOLERANCE = 1e-2
+"""A sampled controller holds its torque one period: its final state differs a little more."""
+
+
+def arms() -> dict[int, ArmSpec | None]:
+    """The arms of the benchmarks by number of joints: 2, 7 (a shipped 7-DOF model), 14 (two of it)."""
+    seven = arm_with_dofs(7)
+    return {2: two_link_arm(), 7: seven,
+            14: None if seven is None else ArmSpec(seven.model, copies=2)}
+
+
+def _closure(loop, duration, finals):
+    def run():
+        wall, cpu, simulator = loop.run(duration)
+        finals[loop.name] = loop.positions(simulator)
+        return wall, cpu
+
+    return run
+
+
+def _variant_table(factories: dict, task: TrackingTask, time_step: float):
+    """Builds the loops of the available variants; returns (loops, unavailable reasons)."""
+    loops, missing = {}, {}
+    for name, (factory, reason) in factories.items():
+        if reason is not None:
+            missing[name] = reason
+            continue
+        try:
+            loops[name] = build_loop(task, factory, time_step=time_step, name=name)
+        except Exception as err:  # a controller that cannot be built here is reported, not fatal
+            missing[name] = f"could not be built: {type(err).__name__}: {err}"
+    return loops, missing
+
+
+def _measure(loops: dict, duration: float, cfg, seed: int):
+    finals: dict = {}
+    runs = {name: _closure(loop, duration, finals) for name, loop in loops.items()}
+    samples = timing.interleaved(runs, repetitions=cfg.repetitions, warmup=cfg.warmup, seed=seed)
+    return samples, finals
+
+
+def controllers_section(cfg) -> dict:
+    """Issue 6 items 1 and 2: ours against Drake's controller, and everyone over the open-loop floor."""
+    ct, ct_reason = ours_computed_torque()
+    ct_sampled, _ = ours_computed_torque(sampling_period=1e-3)
+    cases, not_measured = [], []
+    for dofs, arm in arms().items():
+        if dofs == 14:
+            continue
+        if arm is None:
+            not_measured.append(f"{dofs}-DOF arm: no {dofs}-DOF model is shipped in models/ yet")
+            continue
+        task = TrackingTask.for_arm(arm)
+        for plant_kind, time_step in PLANTS.items():
+            factories = {OPEN: (None, None), DRAKE: (drake_inverse_dynamics, None),
+                         OURS_CT: (ct, ct_reason)}
+            if time_step > 0.0:
+                factories[OURS_CT_SAMPLED] = (ct_sampled, ct_reason)
+            factories[PY_CT] = (lever_factory(), None)
+            loops, missing = _variant_table(factories, task, time_step)
+            samples, finals = _measure(loops, cfg.duration, cfg, seed=dofs)
+            variants = {}
+            for name, loop in loops.items():
+                s = samples[name].summary()
+                entry = {"wall": s["wall"], "cpu": s["cpu"], "repetitions": s["n"],
+                         "real_time_factor": cfg.duration / s["wall"]["median"]}
+                if name != OPEN:
+                    diff = float(np.abs(finals[name] - finals[DRAKE]).max())
+                    tol = SAMPLED_TOLERANCE if name == OURS_CT_SAMPLED else SAME_LAW_TOLERANCE[plant_kind]
+                    entry["final_difference_from_drake"] = diff
+                    entry["same_result"] = diff <= tol
+                    entry["ratio_to_drake"] = (timing.paired(samples[name], samples[DRAKE])
+                                               if diff <= tol else None)
+                    entry["overhead_over_open_loop"] = timing.paired(
+                        samples[name], samples[OPEN], how="overhead")
+                variants[name] = entry
+            for name, reason in missing.items():
+                variants[name] = {"unavailable": reason}
+            steps = int(round(cfg.duration / time_step)) if time_step > 0 else None
+            cases.append({"arm": arm.label, "dofs": dofs, "plant": plant_kind,
+                          "duration": cfg.duration, "steps": steps, "variants": variants})
+    return {"cases": cases, "not_measured": not_measured}
+
+
+def levers_section(cfg) -> dict:
+    """Issue 6 "How to get there": each lever's effect, as the ratio to the implementation with all levers."""
+    ct, ct_reason = ours_computed_torque()
+    out = []
+    for dofs, arm in arms().items():
+        if dofs == 14 or arm is None:
+            continue
+        task = TrackingTask.for_arm(arm)
+        factories = {OPEN: (None, None), DRAKE: (drake_inverse_dynamics, None)}
+        for name, switches in LEVERS.items():
+            factories[name] = (lever_factory(**switches), None)
+        factories[PY_SERVO_CPP_ID] = (python_servo_cpp_inverse_dynamics, None)
+        factories[CPP_CT] = (cpp_computed_torque, None)
+        factories[OURS_CT] = (ct, ct_reason)
+        loops, missing = _variant_table(factories, task, 1e-3)
+        samples, finals = _measure(loops, cfg.lever_duration, cfg, seed=100 + dofs)
+        steps = int(round(cfg.lever_duration / 1e-3))
+        base = samples["all levers"]
+        variants = {}
+        for name in loops:
+            s = samples[name].summary()
+            entry = {"wall": s["wall"], "cpu": s["cpu"]}
+            if name != OPEN:
+                diff = float(np.abs(finals[name] - finals[DRAKE]).max())
+                entry["final_difference_from_drake"] = diff
+                entry["ratio_to_all_levers"] = timing.paired(samples[name], base)
+                entry["ratio_to_drake"] = timing.paired(samples[name], samples[DRAKE])
+                per_step = timing.paired(samples[name], samples[OPEN], how="difference")
+                entry["cost_per_step_us"] = {k: {q: v * 1e6 / steps for q, v in d.items()
+                                                 if q != "spread"}
+                                             for k, d in per_step.items()}
+            variants[name] = entry
+        for name, reason in missing.items():
+            variants[name] = {"unavailable": reason}
+        out.append({"arm": arm.label, "dofs": dofs, "plant": "discrete 1 kHz",
+                    "duration": cfg.lever_duration, "steps": steps, "variants": variants})
+    return {"cases": out}
+
+
+def scaling_section(cfg) -> dict:
+    """Issue 6 item 5: controller cost per step for 2, 7 and 14 joints, and the fitted exponent."""
+    ct, ct_reason = ours_computed_torque()
+    controllers = {DRAKE: (drake_inverse_dynamics, None), OURS_CT: (ct, ct_reason),
+                   PY_CT: (lever_factory(), None), CPP_CT: (cpp_computed_torque, None)}
+    points, not_measured = {}, []
+    steps = int(round(cfg.scaling_duration / 1e-3))
+    for dofs, arm in arms().items():
+        if arm is None:
+            not_measured.append(f"{dofs} DOF: no 7-DOF model is shipped in models/ yet")
+            continue
+        task = TrackingTask.for_arm(arm)
+        loops, missing = _variant_table({OPEN: (None, None), **controllers}, task, 1e-3)
+        samples, _ = _measure(loops, cfg.scaling_duration, cfg, seed=200 + dofs)
+        for name in controllers:
+            if name in missing:
+                points.setdefault(name, {})[dofs] = {"unavailable": missing[name]}
+                continue
+            d = timing.paired(samples[name], samples[OPEN], how="difference")["wall"]
+            points.setdefault(name, {})[dofs] = {
+                "arm": arm.label, "cost_per_step_us": d["median"] * 1e6 / steps,
+                "q1_us": d["q1"] * 1e6 / steps, "q3_us": d["q3"] * 1e6 / steps,
+                "open_loop_per_step_us": samples[OPEN].summary()["wall"]["median"] * 1e6 / steps}
+    fits = {}
+    for name, by_dofs in points.items():
+        xs = [n for n, p in by_dofs.items() if "cost_per_step_us" in p and p["cost_per_step_us"] > 0]
+        if len(xs) >= 2:
+            ys = [by_dofs[n]["cost_per_step_us"] for n in xs]
+            slope, intercept = np.polyfit(np.log(xs), np.log(ys), 1)
+            fits[name] = {"exponent": float(slope), "coefficient_us": float(np.exp(intercept)),
+                          "dofs": xs}
+    return {"points": {k: {str(n): p for n, p in v.items()} for k, v in points.items()},
+            "fits": fits, "steps": steps, "duration": cfg.scaling_duration,
+            "not_measured": not_measured}
+
+
+def operational_space_section(cfg) -> dict:
+    """Issue 6 item 3: operational space control of the 7-DOF arm at 1 kHz, real-time factor."""
+    try:
+        import drake_manip.operational_space  # noqa: F401
+    except ImportError as err:
+        return {"not_measured": f"drake_manip.operational_space is not importable ({err})"}
+    return {"not_measured": "the operational-space benchmark is not wired to its controller yet"}
+
+
+def bdsim_section(cfg) -> dict:
+    """Issue 6 item 4: the two-link computed-torque task in bdsim and in Drake, at equal accuracy."""
+    from . import bdsim_task
+
+    reason = bdsim_task.unavailable()
+    if reason is not None:
+        return {"not_measured": f"bdsim is not installed: {reason}"}
+    task = TrackingTask.for_arm(two_link_arm())
+    robot = bdsim_task.rtb_two_link_arm()
+    check = bdsim_task.physics_check(task, robot)
+    agree = all(check[k] <= 1e-9 * max(1.0, check["scale"][k])
+                for k in ("mass_matrix", "gravity", "bias", "trajectory"))
+    result = {"physics_check": check, "physics_agree": agree, "limit": cfg.accuracy_limit,
+              "duration": cfg.bdsim_duration, "versions": bdsim_task.versions()}
+    if not agree:
+        result["refused"] = "bdsim's arm or trajectory differs from Drake's: no ratio reported"
+        return result
+    times = accuracy.sample_times(cfg.bdsim_duration)
+    ct, ct_reason = ours_computed_torque()
+    factories = {DRAKE: (drake_inverse_dynamics, None), OURS_CT: (ct, ct_reason),
+                 PY_CT: (lever_factory(), None)}
+    loops, missing = _variant_table(factories, task, 0.0)
+    result["unavailable"] = missing
+    result["reference_check"] = accuracy.reference_check(loops[DRAKE], times)
+    bd = bdsim_task.BdsimLoop(task, robot)
+    settings = {"bdsim": accuracy.bdsim_settings(bd, times, limit=cfg.accuracy_limit,
+                                                 ladder=cfg.ladder)}
+    for name, loop in loops.items():
+        settings[name] = accuracy.drake_settings(loop, times, limit=cfg.accuracy_limit,
+                                                 ladder=cfg.ladder)
+    result["settings"] = settings
+    from pydrake.systems.analysis import SimulatorConfig
+
+    runs, errors = {}, {}
+
+    def drake_run(loop, scheme, tol, key):
+        config = SimulatorConfig(integration_scheme=scheme, accuracy=tol)
+
+        def run():
+            wall, cpu, q = loop.sampled_run(times, config)
+            errors.setdefault(key, []).append(accuracy.max_error(q, task, times))
+            return wall, cpu
+        return run
+
+    def bdsim_run(solver, tol, key):
+        def run():
+            wall, cpu, q = bd.sampled_run(times, solver=solver, rtol=tol, atol=tol)
+            errors.setdefault(key, []).append(accuracy.max_error(q, task, times))
+            return wall, cpu
+        return run
+
+    owner = {}
+    for simulator, per_method in settings.items():
+        for method, found in per_method.items():
+            if found["tolerance"] is None:
+                continue
+            key = f"{simulator} | {method} at {found['tolerance']:g}"
+            owner[key] = simulator
+            runs[key] = (bdsim_run(method, found["tolerance"], key) if simulator == "bdsim"
+                         else drake_run(loops[simulator], method, found["tolerance"], key))
+    samples = timing.interleaved(runs, repetitions=cfg.bdsim_repetitions, warmup=cfg.warmup,
+                                 seed=300)
+    candidates = {}
+    for key, s in samples.items():
+        summary = s.summary()
+        candidates[key] = {"simulator": owner[key], "wall": summary["wall"], "cpu": summary["cpu"],
+                           "max_error": float(max(errors[key])),
+                           "within_limit": bool(max(errors[key]) <= cfg.accuracy_limit)}
+    result["candidates"] = candidates
+
+    def best(simulator):
+        keys = [k for k, c in candidates.items() if c["simulator"] == simulator and c["within_limit"]]
+        return min(keys, key=lambda k: candidates[k]["wall"]["median"]) if keys else None
+
+    bdsim_best = best("bdsim")
+    result["bdsim_best"] = bdsim_best
+    speedups = {}
+    for name in loops:
+        ours = best(name)
+        if ours is None or bdsim_best is None:
+            speedups[name] = None
+            continue
+        speedups[name] = {"drake_setting": ours,
+                          "bdsim_over_ours": timing.paired(samples[bdsim_best], samples[ours])}
+    result["speedups"] = speedups
+    return result
