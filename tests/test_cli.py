@@ -56,6 +56,7 @@ def svg_text(data: bytes) -> str:
 
 def test_list_shows_every_registered_figure(capsys):
     figs = registry.all_figures()
+    assert figs
     assert cli.main(["list"]) == 0
     out = capsys.readouterr().out
     for f in figs:
