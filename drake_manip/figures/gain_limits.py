@@ -32,7 +32,7 @@ step) of the design's is taken as behaving as designed.
 The rule for sampling, with omega_sampling = 2 pi / T, is not conservative
 for this design: the sampled PD loop with zeta = 1 is unstable from omega T = 1,
 i.e. at 0.80 omega_s / 5 (``stable_up_to_ratio`` in the notes), and strays
-by more than 10 % of the step from about 0.35 omega_s / 5; the delay and
+by more than 10 % of the step from about 0.38 omega_s / 5; the delay and
 resonance rules leave the response within about 10 % of the design at their
 limit.
 """
