@@ -52,7 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
-from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces_
+from pydrake.multibody.tree import MultibodyForces_
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -61,8 +61,7 @@ from . import _linalg
 from ._checks import as_gain_vector, check_positive, check_sampling_period
 from .control_model import ControlModel, actuation_pseudoinverse, check_control_model
 from .servo import servo_gains
-from .orientation import relative_rotation_vector
-from .task_space import POSE_SIZE, OperationalTask, task_kinematics
+from .task_space import POSE_SIZE, OperationalTask, TaskFrame
 
 __all__ = [
     "DEFAULT_SINGULARITY_THRESHOLD",
@@ -270,10 +269,8 @@ def operational_space_terms(plant, context, task, *,
     Returns:
         An :class:`OperationalSpaceTerms`.
     """
-    frame = task.find_frame(plant)
-    point = np.asarray(task.point)
     S = task.selection
-    _, _, J6, A6 = task_kinematics(plant, context, frame, point)
+    _, J6, A6 = TaskFrame(plant, task).kinematics(context)
     J, Jdot_v = S @ J6, S @ A6
     M = plant.CalcMassMatrix(context)
     h, g = _bias_and_gravity(plant, context, MultibodyForces_[float](plant))
@@ -300,17 +297,9 @@ class _Law:
         self.scalar = T is float
         self.plant = plant
         self.task = task
-        self.frame = task.find_frame(plant)
-        self.W = plant.world_frame()
-        self.point = np.asarray(task.point)
-        self.has_point = bool(np.any(self.point != 0.0))
+        self.frame = TaskFrame(plant, task)
         S = task.selection
-        self.S = S
         m = task.num_axes
-        # Axis-aligned tasks pick rows instead of multiplying by S.
-        picks = [int(np.flatnonzero(row)[0]) for row in S if np.count_nonzero(row) == 1]
-        self.rows = np.array(picks) if len(picks) == m and np.all(np.abs(S).sum(axis=1) == 1) else None
-        self.full = self.rows is not None and m == 6 and np.array_equal(self.rows, np.arange(6))
         self.nq = plant.num_positions()
         self.nv = plant.num_velocities()
         self.posture = posture
@@ -333,38 +322,6 @@ class _Law:
         self.ones = np.ones(m)
         self.eye = np.eye(m)
 
-    def select(self, v6):
-        """S v6 for a 6-vector or a 6 x n matrix."""
-        if self.full:
-            return v6
-        if self.rows is not None:
-            return v6[self.rows]
-        return self.S @ v6
-
-    def kinematics(self, c):
-        """(X_WE, J6, A6) of the task frame at the control model context c."""
-        plant = self.plant
-        X = self.frame.CalcPoseInWorld(c)
-        J6 = plant.CalcJacobianSpatialVelocity(
-            c, JacobianWrtVariable.kV, self.frame, self.point, self.W, self.W)
-        A6 = plant.CalcBiasSpatialAcceleration(
-            c, JacobianWrtVariable.kV, self.frame, self.point, self.W, self.W).get_coeffs()
-        return X, J6, A6
-
-    def errors(self, X, J6, v, x_desired, V_desired):
-        """(e, e') on the task axes: S [e_o; p - p_d] and S (J v - V_d)."""
-        p = X.translation()
-        if self.has_point:
-            p = p + X.rotation().matrix() @ self.point
-        qd = x_desired[:4]
-        qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
-        e_o = relative_rotation_vector(X.rotation().ToQuaternion().wxyz(), qd)
-        e6 = np.concatenate([e_o, p - x_desired[4:]])
-        V6 = J6 @ v
-        if V_desired is not None:
-            V6 = V6 - V_desired
-        return self.select(e6), self.select(V6)
-
     def _scaling(self, diag):
         """d of :func:`task_scaling` from the diagonal of J M^-1 J^T (floats)."""
         if not self.mixed:
@@ -378,9 +335,9 @@ class _Law:
     def torque(self, c, J6, A6, f_prime, q_posture, task_force):
         """tau = M a_0 + h + J^T Lambda (F' - J' v - J a_0) [+ J^T F_force], saturated."""
         plant = self.plant
-        J = self.select(J6)
+        J = self.frame.select(J6)
         r = f_prime * self.motion_mask if len(self.force_rows) else f_prime
-        r = r - self.select(A6)
+        r = r - self.frame.select(A6)
         M = plant.CalcMassMatrix(c)
         plant.CalcForceElementsContribution(c, self.forces)
         tau = plant.CalcInverseDynamics(c, self.zero_v, self.forces)
@@ -682,7 +639,7 @@ def OperationalSpaceDecoupling_(T):
 
         def _tau(self, context):
             c = self._control_context(context)
-            _, J6, A6 = self._law.kinematics(c)
+            _, J6, A6 = self._law.frame.kinematics(c)
             q0, F = self._posture_and_force(context)
             return self._law.torque(c, J6, A6, self._accel.Eval(context), q0, F)
 
@@ -790,20 +747,20 @@ def OperationalSpaceController_(T):
         def _calc_error(self, context, output):
             law = self._law
             c = self._control_context(context)
-            X, J6, _ = law.kinematics(c)
-            e, edot = law.errors(X, J6, self._control_model.GetVelocities(c),
+            X, J6, _ = law.frame.kinematics(c)
+            e, edot = law.frame.errors(X, J6, self._control_model.GetVelocities(c),
                                  self._pose_d.Eval(context), self._desired_velocity(context))
             output.SetFromVector(np.concatenate([e, edot]))
 
         def _tau(self, context):
             law = self._law
             c = self._control_context(context)
-            X, J6, A6 = law.kinematics(c)
-            e, edot = law.errors(X, J6, self._control_model.GetVelocities(c),
+            X, J6, A6 = law.frame.kinematics(c)
+            e, edot = law.frame.errors(X, J6, self._control_model.GetVelocities(c),
                                  self._pose_d.Eval(context), self._desired_velocity(context))
             f = -self._kv * edot - self._kp * e
             if self._acceleration_d.HasValue(context):
-                f = f + law.select(self._acceleration_d.Eval(context))
+                f = f + law.frame.select(self._acceleration_d.Eval(context))
             q0, F = self._posture_and_force(context)
             return law.torque(c, J6, A6, f, q0, F)
 

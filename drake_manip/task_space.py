@@ -56,6 +56,7 @@ __all__ = [
     "AXIS_NAMES",
     "POSE_SIZE",
     "OperationalTask",
+    "TaskFrame",
     "TaskKinematics",
     "TaskKinematics_",
     "TaskSpaceServo",
@@ -63,7 +64,6 @@ __all__ = [
     "pose_error",
     "pose_from_vector",
     "pose_vector",
-    "task_kinematics",
 ]
 
 AXIS_NAMES = ("rx", "ry", "rz", "x", "y", "z")
@@ -232,26 +232,87 @@ def pose_error(x, x_desired) -> np.ndarray:
     return np.concatenate([relative_rotation_vector(qa, qd), x[4:] - xd[4:]])
 
 
-def task_kinematics(plant, context, frame, point):
-    """Orientation, position, spatial Jacobian and bias acceleration of point P of ``frame``.
+class TaskFrame:
+    """An :class:`OperationalTask` resolved in one plant: its kinematics and errors.
+
+    Holds the task frame of ``plant`` (of any scalar type) and evaluates, at a
+    Context of that plant, the pose X_WE, the spatial Jacobian J (V_WE = J v)
+    and the bias J' v, and the task errors against a desired pose.  The
+    controllers of :mod:`drake_manip.operational_space` and
+    :mod:`drake_manip.jacobian_transpose` are built on it.
 
     Args:
-        plant: A MultibodyPlant (any scalar type).
-        context: Its Context, holding q and v.
-        frame: The task frame E.
-        point: p_EP (length 3).
+        plant: A finalized MultibodyPlant.
+        task: The :class:`OperationalTask`.
 
-    Returns:
-        ``(R_WE, p_WP, J, A_bias)``: E's orientation (a ``RotationMatrix``), P's
-        position, the 6 x nv Jacobian with V_WE = J v ([w_WE; v_WP]), and the
-        6-vector J' v ([alpha; a] bias, so that A_WE = J v' + J' v).
+    Raises:
+        ValueError: The task's frame is not in the plant.
     """
-    W = plant.world_frame()
-    X = frame.CalcPoseInWorld(context)
-    J = plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kV, frame, point, W, W)
-    A_bias = plant.CalcBiasSpatialAcceleration(
-        context, JacobianWrtVariable.kV, frame, point, W, W).get_coeffs()
-    return X.rotation(), X.multiply(point), J, A_bias
+
+    def __init__(self, plant, task):
+        if not isinstance(task, OperationalTask):
+            raise ValueError(f"task must be an OperationalTask, got {type(task).__name__}")
+        self.plant = plant
+        self.task = task
+        self.frame = task.find_frame(plant)
+        self.world = plant.world_frame()
+        self.point = np.asarray(task.point)
+        self.has_point = bool(np.any(self.point != 0.0))
+        S = task.selection
+        self.S = S
+        m = task.num_axes
+        # Axis-aligned tasks pick rows instead of multiplying by S.
+        aligned = bool(np.all(np.count_nonzero(S, axis=1) == 1) and np.all(np.abs(S).sum(axis=1) == 1))
+        self.rows = np.array([int(np.flatnonzero(row)[0]) for row in S]) if aligned else None
+        self.full = aligned and m == 6 and np.array_equal(self.rows, np.arange(6))
+
+    @property
+    def num_axes(self) -> int:
+        return self.task.num_axes
+
+    def select(self, spatial):
+        """S times a 6-vector or a 6 x n matrix."""
+        if self.full:
+            return spatial
+        if self.rows is not None:
+            return spatial[self.rows]
+        return self.S @ spatial
+
+    def kinematics(self, context):
+        """(X_WE, J6, A6): E's pose in the world (rotation of E, origin of E), the
+        6 x nv Jacobian [w_WE; v_WP] = J6 v and the bias J6' v ([alpha; a])."""
+        plant = self.plant
+        X = self.frame.CalcPoseInWorld(context)
+        J6 = plant.CalcJacobianSpatialVelocity(
+            context, JacobianWrtVariable.kV, self.frame, self.point, self.world, self.world)
+        A6 = plant.CalcBiasSpatialAcceleration(
+            context, JacobianWrtVariable.kV, self.frame, self.point, self.world,
+            self.world).get_coeffs()
+        return X, J6, A6
+
+    def position(self, X):
+        """p_WP of the task point from E's pose."""
+        if self.has_point:
+            return X.translation() + X.rotation().matrix() @ self.point
+        return X.translation()
+
+    def pose_vector(self, X):
+        """[qw, qx, qy, qz, x, y, z] of E's orientation and the task point."""
+        return np.concatenate([X.rotation().ToQuaternion().wxyz(), self.position(X)])
+
+    def spatial_error(self, X, x_desired):
+        """[e_o; p_WP - p_d] (6) against a desired pose vector."""
+        qd = x_desired[:4]
+        qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
+        e_o = relative_rotation_vector(X.rotation().ToQuaternion().wxyz(), qd)
+        return np.concatenate([e_o, self.position(X) - x_desired[4:]])
+
+    def errors(self, X, J6, v, x_desired, V_desired=None):
+        """(e, e') on the task axes: S [e_o; p - p_d] and S (J6 v - V_d)."""
+        V6 = J6 @ v
+        if V_desired is not None:
+            V6 = V6 - V_desired
+        return self.select(self.spatial_error(X, x_desired)), self.select(V6)
 
 
 @TemplateSystem.define("TaskKinematics_", T_list=[float, AutoDiffXd])
@@ -280,8 +341,7 @@ def TaskKinematics_(T):
             if not isinstance(task, OperationalTask):
                 raise ValueError(f"task must be an OperationalTask, got {type(task).__name__}")
             self._task = task
-            self._frame = task.find_frame(control_model)
-            self._point = np.asarray(task.point)
+            self._frame = TaskFrame(control_model, task)
             nx = control_model.num_positions() + control_model.num_velocities()
             self._state = self.DeclareVectorInputPort("estimated_state", nx)
             self._declare_control_model(control_model, self._state)
@@ -310,17 +370,12 @@ def TaskKinematics_(T):
 
         def _calc_pose(self, context, output):
             c = self._control_context(context)
-            X = self._frame.CalcPoseInWorld(c)
-            p = X.multiply(self._point) if np.any(self._point != 0.0) else X.translation()
-            q = X.rotation().ToQuaternion().wxyz()
-            output.SetFromVector(np.concatenate([q, p]))
+            output.SetFromVector(self._frame.pose_vector(self._frame.frame.CalcPoseInWorld(c)))
 
         def _calc_velocity(self, context, output):
             c = self._control_context(context)
-            W = self._control_model.world_frame()
-            J = self._control_model.CalcJacobianSpatialVelocity(
-                c, JacobianWrtVariable.kV, self._frame, self._point, W, W)
-            output.SetFromVector(J @ self._control_model.GetVelocities(c))
+            _, J6, _ = self._frame.kinematics(c)
+            output.SetFromVector(J6 @ self._control_model.GetVelocities(c))
 
     return Impl
 
