@@ -1,0 +1,179 @@
+# Fig 7.19: joint-space dynamic control (computed torque), exact and with a wrong model (7.63-7.68).
+"""Joint-space dynamic control (section 7.6.2, Fig 7.19).
+
+The two-link arm under gravity, with joint friction, tracks a quintic joint
+trajectory with the computed-torque controller
+
+    tau' = q''_d - k'_v (q' - q'_d) - k'_p (q - q_d)   (7.67)
+    tau  = M^(q) tau' + v^(q, q') + g^(q)             (7.64)
+
+Compared with the chapter:
+
+- perfect model, starting off the trajectory: each joint's error follows its
+  own e'' + k'_v e' + k'_p e = 0 (7.68), in closed form;
+- the linearized closed loop (Drake's ``Linearize`` of the whole Diagram with
+  the continuous plant) has the designed poles -zeta omega +- i omega sqrt(1 - zeta^2);
+- control model with every mass 20% high and no friction: the motion is the
+  solution of (7.65), q'' = M^-1 [M^ tau' + (v^ - v) + (g^ - g)] - M^-1 b q',
+  integrated independently (RK4 on the closed forms of 7.53);
+- Drake's C++ ``InverseDynamicsController`` with the same gains in the same
+  loop gives the same motion;
+- independent PD with gravity compensation at the same frequency tracks worse
+  than computed torque even with the wrong model.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.controllers import InverseDynamicsController
+from pydrake.systems.framework import InputPortSelection, OutputPortSelection
+from pydrake.systems.primitives import Linearize
+
+from ..gains import analyze_second_order
+from ..joint_loops import build_computed_torque_loop, build_independent_pd_loop
+from ..models import make_plant
+from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..trajectories import quintic_segment
+from ..two_link import two_link_terms
+from . import Comparison, Figure, FigureRun, register
+from ._one_dof import duration_or_default, integrate_rk4, omega_option, zeta_option
+
+__all__ = ["FIGURE", "predict_7_65", "run"]
+
+PRECISE = dict(integrator="runge_kutta5", accuracy=1e-10)
+DAMPING = (0.4, 0.25)
+Q_START = np.array([-0.3, 0.6])
+Q_GOAL = np.array([0.9, -0.4])
+T_MOVE = 1.5
+E0 = np.array([0.1, -0.1])
+MASS_SCALE = 1.2
+
+
+def predict_7_65(trajectory, params, estimates, kp, kv, x0, duration, step=1e-3):
+    """Integrates (7.65) with the closed forms of (7.53) (RK4), an independent prediction.
+
+    q'' = M^-1 [M^ tau' + (v^ - v) + (g^ - g) - b q'], tau' of (7.67).
+
+    Returns:
+        ``(t, x)`` with x = [q; q'].
+    """
+    velocity, acceleration = trajectory.derivative(1), trajectory.derivative(2)
+    t_end = trajectory.end_time()
+    q_end = trajectory.value(t_end).ravel()
+    b = np.asarray(params.damping)
+
+    def rate(t, x):
+        q, w = x[:2], x[2:]
+        if t <= t_end:
+            qd = trajectory.value(t).ravel()
+            wd, ad = velocity.value(t).ravel(), acceleration.value(t).ravel()
+        else:
+            qd, wd, ad = q_end, np.zeros(2), np.zeros(2)
+        tau_prime = ad - kv * (w - wd) - kp * (q - qd)
+        true, est = two_link_terms(q, w, params), two_link_terms(q, w, estimates)
+        rhs = est.M @ tau_prime + (est.v - true.v) + (est.g - true.g) - b * w
+        return np.concatenate([w, np.linalg.solve(true.M, rhs)])
+
+    return integrate_rk4(rate, x0, duration, step, breaks=(t_end,))
+
+
+def _error(result):
+    return result["state"].values[:, :2] - result["desired"].values[:, :2]
+
+
+def run(duration=None, omega=None, zeta=None) -> FigureRun:
+    """Computed torque with a perfect and a wrong model, against (7.65-7.68) and Drake's controller."""
+    duration = duration_or_default(duration, FIGURE.default_duration)
+    omega = omega_option(omega, 6.0)
+    zeta = zeta_option(zeta, 0.7)
+    kp, kv = np.full(2, omega**2), np.full(2, 2 * zeta * omega)
+    trajectory = quintic_segment(0.0, T_MOVE, Q_START, Q_GOAL)
+    plant_params = dict(damping=DAMPING)
+    perfect = build_computed_torque_loop(plant_params=plant_params, kp=kp, kv=kv,
+                                         desired=trajectory, name="Fig 7.19 computed torque")
+    wrong = build_computed_torque_loop(plant_params=plant_params, kp=kp, kv=kv,
+                                       mass_scale=MASS_SCALE, include_damping=False,
+                                       desired=trajectory,
+                                       name="Fig 7.19 computed torque, 20% mass error, no friction")
+    drake_model, _ = make_plant("two_link_arm", **plant_params)
+    drake = build_computed_torque_loop(
+        plant_params=plant_params, control_model=drake_model, desired=trajectory,
+        controller=InverseDynamicsController(drake_model, kp, np.zeros(2), kv, True),
+        name="Fig 7.19 with Drake's InverseDynamicsController")
+    independent = build_independent_pd_loop(plant_params=plant_params, omega=omega, zeta=zeta,
+                                            nominal_positions=Q_START, desired=trajectory,
+                                            gravity_compensation=True, coupling=False,
+                                            name="independent PD + g^(q)")
+    x_off = dict(positions=Q_START + E0)
+    results = dict(perfect=perfect.simulate(duration, **x_off, **PRECISE),
+                   model_error=wrong.simulate(duration, positions=Q_START, **PRECISE),
+                   drake=drake.simulate(duration, **x_off, **PRECISE),
+                   independent_pd=independent.simulate(duration, positions=Q_START, **PRECISE))
+
+    s = results["perfect"]["state"]
+    e = _error(results["perfect"])
+    unit = analyze_second_order(1.0, 2 * zeta * omega, omega**2)
+    e_pred = np.column_stack([unit.response(s.time, E0[i], 0.0) for i in range(2)])  # (7.68)
+
+    context = perfect.create_context(positions=Q_START, velocities=[0.0, 0.0])
+    # At rest on the trajectory's start (q_d = Q_START, q'_d = q''_d = 0 for t <= 0).
+    poles = np.linalg.eigvals(Linearize(perfect.diagram, context, InputPortSelection.kNoInput,
+                                        OutputPortSelection.kNoOutput).A())
+    designed = np.array([-zeta * omega + sgn * omega * np.sqrt(complex(zeta**2 - 1))
+                         for sgn in (1, -1) for _ in range(2)])
+    pole_error = float(max(np.min(np.abs(designed - p)) for p in poles))
+
+    params = wrong.info["params"]
+    estimates = wrong.info["estimates"]
+    t_pred, x_pred = predict_7_65(trajectory, params, estimates, kp, kv,
+                                  np.concatenate([Q_START, [0.0, 0.0]]), duration)
+    sw = results["model_error"]["state"]
+    model_gap = float(np.max(np.abs(sw.at(t_pred) - x_pred)))
+    drake_gap = float(np.max(np.abs(results["drake"]["state"].at(s.time) - s.values)))
+    peak_ct = float(np.max(np.abs(_error(results["model_error"]))))
+    peak_pd = float(np.max(np.abs(_error(results["independent_pd"]))))
+
+    comparisons = [
+        Comparison("perfect model: max |e_i - closed form of (7.68)| [rad]", 0.0,
+                   float(np.max(np.abs(e - e_pred))), 1e-6, "=", "7.66-7.68"),
+        Comparison("perfect model: max |pole of Linearize - designed pole| [rad/s]", 0.0,
+                   pole_error, 1e-9, "=", "7.68"),
+        Comparison("20% mass error, no friction: max |x - (7.65) integrated| [rad, rad/s]", 0.0,
+                   model_gap, 1e-6, "=", "7.65"),
+        Comparison("Drake's InverseDynamicsController, same gains: max |x - ours| [rad, rad/s]",
+                   0.0, drake_gap, 1e-6, "=", "7.64, 7.67"),
+        Comparison("peak tracking error [rad]: computed torque (20% error) < independent PD + g^",
+                   peak_pd, peak_ct, 0.0, "<", "7.64 vs 7.59"),
+    ]
+
+    def plot(fig):
+        ax = fig.add_subplot(1, 2, 1)
+        for i in range(2):
+            plot_simulated(ax, s.time, e[:, i], f"e{i + 1}, perfect model")
+            plot_prediction(ax, s.time, e_pred[:, i], "(7.68) closed form" if i == 0 else None)
+        finish_axes(ax, "joint error e = q - q_d [rad]", fontsize=6,
+                    title=f"perfect model, omega = {omega:g}, zeta = {zeta:g}")
+        ax = fig.add_subplot(1, 2, 2)
+        ew, ep = _error(results["model_error"]), _error(results["independent_pd"])
+        tw, tp = sw.time, results["independent_pd"]["state"].time
+        xd_pred = x_pred[:, :2] - results["model_error"]["desired"].at(t_pred)[:, :2]
+        for i in range(2):
+            plot_simulated(ax, tw, ew[:, i], f"e{i + 1}, computed torque, masses +20%, no friction")
+            plot_simulated(ax, tp, ep[:, i], f"e{i + 1}, independent PD + g^", alpha=0.7)
+            plot_prediction(ax, t_pred, xd_pred[:, i], "(7.65) integrated" if i == 0 else None)
+        finish_axes(ax, "joint error e = q - q_d [rad]", fontsize=6, title="model error vs no model")
+
+    return FigureRun(
+        diagram=perfect.diagram, results=results, comparisons=comparisons, plot=plot,
+        notes=dict(omega=omega, zeta=zeta, kp_prime=kp, kv_prime=kv, q_start=Q_START,
+                   q_goal=Q_GOAL, t_move=T_MOVE, initial_error=E0, mass_scale=MASS_SCALE,
+                   damping=DAMPING, estimates=dataclasses.asdict(estimates),
+                   poles=[str(p) for p in poles], **PRECISE))
+
+
+FIGURE = register(Figure(
+    name="fig7_19", number="7.19", title="Joint-space dynamic control (computed torque)",
+    section="7.6", equations=("7.63", "7.64", "7.65", "7.66", "7.67", "7.68"),
+    run=run, options=("omega", "zeta"), default_duration=3.0))
