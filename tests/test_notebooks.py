@@ -31,7 +31,8 @@ def kernel_specs(tmp_path_factory):
 
 def test_the_notebooks_are_there():
     names = [p.name for p in NOTEBOOKS]
-    assert "01_one_dof_control.ipynb" in names
+    assert names == ["01_one_dof_control.ipynb", "02_joint_space_control.ipynb",
+                     "03_operational_space_control.ipynb"]
     for path in NOTEBOOKS:
         text = path.read_text()
         assert "DRAKE_MANIP_TEST" in text, f"{path.name} does not shorten its runs under test"
