@@ -31,7 +31,6 @@ from pydrake.systems.primitives import ConstantVectorSource, Gain
 from ..actuation import GearReduction, reflected_inertias
 from ..gains import analyze_second_order
 from ..measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
-from ..measurements import overshoot
 from ..models import make_plant
 from ..pd import PDController
 from ..plotting import finish_axes, plot_prediction, plot_simulated
@@ -86,6 +85,17 @@ def _measured_omega_zeta(t, x, xdot, rest):
     return wd / math.sqrt(1.0 - z * z), z
 
 
+def _peak_overshoot(state) -> float:
+    """The first peak's excursion past the goal, as a fraction of the step (cubic-interpolated)."""
+    _, peaks = extrema(state.time, state["x"], state["xdot"])
+    return float((peaks[0] - STEP) / STEP) if peaks.size else float("nan")
+
+
+def _designed_overshoot(zeta: float) -> float:
+    """exp(-pi zeta / sqrt(1 - zeta^2)), the step overshoot of (7.22) from rest."""
+    return math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta)) if zeta < 1.0 else 0.0
+
+
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Runs the three designs of Fig 7.15 and compares them with (7.50-7.52)."""
     duration = duration_or_default(duration, FIGURE.default_duration)
@@ -125,15 +135,14 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         Comparison("effective inertia M = I_L + eta^2 I_m [kg]", i_eff, M, 1e-9, "=", "7.50"),
         Comparison("gains from I_eff: max |x - designed response| [m]", 0.0,
                    float(np.max(np.abs(s_eff["x"] - x_designed))), 1e-8, "=", "7.51, 7.52"),
-        Comparison("gains from I_eff: overshoot [%]", pct(overshoot(x_designed, 0.0, STEP)),
-                   pct(overshoot(s_eff["x"], 0.0, STEP)), 1e-3, "=", "7.51, 7.52"),
+        Comparison("gains from I_eff: overshoot [%]", pct(_designed_overshoot(zeta)),
+                   pct(_peak_overshoot(s_eff)), 1e-4, "=", "7.51, 7.52"),
         Comparison(f"gains from I_L alone: omega [rad/s] (designed {omega:g})",
                    closed_link.omega_n, w_link, 1e-4, "=", "7.23, 7.50"),
         Comparison(f"gains from I_L alone: zeta (designed {zeta:g})", closed_link.zeta, z_link,
                    1e-4, "=", "7.24, 7.50"),
-        Comparison("gains from I_L alone: overshoot [%]",
-                   pct(overshoot(predicted["link_only"][1], 0.0, STEP)),
-                   pct(overshoot(s_link["x"], 0.0, STEP)), 1e-3, "=", "7.24, 7.50"),
+        Comparison("gains from I_L alone: overshoot [%]", pct(_designed_overshoot(closed_link.zeta)),
+                   pct(_peak_overshoot(s_link)), 1e-4, "=", "7.24, 7.50"),
         Comparison("motor damping: max |x - (7.50) with b_L + eta^2 b_m| [m]", 0.0,
                    float(np.max(np.abs(s_damp["x"] - predicted["motor_damping"][1]))), 1e-8, "=",
                    "7.50"),
