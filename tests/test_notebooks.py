@@ -1,5 +1,6 @@
 # Every notebook in notebooks/ runs top to bottom, shortened by DRAKE_MANIP_TEST=1, on this interpreter.
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -12,7 +13,8 @@ from nbclient import NotebookClient
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 KERNEL = "drake-manip-test"
-CHECK = "import os, sys\nprint(sys.executable)\nprint(os.environ.get('DRAKE_MANIP_TEST'))"
+CHECK = ("import os, sys, drake_manip\nprint(sys.executable)\nprint(os.environ.get('DRAKE_MANIP_TEST'))\n"
+         "print(drake_manip.__file__)")
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +26,9 @@ def kernel_specs(tmp_path_factory):
     (spec / "kernel.json").write_text(json.dumps({
         "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
         "display_name": "drake_manip tests", "language": "python",
-        "env": {"DRAKE_MANIP_TEST": "1"},
+        # The kernel imports this checkout's drake_manip, as the tests do.
+        "env": {"DRAKE_MANIP_TEST": "1",
+                "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))},
     }))
     return KernelSpecManager(kernel_dirs=[str(kernels)])
 
@@ -52,8 +56,9 @@ def test_the_notebook_runs(path, kernel_specs, tmp_path):
     client.execute()  # raises CellExecutionError naming the failing cell
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
-    executable, flag = nb.cells[-1].outputs[0]["text"].split()
+    executable, flag, package = nb.cells[-1].outputs[0]["text"].split()
     assert (executable, flag) == (sys.executable, "1")
+    assert Path(package).resolve() == (ROOT / "drake_manip" / "__init__.py").resolve()
     kinds = {k for o in outputs if o.output_type == "display_data" for k in o.data}
     assert "image/svg+xml" in kinds, f"{path.name} shows no Graphviz picture"
     assert "image/png" in kinds, f"{path.name} shows no plot"
