@@ -77,7 +77,19 @@ def _step_response(analysis, t, t0, rest):
 
 
 def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Goal move, then a disturbance step; omega and 2 omega; the rest error against (7.41)."""
+    """Goal move, then a disturbance step; omega and 2 omega; the rest error against (7.41).
+
+    Args:
+        duration: Simulated time [s] (default 4 s; the step comes at min(1 s, duration / 3)).
+        omega: Designed closed-loop frequency [rad/s] of the first run (default 8).
+        zeta: Designed damping ratio (default 1).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE_7_13.default_duration)
     omega = omega_option(omega, 8.0)
     zeta = zeta_option(zeta, 1.0)
@@ -129,7 +141,19 @@ def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
 
 
 def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
-    """The arm at its goal, a disturbance step; PD rests at x_d + f_dist / k_p, PID at x_d."""
+    """The arm at its goal, a disturbance step; PD rests at x_d + f_dist / k_p, PID at x_d.
+
+    Args:
+        duration: Simulated time [s] (default 4 s; the step comes at min(0.5 s, duration / 4)).
+        omega: Designed closed-loop frequency [rad/s] (default 8).
+        zeta: Designed damping ratio (default 1).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE_7_14.default_duration)
     omega = omega_option(omega, 8.0)
     zeta = zeta_option(zeta, 1.0)

@@ -215,7 +215,19 @@ def _plot_limit(fig, runs, design, sweep, *, limit_label, variable, title, ylabe
 # limit_sampling
 # ----------------------------------------------------------------------------------------------
 def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
-    """The sampled servo at omega / (omega_s / 5) in :data:`SAMPLING_RATIOS`."""
+    """The sampled servo at omega / (omega_s / 5) in :data:`SAMPLING_RATIOS`.
+
+    Args:
+        duration: Simulated time [s] of each run (default 2 s).
+        zeta: Designed damping ratio (default 1).
+        period: Sampling period T [s] (default 0.02 s).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`; a diverging run keeps what was logged.
+
+    Raises:
+        ValueError: A non-positive duration or period, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE_SAMPLING.default_duration)
     zeta = zeta_option(zeta, 1.0)
     T = 0.02 if period is None else check_positive("period", period)
@@ -236,7 +248,8 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
         key = f"ratio_{r:g}".replace(".", "_")
         results[key] = result
         item = dict(t=s.time, x=s["x"], omega=omega, diverged=err is not None, deviation=None)
-        if err is None:
+        unstable = np.max(np.abs(_held_poles(kp1, kv1, T))) >= 1.0
+        if not unstable:
             item["deviation"] = _deviation(s["x"], design)
             comparisons.append(Comparison(
                 f"deviation from (7.22), omega = {r:g} omega_s/5: simulated vs exact held command",
@@ -253,7 +266,7 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
             comparisons.append(Comparison(
                 f"|dominant pole| of the sampled loop, omega = {r:g} omega_s/5 (> 1: diverges)",
                 float(np.max(np.abs(_held_poles(kp1, kv1, T)))), measured, 1e-6, "=", "7.4.1"))
-            item["diverged_at"] = err.time
+            item["diverged_at"] = None if err is None else err.time
         runs[r] = item
     below = runs[0.25]
     comparisons.append(Comparison(
@@ -289,7 +302,18 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
 # limit_delay
 # ----------------------------------------------------------------------------------------------
 def run_delay(duration=None, zeta=None) -> FigureRun:
-    """A delay of :data:`DELAY` in the actuation, at omega / (omega_delay / 3) in :data:`DELAY_RATIOS`."""
+    """A delay of :data:`DELAY` in the actuation, at omega / (omega_delay / 3) in :data:`DELAY_RATIOS`.
+
+    Args:
+        duration: Simulated time [s] of each run (default 4 s).
+        zeta: Designed damping ratio (default 1).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`; a diverging run keeps what was logged.
+
+    Raises:
+        ValueError: A non-positive duration, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE_DELAY.default_duration)
     zeta = zeta_option(zeta, 1.0)
     omega_max, _ = max_admissible_omega(delay=DELAY)  # omega_delay / 3 = 1 / (3 delay)
@@ -350,7 +374,19 @@ def run_delay(duration=None, zeta=None) -> FigureRun:
 # limit_resonance
 # ----------------------------------------------------------------------------------------------
 def run_resonance(duration=None, zeta=None) -> FigureRun:
-    """The flexible joint under a rigid-inertia design, omega / (omega_res / 2) in :data:`RESONANCE_RATIOS`."""
+    """The flexible joint under a rigid-inertia design, omega / (omega_res / 2) in :data:`RESONANCE_RATIOS`.
+
+    Args:
+        duration: Simulated time [s] of each run (default 6 s; the ringing is measured on its
+            second half).
+        zeta: Designed damping ratio (default 1).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A non-positive duration, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE_RESONANCE.default_duration)
     zeta = zeta_option(zeta, 1.0)
     params = FlexibleJointParams()

@@ -44,7 +44,19 @@ def build(omega: float, zeta: float, *, compensate_friction: bool = True):
 
 
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Simulates the compensated and uncompensated loops; compares with their predictions."""
+    """Simulates the compensated and uncompensated loops; compares with their predictions.
+
+    Args:
+        duration: Simulated time [s] (default 4 s).
+        omega: Designed closed-loop frequency [rad/s] (default 4).
+        zeta: Designed damping ratio (default 0.7).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega = omega_option(omega, 4.0)
     zeta = zeta_option(zeta, 0.7)

@@ -48,13 +48,32 @@ KINDS = tuple(_kinds(EXAMPLE["m"], EXAMPLE["k"]))
 
 
 def build(b: float, *, m: float = EXAMPLE["m"], k: float = EXAMPLE["k"]):
-    """The passive mass-spring-damper m x'' + b x' + k x = 0 as a diagram (a ControlLoop)."""
+    """The passive mass-spring-damper m x'' + b x' + k x = 0 as a diagram.
+
+    Args:
+        b: Viscous damping [N s/m].
+        m: Mass [kg].
+        k: Spring stiffness [N/m].
+
+    Returns:
+        The :class:`~drake_manip.simulation.ControlLoop`.
+    """
     return build_one_dof_loop(name=f"mass-spring-damper m={m:g} b={b:g} k={k:g}", controller=None,
                               plant_params=dict(mass=m, damping=b, stiffness=k))
 
 
 def run(duration=None) -> FigureRun:
-    """Simulates the four kinds and measures omega_d and zeta of the text's example."""
+    """Simulates the four kinds and measures omega_d and zeta of the text's example.
+
+    Args:
+        duration: Simulated time [s] of each run (default 10 s).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`; its Diagram is the text's example.
+
+    Raises:
+        ValueError: A non-positive duration.
+    """
     duration = duration_or_default(duration, FIGURE.default_duration)
     m, k = EXAMPLE["m"], EXAMPLE["k"]
     loops, results, predicted = {}, {}, {}

@@ -64,7 +64,19 @@ def design_poles(omega: float, zeta: float) -> np.ndarray:
 
 
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Simulates the PD goal response and the spring-only response; compares with (7.16, 7.22)."""
+    """Simulates the PD goal response and the spring-only response; compares with (7.16, 7.22).
+
+    Args:
+        duration: Simulated time [s] (default 6 s).
+        omega: Designed closed-loop frequency [rad/s] (default 4).
+        zeta: Designed damping ratio (default 0.5).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega = omega_option(omega, 4.0)
     zeta = zeta_option(zeta, 0.5)

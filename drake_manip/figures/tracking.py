@@ -62,7 +62,19 @@ def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bo
 
 
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Simulates tracking from zero and non-zero initial error, without feed-forward, with m^ = 1.2 m."""
+    """Simulates tracking from zero and non-zero initial error, without feed-forward, with m^ = 1.2 m.
+
+    Args:
+        duration: Simulated time [s] (default 4 s; the quintic ends at 2 s).
+        omega: Designed closed-loop frequency [rad/s] (default 6).
+        zeta: Designed damping ratio (default 1).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega = omega_option(omega, 6.0)
     zeta = zeta_option(zeta, 1.0)
