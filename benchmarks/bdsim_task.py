@@ -137,6 +137,7 @@ class BdsimLoop:
             raise ValueError(f"task must be the two-link task, got {task.num_dofs} joints")
         self.task = task
         self.robot = robot or rtb_two_link_arm()
+        self.last_stats: dict = {}
         with contextlib.redirect_stdout(io.StringIO()):
             self.sim = bdsim.BDSim(sysargs=False, graphics=False, animation=False,
                                    progress=False, quiet=True, banner=False)
@@ -192,6 +193,8 @@ class BdsimLoop:
         times = np.asarray(times, dtype=float)
         dt = float(times[1] - times[0])
         wall, cpu, out = self.run(float(times[-1]), dt=dt, **options)
+        stats = getattr(out, "stats", None)
+        self.last_stats = {"derivative_evaluations": getattr(stats, "ydot_calls", None)}
         q = np.asarray(out.x)[:, :2]
         t = np.asarray(out.t)
         return wall, cpu, np.stack([np.interp(times, t, q[:, j]) for j in range(2)], axis=-1)

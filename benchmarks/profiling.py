@@ -14,9 +14,9 @@ import re
 from pathlib import Path
 
 from .levers import lever_factory
-from .sections import OURS_CT, PY_CT, arms
+from .sections import OURS_CT, OURS_OSC, PY_CT, _osc_task, arms
 from .tasks import TrackingTask, build_loop
-from .variants import ours_computed_torque
+from .variants import ours_computed_torque, ours_operational_space
 
 __all__ = ["profile_loop", "profile_section"]
 
@@ -57,18 +57,23 @@ def profile_section(cfg, out_dir: Path) -> dict:
     except ImportError as err:
         return {"not_measured": f"pyinstrument is not installed ({err})"}
     ct, ct_reason = ours_computed_torque()
+    osc, osc_reason = ours_operational_space(duration=cfg.profile_duration + 1.0)
     profiles, not_measured = [], []
-    if ct_reason is not None:
-        not_measured.append(f"{OURS_CT}: {ct_reason}")
+    for name, reason in ((OURS_CT, ct_reason), (OURS_OSC, osc_reason)):
+        if reason is not None:
+            not_measured.append(f"{name}: {reason}")
     out_dir = Path(out_dir) / "profiles"
     for dofs, arm in arms().items():
         if dofs == 14 or arm is None:
             continue
         task = TrackingTask.for_arm(arm)
-        for name, factory in ((OURS_CT, ct), (PY_CT, lever_factory())):
+        runs = [(OURS_CT, ct, task), (PY_CT, lever_factory(), task)]
+        if dofs == 7:
+            runs.append((OURS_OSC, osc, _osc_task(arm)))
+        for name, factory, run_task in runs:
             if factory is None:
                 continue
-            loop = build_loop(task, factory, time_step=1e-3, name=name)
+            loop = build_loop(run_task, factory, time_step=1e-3, name=name)
             text, selfs, total = profile_loop(loop, cfg.profile_duration)
             path = None
             if cfg.write_profiles:

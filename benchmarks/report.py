@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .sections import DRAKE, OPEN, OURS_CT
+from .sections import DRAKE, OPEN, OURS_CT, REST
 
 __all__ = ["TARGETS", "evaluate_targets", "plot_scaling", "render"]
 
@@ -58,10 +58,10 @@ def evaluate_targets(results: dict) -> list[dict]:
         else:
             measured[key] = (ours["ratio_to_drake"]["wall"]["median"], None)
     osc = sections.get("operational_space", {})
-    if "real_time_factor" in osc:
+    if osc.get("real_time_factor"):
         measured[TARGETS[4][0]] = (osc["real_time_factor"]["median"], None)
     elif osc:
-        measured[TARGETS[4][0]] = (None, osc.get("not_measured"))
+        measured[TARGETS[4][0]] = (None, osc.get("not_measured") or "the controller did not track")
     bd = sections.get("bdsim", {})
     if bd:
         speed = (bd.get("speedups") or {}).get(OURS_CT)
@@ -111,7 +111,7 @@ def plot_scaling(scaling: dict, path: Path) -> Path | None:
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("degrees of freedom")
-    ax.set_ylabel("controller cost per 1 ms step [us] (closed loop - open loop)")
+    ax.set_ylabel("controller cost per step [us]\n(closed loop - open loop at rest)")
     ax.set_title("Controller cost per step against DOF (discrete plant, 1 kHz)")
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
@@ -143,7 +143,11 @@ def _controllers_lines(sec):
              "Same plant (bare MultibodyPlant, no SceneGraph), same gains (k_p = 100, k_v = 20, k_i = 0), "
              "same desired trajectory (Drake's C++ `Sine`), same initial state, Drake's default "
              "`SimulatorConfig` (RK3, accuracy 1e-4, max step 0.1 s); times are of `AdvanceTo` over the "
-             "duration. Ratio: per repetition, median [quartiles]. Overhead: (closed - open) / open. "
+             "duration. Ratio: per repetition, median [quartiles]. Overhead: (closed - open) / open, over "
+             "the issue's open loop (zero torque from rest: the arm falls) and, for the discrete plant, "
+             "over the open loop at rest (zero torque, gravity off: the plant's own cost per step, "
+             "since a falling 7-DOF arm runs into its joint limits and the limit constraints of the "
+             "discrete solver cost more than a controller). "
              "Same result: the final positions agree with Drake's controller (1e-6 rad discrete, 1e-3 "
              "rad continuous, 1e-2 rad for a sampled controller); a ratio is only given if they do.",
              ""]
@@ -151,18 +155,21 @@ def _controllers_lines(sec):
         lines += [f"### {case['arm']} ({case['dofs']} DOF), {case['plant']} plant, {case['duration']:g} s"
                   + (f" ({case['steps']} steps)" if case["steps"] else ""), "",
                   "| variant | median wall [ms] | spread (IQR/median) | median CPU [ms] | real-time factor "
-                  "| ratio to Drake | overhead over open loop | same result (max diff, rad) |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "| ratio to Drake | overhead over open loop (falls) | overhead over open loop at rest "
+                  "| same result (max diff, rad) |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for name, v in case["variants"].items():
             if "unavailable" in v:
-                lines.append(f"| {name} | not measured: {v['unavailable']} | | | | | | |")
+                lines.append(f"| {name} | not measured: {v['unavailable']} | | | | | | | |")
                 continue
-            ratio = _ratio_text(v.get("ratio_to_drake")) if name != DRAKE else "1"
-            over = _ratio_text(v.get("overhead_over_open_loop")) if name != OPEN else "0"
-            same = ("-" if name == OPEN else
+            floor = name in (OPEN, REST)
+            ratio = "1" if name == DRAKE else ("-" if floor else _ratio_text(v.get("ratio_to_drake")))
+            over = "-" if floor else _ratio_text(v.get("overhead_over_open_loop"))
+            rest = "-" if floor else _ratio_text(v.get("overhead_over_rest"))
+            same = ("-" if floor else
                     f"{'yes' if v['same_result'] else 'NO'} ({v['final_difference_from_drake']:.1e})")
             lines.append(f"| {name} | {_ms(v['wall'])} | {v['wall']['spread']:.1%} | {_ms(v['cpu'])} | "
-                         f"{v['real_time_factor']:.1f} | {ratio} | {over} | {same} |")
+                         f"{v['real_time_factor']:.1f} | {ratio} | {over} | {rest} | {same} |")
         lines.append("")
     for item in sec.get("not_measured", []):
         lines.append(f"- Not measured: {item}")
@@ -174,8 +181,8 @@ def _levers_lines(sec):
              "Computed torque implemented as one Python LeafSystem with every lever "
              "(`benchmarks.levers.LeverComputedTorque`, \"all levers\"), then with one lever off at a "
              "time, and compositions of the library's and Drake's blocks; discrete plant at 1 kHz. "
-             "Cost per step: (closed - open) wall time / steps, median [quartiles] over paired "
-             "repetitions.", ""]
+             "Cost per step: (closed loop - open loop at rest) wall time / steps, median [quartiles] "
+             "over paired repetitions.", ""]
     for case in sec.get("cases", []):
         lines += [f"### {case['arm']} ({case['dofs']} DOF), {case['duration']:g} s, {case['steps']} steps", "",
                   "| variant | median wall [ms] | cost per step [us] | ratio to all levers | ratio to Drake |",
@@ -184,7 +191,7 @@ def _levers_lines(sec):
             if "unavailable" in v:
                 lines.append(f"| {name} | not measured: {v['unavailable']} | | | |")
                 continue
-            if name == OPEN:
+            if name == REST:
                 lines.append(f"| {name} | {_ms(v['wall'])} | 0 | - | - |")
                 continue
             c = v["cost_per_step_us"]["wall"]
@@ -217,10 +224,13 @@ def _bdsim_lines(sec):
               f"accuracy 1e-12 differs from it by {sec['reference_check']:.1e} rad). Each simulator and "
               "method runs at the loosest tolerance of a ladder (1e-2 ... 1e-11; bdsim rtol = atol) that "
               "meets the limit; the fastest passing setting of each is compared.", "",
-              "| simulator | setting | median wall [ms] | spread | max error [rad] |", "|---|---|---|---|---|"]
+              "| simulator | setting | median wall [ms] | spread | max error [rad] | derivative evaluations "
+              "| wall per evaluation [us] |", "|---|---|---|---|---|---|---|"]
     for key, c in sec["candidates"].items():
+        n = c.get("derivative_evaluations")
+        per = "-" if not n else f"{c['wall']['median'] * 1e6 / n:.1f}"
         lines.append(f"| {c['simulator']} | {key.split(' | ', 1)[1]} | {_ms(c['wall'])} | "
-                     f"{c['wall']['spread']:.1%} | {c['max_error']:.1e} |")
+                     f"{c['wall']['spread']:.1%} | {c['max_error']:.1e} | {n if n else '-'} | {per} |")
     lines += ["", f"Fastest bdsim setting: {sec['bdsim_best']}.", "",
               "| ours | fastest setting | bdsim time / ours (median [quartiles]) |", "|---|---|---|"]
     for name, s in sec["speedups"].items():
@@ -233,11 +243,34 @@ def _bdsim_lines(sec):
     return lines + [""]
 
 
+def _osc_lines(osc):
+    lines = ["## 3. Operational space control, 7-DOF arm at 1 kHz", ""]
+    if "not_measured" in osc:
+        return lines + [f"Not measured: {osc['not_measured']}", ""]
+    rtf = osc["real_time_factor"]
+    lines += [f"{osc['arm']}, {osc['plant']} plant, {osc['duration']:g} s; task: {osc['task']}. "
+              f"The desired motion comes from drake_manip's `TaskTrajectorySource` (Python) and is "
+              f"part of the loop's cost. Final task position error {osc['final_task_error']:.1e} m "
+              f"({'tracks' if osc['tracks'] else 'DOES NOT track: no real-time factor reported'}).", "",
+              "| | median wall [ms] | spread | real-time factor | overhead over open loop at rest |",
+              "|---|---|---|---|---|",
+              f"| open loop at rest | {_ms(osc['open_loop_at_rest_wall'])} | "
+              f"{osc['open_loop_at_rest_wall']['spread']:.1%} | "
+              f"{osc['duration'] / osc['open_loop_at_rest_wall']['median']:.1f} | - |"]
+    for name, v in osc["variants"].items():
+        r = v["real_time_factor"]
+        lines.append(f"| {name} | {_ms(v['wall'])} | {v['wall']['spread']:.1%} | "
+                     + ("-" if r is None else f"{r['median']:.1f} [{r['q1']:.1f}, {r['q3']:.1f}]")
+                     + f" | {_ratio_text(v['overhead_over_rest'])} |")
+    return lines + [""]
+
+
 def _scaling_lines(sec, plot_name):
     lines = ["## 5. Scaling: controller cost per step against DOF", "",
              f"Discrete plant at 1 kHz, {sec['duration']:g} s ({sec['steps']} steps); cost per step = "
-             "(closed - open) / steps, median over paired repetitions. 14 DOF = two 7-DOF arms in one "
-             "plant. Fit: cost = c n^p by least squares in log-log.", "",
+             "(closed loop - open loop at rest) / steps, median [quartiles] over paired repetitions. "
+             "14 DOF = two 7-DOF arms in one plant (operational space: one controller per arm, each "
+             "on its own 7-DOF control model). Fit: cost = c n^p by least squares in log-log.", "",
              "| controller | " + " | ".join(f"{n} DOF [us]" for n in (2, 7, 14)) + " | exponent p |",
              "|---|---|---|---|---|"]
     for name, by_dofs in sec["points"].items():
@@ -299,11 +332,7 @@ def render(results: dict, *, plot_name: str | None = None, notes: str = "") -> s
     if "controllers" in s:
         lines += _controllers_lines(s["controllers"])
     if "operational_space" in s:
-        osc = s["operational_space"]
-        lines += ["## 3. Operational space control, 7-DOF arm at 1 kHz", ""]
-        lines += ([f"Not measured: {osc['not_measured']}", ""] if "not_measured" in osc else
-                  [f"Real-time factor {osc['real_time_factor']['median']:.1f} "
-                   f"[{osc['real_time_factor']['q1']:.1f}, {osc['real_time_factor']['q3']:.1f}]", ""])
+        lines += _osc_lines(s["operational_space"])
     if "bdsim" in s:
         lines += _bdsim_lines(s["bdsim"])
     if "scaling" in s:

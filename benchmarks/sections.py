@@ -14,19 +14,29 @@ import numpy as np
 from . import accuracy, timing
 from .levers import LEVERS, lever_factory
 from .tasks import ArmSpec, TrackingTask, arm_with_dofs, build_loop, two_link_arm
-from .variants import (cpp_computed_torque, drake_inverse_dynamics, ours_computed_torque,
+from .variants import (OSC_CIRCLE, OSC_TWO_LINK_POSTURE, cpp_computed_torque,
+                       drake_inverse_dynamics, ours_computed_torque, ours_operational_space,
                        python_servo_cpp_inverse_dynamics)
 
-__all__ = ["DRAKE", "OPEN", "OURS_CT", "arms", "bdsim_section", "controllers_section",
+__all__ = ["DRAKE", "OPEN", "OURS_CT", "OURS_OSC", "REST", "arms", "bdsim_section", "controllers_section",
            "levers_section", "operational_space_section", "scaling_section"]
 
-OPEN = "open loop (zero torque)"
+OPEN = "open loop (zero torque, falls)"
+REST = "open loop at rest (zero torque, no gravity)"
 DRAKE = "Drake InverseDynamicsController (C++)"
 OURS_CT = "ours: ComputedTorqueController"
 OURS_CT_SAMPLED = "ours: ComputedTorqueController, sampled at 1 kHz"
 PY_CT = "Python computed torque, one LeafSystem (benchmarks.levers)"
 CPP_CT = "Drake primitives: MatrixGain servo + C++ InverseDynamics"
 PY_SERVO_CPP_ID = "ours: UnitMassServo + C++ InverseDynamics"
+OURS_OSC = "ours: OperationalSpaceController"
+OSC_TRACKING_LIMIT = 1e-3
+"""Largest final task position error (m) for an operational-space run to count as tracking."""
+
+DRAKE_SCHEMES = ("runge_kutta3", "bogacki_shampine3", "runge_kutta5")
+"""Drake's error-controlled explicit integrators tried at equal accuracy."""
+BDSIM_SOLVERS = ("RK45", "DOP853", "LSODA")
+"""scipy solve_ivp methods tried for bdsim at equal accuracy."""
 
 PLANTS = {"discrete 1 kHz": 1e-3, "continuous": 0.0}
 SAME_LAW_TOLERANCE = {"discrete 1 kHz": 1e-6, "continuous": 1e-3}
@@ -52,14 +62,20 @@ def _closure(loop, duration, finals):
 
 
 def _variant_table(factories: dict, task: TrackingTask, time_step: float):
-    """Builds the loops of the available variants; returns (loops, unavailable reasons)."""
+    """Builds the loops of the available variants; returns (loops, unavailable reasons).
+
+    The variant named :data:`REST` is the open loop without gravity: the arm stays at rest,
+    so a discrete plant's step costs what it costs in a loop that tracks (a falling 7-DOF
+    arm runs into its joint limits, whose constraints cost more than a controller).
+    """
     loops, missing = {}, {}
     for name, (factory, reason) in factories.items():
         if reason is not None:
             missing[name] = reason
             continue
         try:
-            loops[name] = build_loop(task, factory, time_step=time_step, name=name)
+            loops[name] = build_loop(task, factory, time_step=time_step, name=name,
+                                     gravity=name != REST)
         except Exception as err:  # a controller that cannot be built here is reported, not fatal
             missing[name] = f"could not be built: {type(err).__name__}: {err}"
     return loops, missing
@@ -85,11 +101,15 @@ def controllers_section(cfg) -> dict:
             continue
         task = TrackingTask.for_arm(arm)
         for plant_kind, time_step in PLANTS.items():
-            factories = {OPEN: (None, None), DRAKE: (drake_inverse_dynamics, None),
-                         OURS_CT: (ct, ct_reason)}
+            factories = {OPEN: (None, None)}
+            if time_step > 0.0:
+                factories[REST] = (None, None)
+            factories.update({DRAKE: (drake_inverse_dynamics, None), OURS_CT: (ct, ct_reason)})
             if time_step > 0.0:
                 factories[OURS_CT_SAMPLED] = (ct_sampled, ct_reason)
             factories[PY_CT] = (lever_factory(), None)
+            factories[PY_SERVO_CPP_ID] = (python_servo_cpp_inverse_dynamics, None)
+            factories[CPP_CT] = (cpp_computed_torque, None)
             loops, missing = _variant_table(factories, task, time_step)
             samples, finals = _measure(loops, cfg.duration, cfg, seed=dofs)
             variants = {}
@@ -97,7 +117,7 @@ def controllers_section(cfg) -> dict:
                 s = samples[name].summary()
                 entry = {"wall": s["wall"], "cpu": s["cpu"], "repetitions": s["n"],
                          "real_time_factor": cfg.duration / s["wall"]["median"]}
-                if name != OPEN:
+                if name not in (OPEN, REST):
                     diff = float(np.abs(finals[name] - finals[DRAKE]).max())
                     tol = SAMPLED_TOLERANCE if name == OURS_CT_SAMPLED else SAME_LAW_TOLERANCE[plant_kind]
                     entry["final_difference_from_drake"] = diff
@@ -106,6 +126,9 @@ def controllers_section(cfg) -> dict:
                                                if diff <= tol else None)
                     entry["overhead_over_open_loop"] = timing.paired(
                         samples[name], samples[OPEN], how="overhead")
+                    if REST in samples:
+                        entry["overhead_over_rest"] = timing.paired(
+                            samples[name], samples[REST], how="overhead")
                 variants[name] = entry
             for name, reason in missing.items():
                 variants[name] = {"unavailable": reason}
@@ -123,7 +146,7 @@ def levers_section(cfg) -> dict:
         if dofs == 14 or arm is None:
             continue
         task = TrackingTask.for_arm(arm)
-        factories = {OPEN: (None, None), DRAKE: (drake_inverse_dynamics, None)}
+        factories = {REST: (None, None), DRAKE: (drake_inverse_dynamics, None)}
         for name, switches in LEVERS.items():
             factories[name] = (lever_factory(**switches), None)
         factories[PY_SERVO_CPP_ID] = (python_servo_cpp_inverse_dynamics, None)
@@ -137,12 +160,12 @@ def levers_section(cfg) -> dict:
         for name in loops:
             s = samples[name].summary()
             entry = {"wall": s["wall"], "cpu": s["cpu"]}
-            if name != OPEN:
+            if name != REST:
                 diff = float(np.abs(finals[name] - finals[DRAKE]).max())
                 entry["final_difference_from_drake"] = diff
                 entry["ratio_to_all_levers"] = timing.paired(samples[name], base)
                 entry["ratio_to_drake"] = timing.paired(samples[name], samples[DRAKE])
-                per_step = timing.paired(samples[name], samples[OPEN], how="difference")
+                per_step = timing.paired(samples[name], samples[REST], how="difference")
                 entry["cost_per_step_us"] = {k: {q: v * 1e6 / steps for q, v in d.items()
                                                  if q != "spread"}
                                              for k, d in per_step.items()}
@@ -159,6 +182,7 @@ def scaling_section(cfg) -> dict:
     ct, ct_reason = ours_computed_torque()
     controllers = {DRAKE: (drake_inverse_dynamics, None), OURS_CT: (ct, ct_reason),
                    PY_CT: (lever_factory(), None), CPP_CT: (cpp_computed_torque, None)}
+    osc, osc_reason = ours_operational_space(duration=cfg.scaling_duration + 1.0)
     points, not_measured = {}, []
     steps = int(round(cfg.scaling_duration / 1e-3))
     for dofs, arm in arms().items():
@@ -166,17 +190,25 @@ def scaling_section(cfg) -> dict:
             not_measured.append(f"{dofs} DOF: no 7-DOF model is shipped in models/ yet")
             continue
         task = TrackingTask.for_arm(arm)
-        loops, missing = _variant_table({OPEN: (None, None), **controllers}, task, 1e-3)
+        loops, missing = _variant_table({REST: (None, None), **controllers}, task, 1e-3)
+        # The operational-space task starts from its own posture (q = 0 of the two-link arm is
+        # singular); the discrete plant's step costs the same from any state (no contact).
+        if osc_reason is None:
+            osc_loops, osc_missing = _variant_table({OURS_OSC: (osc, None)}, _osc_task(arm), 1e-3)
+            loops.update(osc_loops)
+            missing.update(osc_missing)
+        else:
+            missing[OURS_OSC] = osc_reason
         samples, _ = _measure(loops, cfg.scaling_duration, cfg, seed=200 + dofs)
-        for name in controllers:
+        for name in (*controllers, OURS_OSC):
             if name in missing:
                 points.setdefault(name, {})[dofs] = {"unavailable": missing[name]}
                 continue
-            d = timing.paired(samples[name], samples[OPEN], how="difference")["wall"]
+            d = timing.paired(samples[name], samples[REST], how="difference")["wall"]
             points.setdefault(name, {})[dofs] = {
                 "arm": arm.label, "cost_per_step_us": d["median"] * 1e6 / steps,
                 "q1_us": d["q1"] * 1e6 / steps, "q3_us": d["q3"] * 1e6 / steps,
-                "open_loop_per_step_us": samples[OPEN].summary()["wall"]["median"] * 1e6 / steps}
+                "open_loop_per_step_us": samples[REST].summary()["wall"]["median"] * 1e6 / steps}
     fits = {}
     for name, by_dofs in points.items():
         xs = [n for n, p in by_dofs.items() if "cost_per_step_us" in p and p["cost_per_step_us"] > 0]
@@ -190,13 +222,69 @@ def scaling_section(cfg) -> dict:
             "not_measured": not_measured}
 
 
+def _osc_task(arm):
+    nominal = OSC_TWO_LINK_POSTURE if arm == two_link_arm() else None
+    return TrackingTask.for_arm(arm, nominal=nominal)
+
+
+OSC_VARIANTS = {
+    OURS_OSC: {},
+    "ours: OSC, pose task, goal held by a C++ source": {"moving": False},
+    "ours: OSC, position task (3 axes), circle": {"axes": "position"},
+}
+"""The operational-space runs: the headline task, then one of its parts changed."""
+
+
 def operational_space_section(cfg) -> dict:
-    """Issue 6 item 3: operational space control of the 7-DOF arm at 1 kHz, real-time factor."""
-    try:
-        import drake_manip.operational_space  # noqa: F401
-    except ImportError as err:
-        return {"not_measured": f"drake_manip.operational_space is not importable ({err})"}
-    return {"not_measured": "the operational-space benchmark is not wired to its controller yet"}
+    """Issue 6 items 2 and 3: operational space control of the 7-DOF arm at 1 kHz, real-time factor."""
+    arm = arms()[7]
+    if arm is None:
+        return {"not_measured": "no 7-DOF model is shipped in models/ yet"}
+    factories = {REST: (None, None)}
+    for name, options in OSC_VARIANTS.items():
+        factories[name] = ours_operational_space(duration=cfg.duration + 1.0, **options)
+    if factories[OURS_OSC][1] is not None:
+        return {"not_measured": factories[OURS_OSC][1]}
+    task = _osc_task(arm)
+    loops, missing = _variant_table(factories, task, 1e-3)
+    if OURS_OSC in missing:
+        return {"not_measured": missing[OURS_OSC]}
+    errors: dict = {}
+
+    def osc_run(name):
+        def run():
+            loop = loops[name]
+            wall, cpu, simulator = loop.run(cfg.duration)
+            context = loop.controller.GetMyContextFromRoot(simulator.get_context())
+            error = loop.controller.GetOutputPort("task_error_0").Eval(context)
+            errors.setdefault(name, []).append(float(np.abs(error[: error.size // 2]).max()))
+            return wall, cpu
+        return run
+
+    runs = {REST: lambda: loops[REST].run(cfg.duration)[:2]}
+    runs.update({name: osc_run(name) for name in loops if name != REST})
+    samples = timing.interleaved(runs, repetitions=cfg.repetitions, warmup=cfg.warmup, seed=400)
+    variants = {}
+    for name in loops:
+        if name == REST:
+            continue
+        tracks = max(errors[name]) <= OSC_TRACKING_LIMIT
+        rtf = timing.summarize(cfg.duration / np.asarray(samples[name].wall))
+        variants[name] = {
+            "wall": samples[name].summary()["wall"], "cpu": samples[name].summary()["cpu"],
+            "final_task_error": max(errors[name]), "tracks": tracks,
+            "real_time_factor": rtf if tracks else None,
+            "ratio_to_headline": timing.paired(samples[name], samples[OURS_OSC]),
+            "overhead_over_rest": timing.paired(samples[name], samples[REST], how="overhead")}
+    head = variants[OURS_OSC]
+    return {"arm": arm.label, "plant": "discrete 1 kHz", "duration": cfg.duration,
+            "task": "end-effector pose (6 axes), circle of radius "
+                    f"{OSC_CIRCLE['radius']} m in {OSC_CIRCLE['period']} s, orientation held, "
+                    "null-space posture",
+            "open_loop_at_rest_wall": samples[REST].summary()["wall"], "variants": variants,
+            "unavailable": missing, **{k: head[k] for k in ("wall", "cpu", "final_task_error",
+                                                            "tracks", "real_time_factor",
+                                                            "overhead_over_rest")}}
 
 
 def bdsim_section(cfg) -> dict:
@@ -225,14 +313,14 @@ def bdsim_section(cfg) -> dict:
     result["reference_check"] = accuracy.reference_check(loops[DRAKE], times)
     bd = bdsim_task.BdsimLoop(task, robot)
     settings = {"bdsim": accuracy.bdsim_settings(bd, times, limit=cfg.accuracy_limit,
-                                                 ladder=cfg.ladder)}
+                                                 ladder=cfg.ladder, solvers=BDSIM_SOLVERS)}
     for name, loop in loops.items():
         settings[name] = accuracy.drake_settings(loop, times, limit=cfg.accuracy_limit,
-                                                 ladder=cfg.ladder)
+                                                 ladder=cfg.ladder, schemes=DRAKE_SCHEMES)
     result["settings"] = settings
     from pydrake.systems.analysis import SimulatorConfig
 
-    runs, errors = {}, {}
+    runs, errors, evaluations = {}, {}, {}
 
     def drake_run(loop, scheme, tol, key):
         config = SimulatorConfig(integration_scheme=scheme, accuracy=tol)
@@ -240,6 +328,7 @@ def bdsim_section(cfg) -> dict:
         def run():
             wall, cpu, q = loop.sampled_run(times, config)
             errors.setdefault(key, []).append(accuracy.max_error(q, task, times))
+            evaluations[key] = loop.last_stats["derivative_evaluations"]
             return wall, cpu
         return run
 
@@ -247,6 +336,7 @@ def bdsim_section(cfg) -> dict:
         def run():
             wall, cpu, q = bd.sampled_run(times, solver=solver, rtol=tol, atol=tol)
             errors.setdefault(key, []).append(accuracy.max_error(q, task, times))
+            evaluations[key] = bd.last_stats["derivative_evaluations"]
             return wall, cpu
         return run
 
@@ -266,6 +356,7 @@ def bdsim_section(cfg) -> dict:
         summary = s.summary()
         candidates[key] = {"simulator": owner[key], "wall": summary["wall"], "cpu": summary["cpu"],
                            "max_error": float(max(errors[key])),
+                           "derivative_evaluations": evaluations.get(key),
                            "within_limit": bool(max(errors[key]) <= cfg.accuracy_limit)}
     result["candidates"] = candidates
 

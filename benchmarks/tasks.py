@@ -41,6 +41,7 @@ from drake_manip.wiring import connect_actuation
 
 __all__ = [
     "ArmSpec",
+    "BENT_7DOF",
     "ControllerFactory",
     "Loop",
     "TrackingTask",
@@ -87,15 +88,18 @@ def two_link_arm() -> ArmSpec:
     return ArmSpec("two_link_arm")
 
 
-def make_arm_plant(arm: ArmSpec, time_step: float = 0.0) -> MultibodyPlant:
+def make_arm_plant(arm: ArmSpec, time_step: float = 0.0, *, gravity: bool = True) -> MultibodyPlant:
     """A finalized bare MultibodyPlant (no SceneGraph) holding ``arm``.
 
     Args:
         arm: The robot.
         time_step: 0 for a continuous plant, the discrete period otherwise, s.
+        gravity: False sets the gravity field to zero (an arm at rest stays at rest).
     """
     plant = MultibodyPlant(time_step=time_step)
     arm.add_to(plant)
+    if not gravity:
+        plant.mutable_gravity_field().set_gravity_vector(np.zeros(3))
     plant.Finalize()
     return plant
 
@@ -111,6 +115,10 @@ def arm_with_dofs(num_dofs: int) -> ArmSpec | None:
                 and plant.num_actuators() == num_dofs):
             return ArmSpec(name)
     return None
+
+
+BENT_7DOF = (0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0)
+"""q_nom of a 7-joint arm, rad: elbow bent, away from the straight-up singularity."""
 
 
 def _default_positions(plant: MultibodyPlant) -> np.ndarray:
@@ -140,25 +148,38 @@ class TrackingTask:
     zeta: float = 1.0
 
     @classmethod
-    def for_arm(cls, arm: ArmSpec, *, omega: float = 10.0, zeta: float = 1.0) -> "TrackingTask":
+    def for_arm(cls, arm: ArmSpec, *, nominal=None, omega: float = 10.0,
+                zeta: float = 1.0) -> "TrackingTask":
         """The standard task for ``arm``.
 
         Two-link arm: A = (0.6, 0.9) rad, w = (1.5, 2.5) rad/s, phi = (0.5, 1.0) rad about
-        q_nom = 0. Other arms: A = 0.3 rad, w_i = 1 + 0.25 i rad/s, phi_i = 0.5 + 0.4 i rad
-        about the model's default configuration (within the joint limits of any arm whose
-        limits leave +-0.3 rad about it).
+        q_nom = 0 (horizontal). Other arms: A = 0.3 rad, w_i = 1 + 0.25 i rad/s,
+        phi_i = 0.5 + 0.4 i rad about q_nom: for 7-joint arms (each copy) the bent posture
+        :data:`BENT_7DOF`, else the model's default configuration; kept 0.35 rad inside
+        finite joint limits.
+
+        Args:
+            arm: The robot.
+            nominal: q_nom instead of the default above, rad.
+            omega, zeta: The servo's design (k_p = omega^2, k_v = 2 zeta omega).
         """
         plant = make_arm_plant(arm)
         n = plant.num_positions()
         if arm == two_link_arm():
-            return cls(arm, np.zeros(2), np.array([0.6, 0.9]), np.array([1.5, 2.5]),
+            q_nom = np.zeros(2) if nominal is None else np.asarray(nominal, dtype=float)
+            return cls(arm, q_nom, np.array([0.6, 0.9]), np.array([1.5, 2.5]),
                        np.array([0.5, 1.0]), omega, zeta)
         i = np.arange(n) % 7
-        nominal = _default_positions(plant)
+        if nominal is not None:
+            q_nom = np.asarray(nominal, dtype=float)
+        elif n == 7 * arm.copies:
+            q_nom = np.tile(BENT_7DOF, arm.copies)
+        else:
+            q_nom = _default_positions(plant)
         lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-        nominal = np.where(np.isfinite(lower) & np.isfinite(upper),
-                           np.clip(nominal, lower + 0.35, upper - 0.35), nominal)
-        return cls(arm, nominal, np.full(n, 0.3), 1.0 + 0.25 * i, 0.5 + 0.4 * i, omega, zeta)
+        q_nom = np.where(np.isfinite(lower) & np.isfinite(upper),
+                         np.clip(q_nom, lower + 0.35, upper - 0.35), q_nom)
+        return cls(arm, q_nom, np.full(n, 0.3), 1.0 + 0.25 * i, 0.5 + 0.4 * i, omega, zeta)
 
     @property
     def num_dofs(self) -> int:
@@ -250,6 +271,7 @@ class Loop:
     controller: object | None
     config: SimulatorConfig = field(default_factory=SimulatorConfig)
     control_plant: MultibodyPlant | None = None  # kept alive: Drake's controllers do not own it
+    last_stats: dict = field(default_factory=dict)  # steps and derivative evaluations of the last run
 
     @property
     def time_step(self) -> float:
@@ -273,7 +295,9 @@ class Loop:
         wall, cpu = time.perf_counter(), time.process_time()
         simulator.Initialize()
         simulator.AdvanceTo(duration)
-        return time.perf_counter() - wall, time.process_time() - cpu, simulator
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        self._record(simulator)
+        return wall, cpu, simulator
 
     def positions(self, simulator) -> np.ndarray:
         context = self.plant.GetMyContextFromRoot(simulator.get_context())
@@ -289,11 +313,18 @@ class Loop:
             if t > 0.0:
                 simulator.AdvanceTo(float(t))
             out.append(self.positions(simulator))
-        return time.perf_counter() - wall, time.process_time() - cpu, np.array(out)
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        self._record(simulator)
+        return wall, cpu, np.array(out)
+
+    def _record(self, simulator):
+        integrator = simulator.get_integrator()
+        self.last_stats = {"steps": simulator.get_num_steps_taken(),
+                           "derivative_evaluations": integrator.get_num_derivative_evaluations()}
 
 
 def build_loop(task: TrackingTask, controller: ControllerFactory | None, *, time_step: float,
-               name: str, config: SimulatorConfig | None = None) -> Loop:
+               name: str, config: SimulatorConfig | None = None, gravity: bool = True) -> Loop:
     """Builds the loop of one variant.
 
     Args:
@@ -302,9 +333,10 @@ def build_loop(task: TrackingTask, controller: ControllerFactory | None, *, time
         time_step: The plant's period, s (0: continuous).
         name: The variant's name.
         config: Simulator settings (default: Drake's ``SimulatorConfig()``).
+        gravity: False for a plant without gravity (the open loop at rest).
     """
     builder = DiagramBuilder()
-    plant = builder.AddNamedSystem("plant", make_arm_plant(task.arm, time_step))
+    plant = builder.AddNamedSystem("plant", make_arm_plant(task.arm, time_step, gravity=gravity))
     system = control_plant = None
     if controller is None:
         zero = builder.AddNamedSystem("zero torque", ConstantVectorSource(np.zeros(plant.num_actuators())))
@@ -314,7 +346,8 @@ def build_loop(task: TrackingTask, controller: ControllerFactory | None, *, time
         system = builder.AddNamedSystem("controller", controller(control_plant, task))
         desired_state, desired_acceleration = add_desired_trajectory(builder, task)
         builder.Connect(plant.get_state_output_port(), system.GetInputPort("estimated_state"))
-        builder.Connect(desired_state, system.GetInputPort("desired_state"))
+        if system.HasInputPort("desired_state"):
+            builder.Connect(desired_state, system.GetInputPort("desired_state"))
         if system.HasInputPort("desired_acceleration"):
             builder.Connect(desired_acceleration, system.GetInputPort("desired_acceleration"))
         connect_actuation(builder, plant, system.GetOutputPort("generalized_force"))

@@ -59,13 +59,14 @@ def test_controller_cases_hold_summaries_ratios_and_agree_with_drake(tiny_run):
     for case in cases:
         v = case["variants"]
         assert sections.OPEN in v and sections.DRAKE in v
+        assert (sections.REST in v) == (case["plant"] == "discrete 1 kHz")
         for name, entry in v.items():
             if "unavailable" in entry:
                 continue
             _check_summary(entry["wall"])
             _check_summary(entry["cpu"])
             assert entry["repetitions"] == run.CONFIGS["quick"].repetitions
-            if name == sections.OPEN:
+            if name in (sections.OPEN, sections.REST):
                 continue
             # Same law, same plant: the closed loops end where Drake's controller ends.
             if name != sections.OURS_CT_SAMPLED:
@@ -85,6 +86,18 @@ def test_targets_list_every_issue_target_with_a_verdict(tiny_run):
             assert t["note"]
     bdsim_target = targets[-1]
     assert bdsim_target["met"] is None and bdsim_target["note"] == "not measured in this run"
+
+
+def test_operational_space_run_tracks_and_reports_a_real_time_factor(tiny_run):
+    results, _ = tiny_run
+    osc = results["sections"]["operational_space"]
+    assert osc["arm"] == "iiwa14" and osc["tracks"]
+    assert osc["final_task_error"] < 1e-3
+    for name, v in osc["variants"].items():
+        _check_summary(v["real_time_factor"])
+        _check_summary(v["ratio_to_headline"]["wall"])
+    target = next(t for t in results["targets"] if t["target"].startswith("operational space"))
+    assert target["value"] == osc["real_time_factor"]["median"]
 
 
 def test_scaling_and_levers_report_costs_per_step(tiny_run):
