@@ -145,7 +145,9 @@ def build_one_dof_loop(
         name: The Diagram's name.
         model: ``"prismatic_1dof"`` or ``"flexible_joint"``.
         plant_params: Overrides of the model's parameters (e.g.
-            ``{"mass": 2.0, "damping": 4.8, "stiffness": 8.0}``).
+            ``{"mass": 2.0, "damping": 4.8, "stiffness": 8.0}``).  MultibodyPlant
+            clamps the actuation to the model's ``effort_limit`` (1000 N or N m
+            by default); a linear study with large commands raises it.
         friction: Friction b(x') applied to the plant besides its joint damping.
         controller: None (passive), ``"pd"`` or ``"servo"``.
         omega: Desired closed-loop frequency [rad/s].
