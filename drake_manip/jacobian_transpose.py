@@ -109,6 +109,7 @@ def JacobianTransposeController_(T):
             else:
                 self._held_tau = self.DeclareDiscreteState(nv)
                 self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+                self.DeclareInitializationDiscreteUpdateEvent(self._update)
                 self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
                 if self._Binv is not None:
                     self._held_u = self.DeclareDiscreteState(self._Binv.shape[0])

@@ -491,6 +491,9 @@ class _OutputsMixin:
         else:
             self._held_tau = self.DeclareDiscreteState(nv)
             self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+            # The first sample is taken when the simulation is initialized, so the held torque
+            # is the law's from the start (not zero until the first periodic update).
+            self.DeclareInitializationDiscreteUpdateEvent(self._update)
             self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
             if self._Binv is not None:
                 self._held_u = self.DeclareDiscreteState(self._Binv.shape[0])
