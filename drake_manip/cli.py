@@ -75,7 +75,6 @@ def _positive(unit: str):
         if value <= 0:
             raise argparse.ArgumentTypeError(f"a positive number [{unit}] expected, got {text!r}")
         return value
-    parse.__name__ = "positive number"
     return parse
 
 
@@ -312,12 +311,15 @@ class _Progress:
 
 
 def _table(rows) -> list[str]:
+    """The summary table's lines: figure, quantity, predicted, measured, agrees."""
     head = ("figure", "quantity", "predicted", "measured", "agrees")
-    cells = [head] + [(r[0], r[1], r[2], r[3], r[4]) for r in rows]
+    cells = [head] + [tuple(r) for r in rows]
     w = [max(len(c[i]) for c in cells) for i in range(5)]
-    fmt = lambda c: (f"{c[0]:<{w[0]}}  {c[1]:<{w[1]}}  {c[2]:>{w[2]}}  {c[3]:>{w[3]}}  "
-                     f"{c[4]}").rstrip()
-    return [fmt(head), "  ".join("-" * x for x in w)] + [fmt(c) for c in cells[1:]]
+
+    def line(c):
+        return f"{c[0]:<{w[0]}}  {c[1]:<{w[1]}}  {c[2]:>{w[2]}}  {c[3]:>{w[3]}}  {c[4]}".rstrip()
+
+    return [line(head), "  ".join("-" * x for x in w)] + [line(c) for c in cells[1:]]
 
 
 def _cmd_demo(args) -> int:
