@@ -203,3 +203,11 @@ def test_run_figure_writes_its_files(registry, tmp_path):
 def test_comparison_rejects_negative_tolerance():
     with pytest.raises(ValueError, match="tolerance must be non-negative"):
         Comparison("x", 1.0, 1.0, tolerance=-1e-3)
+
+
+def test_section_orders_before_figure_number(registry):
+    """Section 7.2's Fig 7.5-7.8 comes before section 7.4.1's limits, which come before 7.5's Fig 7.15."""
+    register(Figure("test_only_limit", "7.4.1", "t", "7.4.1", (), run=_no_run))
+    register(Figure("test_only_passive", "7.5-7.8", "t", "7.2", (), run=_no_run))
+    register(Figure("test_only_gear", "7.15", "t", "7.5", (), run=_no_run))
+    assert [f.name for f in all_figures()] == ["test_only_passive", "test_only_limit", "test_only_gear"]

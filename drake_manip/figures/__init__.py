@@ -116,10 +116,17 @@ class Figure:
 
     @property
     def sort_key(self):
-        """Chapter order: the figure number's integers, then the name."""
-        # The numbers are a tuple of their own, so "7.9" and "7.9-7.10" compare
-        # as (7, 9) < (7, 9, 7, 10) instead of comparing a name with an int.
-        return (tuple(int(x) for x in re.findall(r"\d+", self.number)), self.name)
+        """Chapter order: the section, then the figure number, then the name.
+
+        The section comes first because some entries are numbered by their
+        section ("7.4.1") and others by their figure ("7.5-7.8", drawn in
+        section 7.2).  Each part is a tuple of its own, so "7.9" and
+        "7.9-7.10" compare as (7, 9) < (7, 9, 7, 10).
+        """
+        def numbers(text):
+            return tuple(int(x) for x in re.findall(r"\d+", text))
+
+        return (numbers(self.section), numbers(self.number), self.name)
 
 
 _REGISTRY: dict[str, Figure] = {}
