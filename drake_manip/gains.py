@@ -12,7 +12,8 @@ Drake diagram is built) and in tests. Equation numbers refer to Khatib's CS223A 
 - The free response of m x'' + b x' + k x = 0 (7.4-7.14) in closed form, for all four kinds.
 - Steady-state errors under a constant disturbance, with PD (7.40, 7.41) and PID (7.43-7.45),
   and the PID characteristic polynomial with its Routh-Hurwitz stability test.
-- The rules of thumb of section 7.4.1 limiting the closed-loop frequency omega.
+- The rules of thumb of section 7.4.1 limiting the closed-loop frequency omega, with
+  omega_delay = 1 / delay and omega_sampling = 1 / T (see ``max_admissible_omega``).
 
 Conventions: frequencies are in rad/s; masses, inertias, damping coefficients and gains are in
 consistent SI units. Functions taking per-joint values broadcast numpy arrays; they return Python
@@ -771,8 +772,9 @@ class GainLimit:
         label: The limit as written in messages: ``"omega_resonant/2"``, ``"omega_delay/3"`` or
             ``"omega_sampling/5"``.
         value: The argument's value (rad/s for the resonant frequency, s for the others).
-        frequency: The limiting frequency in rad/s: omega_resonant, omega_delay = 1 / delay, or
-            omega_sampling = 2 pi / sampling_period.
+        frequency: The limiting frequency, compared with omega in rad/s: omega_resonant (rad/s),
+            omega_delay = 1 / delay (1/s), or omega_sampling = 1 / sampling_period, the sampling
+            rate in samples per second (not 2 pi / sampling_period; see ``max_admissible_omega``).
         divisor: 2, 3 or 5.
         omega_max: ``frequency / divisor``, the largest omega this rule admits.
         satisfied: ``omega <= omega_max``.
@@ -797,7 +799,7 @@ def _limits(resonant_frequency, delay, sampling_period) -> list[tuple[str, str, 
         rows.append(("delay", "omega_delay/3", d, "s", 1.0 / d, 3))
     if sampling_period is not None:
         ts = float(_check("sampling_period", sampling_period, "positive", scalar=True))
-        rows.append(("sampling_period", "omega_sampling/5", ts, "s", 2.0 * math.pi / ts, 5))
+        rows.append(("sampling_period", "omega_sampling/5", ts, "s", 1.0 / ts, 5))
     if not rows:
         raise ValueError("give at least one of resonant_frequency, delay or sampling_period")
     return rows
@@ -817,13 +819,28 @@ def max_admissible_omega(
         omega < omega_delay / 3       largest time delay in actuation or sensing
         omega < omega_sampling / 5    controller sampling rate
 
-    The chapter does not define omega_delay and omega_sampling precisely; this module uses, in
-    rad/s:
+    The chapter does not define omega_delay and omega_sampling precisely; this module uses, each
+    compared with omega in rad/s:
 
     - omega_resonant = ``resonant_frequency``, given in rad/s (multiply a frequency in Hz by 2 pi);
     - omega_delay = 1 / ``delay``, the corner frequency of a delay of ``delay`` seconds (the
       frequency whose time constant is the delay);
-    - omega_sampling = 2 pi / ``sampling_period``, the sampling rate 1 / T expressed in rad/s.
+    - omega_sampling = 1 / ``sampling_period``, the sampling rate itself in samples per second,
+      "the frequency associated with the sampling rate" of the text, read like omega_delay: the
+      rule admits omega T <= 1/5.
+
+    Why 1 / T and not 2 pi / T: with a zero-order hold on the command, the unit-mass PD loop
+    x'' = -k'v x' - k'p (x - x_d) sampled every T seconds maps (e, e') from one sample to the next
+    by A = [[1 - k'p T^2/2, T - k'v T^2/2], [-k'p T, 1 - k'v T]], which is stable if and only if
+    k'v T < 2 and k'v > k'p T / 2 (Jury), i.e. omega T < min(1 / zeta, 4 zeta). With zeta = 1 the
+    loop is unstable from omega T = 1 (an eigenvalue at z = -1). Reading omega_sampling as
+    2 pi / T would admit omega T up to 2 pi / 5 = 1.26, past that boundary (it is 0.80 of the
+    bound), and the response strays by more than 10 % of a step from the design (7.22) from
+    omega T = 0.47 (0.37 of that bound) on. With 1 / T the rule admits omega T <= 0.2, a factor
+    5 below the stability boundary: at the bound the zeta = 1 loop has its sample-to-sample poles
+    at |z| = 0.854 and its step response within 4 % of the step of the design (7.22). The rules stay
+    rules of thumb for a damping ratio near 1: the boundary min(1 / zeta, 4 zeta) falls to
+    omega T = 0.4 at zeta = 0.1 or 2.5, and to the bound itself at zeta = 0.05 or 5.
 
     Args:
         resonant_frequency: Lowest unmodeled resonant frequency in rad/s, > 0.
@@ -872,7 +889,7 @@ def check_gain_limits(
 
     Raises:
         GainLimitError: In mode ``"raise"``, if omega exceeds a limit. The message names every
-            violated limit, e.g. ``omega = 40 rad/s exceeds omega_sampling/5 = 31.4 rad/s
+            violated limit, e.g. ``omega = 8 rad/s exceeds omega_sampling/5 = 5 rad/s
             (sampling_period = 0.04 s)``, and the largest admissible omega.
         ValueError: If ``omega`` or a limit is outside its domain, no limit is given, or ``mode``
             is not ``"raise"`` or ``"warn"``.

@@ -3,7 +3,9 @@
 
 Expected numbers come from the chapter (the worked example of 7.2.2, the gain formulas) or from
 computations independent of the module: an RK4 integration of m x'' + b x' + k x = 0, the matrix
-exponential of the state matrix by eigendecomposition, ``numpy.roots`` and Vieta's formulas.
+exponential of the state matrix by eigendecomposition, ``numpy.roots`` and Vieta's formulas, and
+for the sampling limit the exact zero-order-hold discretization of the sampled PD loop (the matrix
+exponential by its series) beside Jury's stability test worked by hand.
 """
 
 import math
@@ -458,9 +460,9 @@ def test_pid_is_stable_agrees_with_roots(kp_, kv_, ki_):
 def test_max_admissible_omega_each_rule():
     assert max_admissible_omega(resonant_frequency=100.0) == (50.0, "resonant_frequency")
     omega, name = max_admissible_omega(delay=0.01)
-    assert (omega, name) == (pytest.approx(100.0 / 3), "delay")
+    assert (omega, name) == (pytest.approx(100.0 / 3), "delay")  # omega_delay = 1 / delay
     omega, name = max_admissible_omega(sampling_period=0.001)
-    assert (omega, name) == (pytest.approx(2 * math.pi * 1000 / 5), "sampling_period")
+    assert (omega, name) == (pytest.approx(1000.0 / 5), "sampling_period")  # omega_sampling = 1 / T
 
 
 def test_max_admissible_omega_takes_the_smallest():
@@ -468,23 +470,26 @@ def test_max_admissible_omega_takes_the_smallest():
     assert (omega, name) == (pytest.approx(100.0 / 3), "delay")
     omega, name = max_admissible_omega(resonant_frequency=50.0, delay=0.01, sampling_period=0.001)
     assert (omega, name) == (25.0, "resonant_frequency")
+    omega, name = max_admissible_omega(resonant_frequency=100.0, delay=0.01, sampling_period=0.01)
+    assert (omega, name) == (pytest.approx(20.0), "sampling_period")  # 1 / 0.01 / 5
 
 
 def test_check_gain_limits_raises_with_message():
-    expected = r"omega = 40 rad/s exceeds omega_sampling/5 = 31\.4 rad/s \(sampling_period = 0\.04 s\)"
+    # 1 / 0.04 s / 5 = 5 rad/s.
+    expected = r"omega = 8 rad/s exceeds omega_sampling/5 = 5 rad/s \(sampling_period = 0\.04 s\)"
     with pytest.raises(ValueError, match=expected):
-        check_gain_limits(40.0, sampling_period=0.04)
-    with pytest.raises(GainLimitError, match=r"largest admissible omega is 31\.4 rad/s"):
-        check_gain_limits(40.0, sampling_period=0.04)
+        check_gain_limits(8.0, sampling_period=0.04)
+    with pytest.raises(GainLimitError, match=r"largest admissible omega is 5 rad/s \(set by sampling_period\)"):
+        check_gain_limits(8.0, sampling_period=0.04)
     assert issubclass(GainLimitError, ValueError)
 
 
 def test_check_gain_limits_names_every_violated_limit():
     with pytest.raises(GainLimitError) as info:
-        check_gain_limits(40.0, resonant_frequency=1000.0, delay=0.02, sampling_period=0.04)
+        check_gain_limits(40.0, resonant_frequency=1000.0, delay=0.02, sampling_period=0.01)
     msg = str(info.value)
     assert "omega_delay/3 = 16.7 rad/s (delay = 0.02 s)" in msg
-    assert "omega_sampling/5 = 31.4 rad/s" in msg
+    assert "omega_sampling/5 = 20 rad/s (sampling_period = 0.01 s)" in msg
     assert "omega_resonant/2" not in msg
     assert "largest admissible omega is 16.7 rad/s (set by delay)" in msg
 
@@ -496,8 +501,8 @@ def test_check_gain_limits_resonance_message():
 
 
 def test_check_gain_limits_warn_mode():
-    with pytest.warns(GainLimitWarning, match=r"omega = 40 rad/s exceeds omega_sampling/5 = 31\.4 rad/s"):
-        limits = check_gain_limits(40.0, sampling_period=0.04, mode="warn")
+    with pytest.warns(GainLimitWarning, match=r"omega = 8 rad/s exceeds omega_sampling/5 = 5 rad/s"):
+        limits = check_gain_limits(8.0, sampling_period=0.04, mode="warn")
     assert [lim.satisfied for lim in limits] == [False]
     assert issubclass(GainLimitWarning, UserWarning)
 
@@ -509,8 +514,9 @@ def test_check_gain_limits_returns_records_when_satisfied():
     assert [lim.name for lim in limits] == ["resonant_frequency", "sampling_period"]
     assert all(isinstance(lim, GainLimit) and lim.satisfied for lim in limits)
     assert limits[0].omega_max == 50.0 and limits[0].divisor == 2
-    assert limits[1].frequency == pytest.approx(2 * math.pi / 0.01)
-    assert limits[1].omega_max == pytest.approx(2 * math.pi / 0.01 / 5)
+    assert limits[1].label == "omega_sampling/5" and limits[1].divisor == 5
+    assert limits[1].frequency == pytest.approx(100.0)  # 1 / 0.01 s: the sampling rate
+    assert limits[1].omega_max == pytest.approx(20.0)
 
 
 def test_max_admissible_omega_passes_check():
@@ -522,15 +528,99 @@ def test_max_admissible_omega_passes_check():
 
 
 def test_check_gain_limits_message_separates_close_values():
-    # 31.45 and 2 pi / 0.04 / 5 = 31.4159... both round to 31.4 at 3 digits.
-    with pytest.raises(GainLimitError, match=r"omega = 31\.45 rad/s exceeds omega_sampling/5 = 31\.42 rad/s"):
-        check_gain_limits(31.45, sampling_period=0.04)
+    # 6.67 and 1 / 0.03 / 5 = 6.6666... both round to 6.67 at 3 digits.
+    with pytest.raises(GainLimitError, match=r"omega = 6\.67 rad/s exceeds omega_sampling/5 = 6\.667 rad/s"):
+        check_gain_limits(6.67, sampling_period=0.03)
 
 
 def test_check_gain_limits_per_joint_array():
-    with pytest.raises(GainLimitError, match=r"max\(omega\) = 40 rad/s"):
-        check_gain_limits([10.0, 40.0], sampling_period=0.04)
-    assert check_gain_limits([10.0, 20.0], sampling_period=0.04)[0].satisfied
+    with pytest.raises(GainLimitError, match=r"max\(omega\) = 8 rad/s"):
+        check_gain_limits([1.0, 8.0], sampling_period=0.04)
+    assert check_gain_limits([1.0, 4.0], sampling_period=0.04)[0].satisfied
+
+
+def _expm_series(M, terms=30):
+    """exp(M) by its Taylor series (exact here: the matrices below are nilpotent)."""
+    out, term = np.eye(len(M)), np.eye(len(M))
+    for k in range(1, terms):
+        term = term @ M / k
+        out = out + term
+    return out
+
+
+def _held_pd(omega, zeta, period):
+    """The unit mass x'' = u under the sampled PD command u_k = -k'v x'_k - k'p (x_k - x_d), held.
+
+    Exact zero-order-hold discretization: over a period the augmented state z = [e, e', u] obeys
+    z' = F z with F = [[0, 1, 0], [0, 0, 1], [0, 0, 0]] (the command is held), so
+    z(t_k + s) = exp(F s) z_k. Returns ``(A, flow)``: the sample-to-sample map of (e, e') and
+    ``flow(s)``, the 3 x 3 matrix exp(F s).
+    """
+    kp, kv = omega**2, 2.0 * zeta * omega  # (7.27), (7.28)
+    F = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]])
+    K = np.array([[1.0, 0.0], [0.0, 1.0], [-kp, -kv]])  # z_k = K [e_k, e'_k]
+    return _expm_series(F * period)[:2] @ K, lambda s: _expm_series(F * s) @ K
+
+
+def _spectral_radius(omega, zeta, period):
+    return float(np.max(np.abs(np.linalg.eigvals(_held_pd(omega, zeta, period)[0]))))
+
+
+def _boundary_omega_t(zeta, period=0.02):
+    """omega T at which the held PD loop loses stability, by bisection on its spectral radius."""
+    lo, hi = 1e-3, 20.0
+    assert _spectral_radius(lo / period, zeta, period) < 1.0 <= _spectral_radius(hi / period, zeta, period)
+    while hi - lo > 1e-9:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _spectral_radius(mid / period, zeta, period) < 1.0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+@pytest.mark.parametrize("zeta", [0.3, 0.5, 1.0, 2.0])
+def test_held_pd_stability_boundary_is_the_jury_bound(zeta):
+    # Jury on z^2 - tr A z + det A: stable iff k'v T < 2 and k'v > k'p T / 2,
+    # i.e. omega T < min(1 / zeta, 4 zeta) (the bound quoted in max_admissible_omega).
+    assert _boundary_omega_t(zeta) == pytest.approx(min(1.0 / zeta, 4.0 * zeta), abs=1e-6)
+
+
+def test_sampling_bound_lies_inside_the_stable_region_and_two_pi_over_t_does_not():
+    T, zeta = 0.02, 1.0
+    boundary = _boundary_omega_t(zeta, T)
+    assert boundary == pytest.approx(1.0, abs=1e-6)  # the zeta = 1 loop: a pole at z = -1
+
+    omega_max, _ = max_admissible_omega(sampling_period=T)
+    assert omega_max * T == pytest.approx(0.2)
+    assert omega_max * T < boundary / 4  # a factor 5 inside the stable region
+    assert _spectral_radius(omega_max, zeta, T) < 0.86  # 0.854
+
+    two_pi = 2 * math.pi / T / 5  # the reading omega_sampling = 2 pi / T
+    assert two_pi * T == pytest.approx(1.2566, abs=1e-4)
+    assert two_pi * T > boundary and _spectral_radius(two_pi, zeta, T) > 1.0
+    assert boundary / (two_pi * T) == pytest.approx(5 / (2 * math.pi), abs=1e-6)  # unstable from 0.80 of it
+
+
+def _deviation_from_design(omega, period, duration_in_omega_t=15.0, per_period=20):
+    """max |x(t) - x_design(t)| of the held PD loop (zeta = 1) for a unit step from rest,
+    intersample motion included; x_design = 1 - (1 + omega t) exp(-omega t) (7.22)."""
+    A, flow = _held_pd(omega, 1.0, period)
+    s = np.linspace(0.0, period, per_period, endpoint=False)
+    flows = [flow(si) for si in s]
+    e, worst = np.array([-1.0, 0.0]), 0.0
+    for k in range(int(math.ceil(duration_in_omega_t / (omega * period)))):
+        t = k * period + s
+        x = 1.0 + np.array([(f @ e)[0] for f in flows])
+        worst = max(worst, float(np.max(np.abs(x - (1.0 - (1.0 + omega * t) * np.exp(-omega * t))))))
+        e = A @ e
+    return worst
+
+
+def test_sampling_bound_keeps_the_response_as_designed():
+    T = 0.02
+    omega_max, _ = max_admissible_omega(sampling_period=T)
+    assert _deviation_from_design(omega_max, T) < 0.05  # 0.039 of the step at omega T = 0.2
+    assert _deviation_from_design(0.5 * omega_max, T) < 0.025
+    # Half way to the 2 pi / T reading's bound the response already strays by more than 10 %.
+    assert _deviation_from_design(0.5 * 2 * math.pi / T / 5, T) > 0.1
 
 
 @pytest.mark.parametrize("fn", [max_admissible_omega, lambda **kw: check_gain_limits(1.0, **kw)])
