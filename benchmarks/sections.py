@@ -30,8 +30,12 @@ PY_CT = "Python computed torque, one LeafSystem (benchmarks.levers)"
 CPP_CT = "Drake primitives: MatrixGain servo + C++ InverseDynamics"
 PY_SERVO_CPP_ID = "ours: UnitMassServo + C++ InverseDynamics"
 OURS_OSC = "ours: OperationalSpaceController"
-OSC_TRACKING_LIMIT = 1e-3
-"""Largest final task position error (m) for an operational-space run to count as tracking."""
+OSC_TRACKING_LIMIT = 0.05
+"""Largest final task error (m, rad) for an operational-space run to count as tracking.
+
+With a perfect model the error of a continuous loop stays below 1e-8; a discrete plant
+leaves an error of first order in its step (on the 7-DOF pose task about 1e-2 rad of
+orientation at 1 kHz, 1e-3 rad at 10 kHz), so this only rejects a run that lost the task."""
 
 DRAKE_SCHEMES = ("runge_kutta3", "bogacki_shampine3", "runge_kutta5")
 """Drake's error-controlled explicit integrators tried at equal accuracy."""
@@ -229,6 +233,7 @@ def _osc_task(arm):
 
 OSC_VARIANTS = {
     OURS_OSC: {},
+    "ours: OSC, pose task, circle from Drake's C++ TrajectorySource": {"source": "cpp"},
     "ours: OSC, pose task, goal held by a C++ source": {"moving": False},
     "ours: OSC, position task (3 axes), circle": {"axes": "position"},
 }

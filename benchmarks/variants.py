@@ -12,7 +12,8 @@ import numpy as np
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, MatrixGain, Multiplexer
+from pydrake.systems.primitives import (ConstantVectorSource, MatrixGain, Multiplexer,
+                                       TrajectorySource)
 
 from .tasks import ArmSpec, drake_inverse_dynamics, make_arm_plant
 
@@ -105,6 +106,26 @@ def _HeldPose(pose):
     return builder.Build()
 
 
+def _CppCircle(path, quaternion):
+    """X_WE_desired, V_WE_desired, A_WE_desired of a position path with a fixed orientation,
+    from Drake's C++ ``TrajectorySource`` (p, p', p'' in one output) and primitives."""
+    builder = DiagramBuilder()
+    p = builder.AddNamedSystem("p_d(t)", TrajectorySource(path, output_derivative_order=2))
+    pick = {k: builder.AddNamedSystem(f"p{k}", MatrixGain(np.hstack(
+        [np.zeros((3, 3 * k)), np.eye(3), np.zeros((3, 6 - 3 * k))]))) for k in range(3)}
+    for gain in pick.values():
+        builder.Connect(p.get_output_port(), gain.get_input_port())
+    q = builder.AddNamedSystem("q_d", ConstantVectorSource(quaternion))
+    zero = builder.AddNamedSystem("zero rotation rate", ConstantVectorSource(np.zeros(3)))
+    for name, first, second in (("X_WE_desired", q, pick[0]), ("V_WE_desired", zero, pick[1]),
+                                ("A_WE_desired", zero, pick[2])):
+        mux = builder.AddNamedSystem(name, Multiplexer([first.get_output_port().size(), 3]))
+        builder.Connect(first.get_output_port(), mux.get_input_port(0))
+        builder.Connect(second.get_output_port(), mux.get_input_port(1))
+        builder.ExportOutput(mux.get_output_port(), name)
+    return builder.Build()
+
+
 def _arm_instances(plant):
     """The model instances holding an ``end_effector`` frame, in the order they were added."""
     out = []
@@ -116,7 +137,7 @@ def _arm_instances(plant):
 
 
 def ours_operational_space(*, duration: float, sampling_period=None, axes: str = "pose",
-                           moving: bool = True):
+                           moving: bool = True, source: str = "python"):
     """drake_manip's ``OperationalSpaceController`` on each arm copy, with its task source.
 
     Each copy's end effector circles (:data:`OSC_CIRCLE`) from where it starts, in the arm's
@@ -131,6 +152,8 @@ def ours_operational_space(*, duration: float, sampling_period=None, axes: str =
         axes: ``"pose"`` (6 axes) or ``"position"`` (3 axes) for a spatial arm.
         moving: False holds the start pose instead, from Drake's C++ ``ConstantVectorSource``
             (to measure what the Python trajectory source costs).
+        source: ``"python"`` (drake_manip's ``TaskTrajectorySource``) or ``"cpp"``: the same
+            circle and held orientation from Drake's C++ ``TrajectorySource`` and primitives.
     """
     try:
         from drake_manip.operational_space import OperationalSpaceController
@@ -138,6 +161,10 @@ def ours_operational_space(*, duration: float, sampling_period=None, axes: str =
         from drake_manip.task_trajectories import TaskTrajectorySource, circle
     except ImportError as err:
         return None, f"drake_manip.operational_space is not importable ({err})"
+
+    if source not in ("python", "cpp"):
+        raise ValueError(f"source must be 'python' or 'cpp', got {source!r}")
+    source_kind = source
 
     def factory(control_plant, task):
         arm = task.arm
@@ -167,6 +194,10 @@ def ours_operational_space(*, duration: float, sampling_period=None, axes: str =
             if not moving:
                 hold = np.asarray(source.pose(0.0), dtype=float)
                 source = builder.AddNamedSystem(f"held pose {i}", _HeldPose(hold))
+            elif source_kind == "cpp":
+                quaternion = np.asarray(source.pose(0.0), dtype=float)[:4]
+                source = builder.AddNamedSystem(f"desired motion {i} (C++)",
+                                                _CppCircle(path, quaternion))
             osc = builder.AddNamedSystem(f"operational space {i}", OperationalSpaceController(
                 model, op_task, omega=task.omega, zeta=task.zeta, posture=q0,
                 posture_omega=None if planar else 5.0, torque_limits=None,
