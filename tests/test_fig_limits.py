@@ -44,32 +44,62 @@ def _sampled(omega, period, **kwargs):
 
 def test_sampled_servo_matches_the_exact_zero_order_hold_recursion():
     T = 0.02
-    omega = 0.25 * max_admissible_omega(sampling_period=T)[0]
+    omega = max_admissible_omega(sampling_period=T)[0]  # at the rule: omega T = 0.2
     s = _sampled(omega, T).simulate(1.0, positions=[0.0], **SETTINGS)["state"]
     x_k = _zoh_samples(omega, T, 50)
     assert s.time[::10] == pytest.approx(np.arange(51) * T, abs=1e-12)
     assert np.max(np.abs(s["x"][::10] - x_k)) < 1e-9
 
 
-def test_sampled_controller_beyond_the_limit_is_measurably_worse():
+def test_sampled_controller_within_beyond_and_far_beyond_the_limit():
     T = 0.02
     omega_max = max_admissible_omega(sampling_period=T)[0]
-    assert omega_max == pytest.approx(2 * math.pi / T / 5)  # omega_sampling / 5, omega_s = 2 pi / T
+    assert omega_max == pytest.approx(1 / T / 5)  # omega_sampling / 5 with omega_sampling = 1 / T
 
-    def deviation(ratio, duration):
+    def run(ratio, duration):
         loop = _sampled(ratio * omega_max, T)
         try:
             s = loop.simulate(duration, positions=[0.0], **SETTINGS)["state"]
         except SimulationDiverged as err:
-            return math.inf, err
-        return float(np.max(np.abs(s["x"] - _design(s.time, ratio * omega_max)))), None
+            return None, err
+        n = int(round(duration / T))
+        x_k = _zoh_samples(ratio * omega_max, T, n)
+        on_samples = float(np.max(np.abs(x_k - _design(np.arange(n + 1) * T, ratio * omega_max))))
+        return (float(np.max(np.abs(s["x"] - _design(s.time, ratio * omega_max)))), on_samples), None
 
-    within, _ = deviation(0.1, 1.5)
-    beyond, err = deviation(1.25, 1.0)
-    assert within < 0.05
-    assert beyond > 10 * within
-    assert err is not None and err.signal in ("x_x", "x_v") and 0.0 < err.time < 1.0
+    # The exact held-command samples: 0.039 of the step at the limit, 0.107 at 2.5 times it.
+    (within, within_samples), _ = run(1.0, 1.5)
+    (beyond, beyond_samples), _ = run(2.5, 1.5)
+    assert within_samples <= within < 0.05
+    assert 0.1 < beyond_samples <= beyond
+    assert beyond > 2 * within
+    # 5.5 times the limit is omega T = 1.1, past the zeta = 1 boundary omega T = 1: |z| = 1.27.
+    result, err = run(5.5, 2.0)
+    assert result is None
+    assert err is not None and err.signal in ("x_x", "x_v") and 0.0 < err.time < 2.0
     assert f"t = {err.time:.6g} s" in str(err) and err.signal in str(err)
+
+
+def test_limit_sampling_reports_the_diverged_run_and_the_stability_boundary():
+    T = 0.05
+    run = get_figure("limit_sampling").run(period=T)
+    notes = run.notes
+    assert notes["omega_sampling"] == pytest.approx(1 / T)
+    assert notes["omega_max"] == pytest.approx(1 / (5 * T))
+    assert notes["ratios"] == (0.5, 1.0, 2.5, 5.5)
+    # zeta = 1: the held PD loop is stable iff omega T < 1 (Jury: k'v T < 2), 5 times the limit.
+    assert notes["stable_up_to_omega_T"] == pytest.approx(1.0, abs=1e-5)
+    assert notes["stable_up_to_ratio"] == pytest.approx(5.0, abs=1e-4)
+    diverged = notes["diverged"]
+    assert [diverged[k] for k in ("0.5", "1.0", "2.5")] == [None, None, None]
+    assert 0.0 < diverged["5.5"] < 2.0
+    assert set(run.results) == {"ratio_0_5", "ratio_1", "ratio_2_5", "ratio_5_5"}
+    x = run.results["ratio_5_5"]["state"]["x"]
+    assert x.size > 10 and np.all(np.isfinite(x))  # what was logged until it stopped
+    by_name = {c.quantity: c for c in run.comparisons}
+    at = by_name["deviation at the limit, omega = 1 omega_s/5 (design band 0.1)"]
+    past = by_name["deviation beyond the limit, omega = 2.5 omega_s/5 (design band 0.1)"]
+    assert at.measured < 0.1 < past.measured and at.agrees and past.agrees
 
 
 def test_diverging_run_stops_with_time_and_signal_in_the_message():

@@ -4,7 +4,8 @@
 The chapter's rules of thumb bound the closed-loop frequency omega:
 omega < omega_sampling / 5, omega < omega_delay / 3, omega < omega_resonant / 2,
 with the conventions of :func:`drake_manip.gains.max_admissible_omega`
-(omega_sampling = 2 pi / T, omega_delay = 1 / delay, omega_resonant in rad/s).
+(omega_sampling = 1 / T, the sampling rate, like omega_delay = 1 / delay;
+omega_resonant in rad/s).
 Each run designs the unit-mass goal servo for several omega, below and beyond
 its limit, and measures how far the response strays from the design's closed
 form (7.22): the *deviation*, max |x(t) - x_design(t)| over the run, as a
@@ -12,10 +13,15 @@ fraction of the step.  A response within :data:`DESIGN_BAND` (10 % of the
 step) of the design's is taken as behaving as designed.
 
 - ``limit_sampling``: the servo sampled every T seconds, its command held
-  between samples.  Predicted exactly by the recursion of the held command on
-  the unit mass (:func:`held_command_response`); at omega = 1.25 omega_s / 5 the
-  loop diverges, and its sampled-loop pole, identified from the logged samples,
-  is compared with the eigenvalue of the exact discretization.
+  between samples, at 0.5, 1, 2.5 and 5.5 times omega_s / 5 = 1 / (5 T).
+  Predicted exactly by the recursion of the held command on the unit mass
+  (:func:`held_command_response`).  Within the rule the response stays within
+  :data:`DESIGN_BAND` of the design, at 2.5 times it strays beyond, and at
+  5.5 times (past the stability boundary omega T = 1 of zeta = 1) the loop
+  diverges: the run stops with :class:`~drake_manip.simulation.SimulationDiverged`,
+  the figure keeps what was logged and its sampled-loop pole, identified from
+  the logged samples, is compared with the eigenvalue of the exact
+  discretization.
 - ``limit_delay``: the force delayed on its way to the actuator by Drake's
   ``DiscreteTimeDelay`` (N = 20 samples per delay), predicted exactly by the
   same recursion with N samples of delay.
@@ -29,12 +35,12 @@ step) of the design's is taken as behaving as designed.
   resonance the link rings at the frequency and damping of the least-damped
   closed-loop eigenvalue, measured on the logged deflection.
 
-The rule for sampling, with omega_sampling = 2 pi / T, is not conservative
-for this design: the sampled PD loop with zeta = 1 is unstable from omega T = 1,
-i.e. at 0.80 omega_s / 5 (``stable_up_to_ratio`` in the notes), and strays
-by more than 10 % of the step from about 0.38 omega_s / 5; the delay and
-resonance rules leave the response within about 10 % of the design at their
-limit.
+With omega_sampling = 1 / T the rule admits omega T <= 0.2: the sampled PD
+loop with zeta = 1 strays by 4 % of the step at the limit, by 10 % from 2.35
+times it (omega T = 0.47), and is unstable from 5 times it (omega T = 1,
+``stable_up_to_ratio`` in the notes).  Read as 2 pi / T the rule would admit
+omega T up to 1.26, past that boundary.  The delay and resonance rules leave
+the response within about 10 % of the design at their limit.
 """
 
 from __future__ import annotations
@@ -53,7 +59,7 @@ from ..simulation import SimulationDiverged
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, integrate_rk4, zeta_option
 
-__all__ = ["DESIGN_BAND", "FIGURE_DELAY", "FIGURE_RESONANCE", "FIGURE_SAMPLING",
+__all__ = ["DESIGN_BAND", "FIGURE_DELAY", "FIGURE_RESONANCE", "FIGURE_SAMPLING", "SAMPLING_DIVERGENCE_LIMIT",
            "flexible_joint_closed_loop", "held_command_response", "run_delay", "run_resonance",
            "run_sampling"]
 
@@ -61,7 +67,8 @@ DESIGN_BAND = 0.1
 """Deviation from the design's response (fraction of the step) taken as "behaving as designed"."""
 
 GOAL = 1.0  # step of the goal [m or rad], from rest at 0
-SAMPLING_RATIOS = (0.1, 0.25, 0.5, 1.25)  # omega / (omega_s / 5)
+SAMPLING_RATIOS = (0.5, 1.0, 2.5, 5.5)  # omega / (omega_s / 5), omega_s = 1 / T; unstable from 5
+SAMPLING_DIVERGENCE_LIMIT = 1e3  # a plant position or velocity 1000 times the step (m, m/s): diverged
 DELAY_RATIOS = (0.5, 1.0, 1.5, 3.0)  # omega / (omega_delay / 3)
 RESONANCE_RATIOS = (0.5, 1.0, 2.0)  # omega / (omega_res / 2); 2.0 is omega = omega_res
 DELAY = 0.05  # s
@@ -200,6 +207,10 @@ def _plot_limit(fig, runs, design, sweep, *, limit_label, variable, title, ylabe
     for r, item in runs.items():
         if item["deviation"] is not None:
             ax.plot(r, item["deviation"], "o", markersize=6, label=f"simulated, {r:g} x limit")
+        elif item["diverged"]:  # no deviation to show: marked at the top of the axis
+            when = item.get("diverged_at", float("nan"))
+            ax.plot(r, 7.0, "x", markersize=8, markeredgewidth=2,
+                    label=f"simulated, {r:g} x limit: diverged at t = {when:.3g} s")
     ax.axvline(1.0, color="C3", linewidth=1.0, label=limit_label)
     if stable_up_to is not None and np.isfinite(stable_up_to):
         ax.axvline(stable_up_to, color="C3", linestyle="--", linewidth=1.0,
@@ -215,7 +226,12 @@ def _plot_limit(fig, runs, design, sweep, *, limit_label, variable, title, ylabe
 # limit_sampling
 # ----------------------------------------------------------------------------------------------
 def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
-    """The sampled servo at omega / (omega_s / 5) in :data:`SAMPLING_RATIOS`.
+    """The sampled servo at omega / (omega_s / 5) in :data:`SAMPLING_RATIOS`, omega_s = 1 / T.
+
+    A run whose plant state passes :data:`SAMPLING_DIVERGENCE_LIMIT` stops with
+    :class:`~drake_manip.simulation.SimulationDiverged`; the figure keeps what was logged, notes
+    when it stopped (``diverged`` in the notes) and compares the pole identified from the logged
+    samples with the exact one.
 
     Args:
         duration: Simulated time [s] of each run (default 2 s).
@@ -231,7 +247,7 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
     duration = duration_or_default(duration, FIGURE_SAMPLING.default_duration)
     zeta = zeta_option(zeta, 1.0)
     T = 0.02 if period is None else check_positive("period", period)
-    omega_max, _ = max_admissible_omega(sampling_period=T)  # omega_s / 5 = 2 pi / (5 T)
+    omega_max, _ = max_admissible_omega(sampling_period=T)  # omega_s / 5 = 1 / (5 T)
     log_period = T / 20
     runs, results, comparisons, loop0 = {}, {}, [], None
     for r in SAMPLING_RATIOS:
@@ -241,13 +257,15 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
                                   controller="servo", omega=omega, zeta=zeta, desired=GOAL,
                                   sampling_period=T, log_period=log_period, plant_params=UNLIMITED)
         loop0 = loop0 or loop
-        result, err = _simulate(loop, duration, positions=[0.0], **PRECISE)
+        result, err = _simulate(loop, duration, positions=[0.0],
+                                divergence_limit=SAMPLING_DIVERGENCE_LIMIT * abs(GOAL), **PRECISE)
         s = result["state"]
         design = analyze_second_order(1.0, kv1, kp1).response(s.time, 0.0, 0.0, x_eq=GOAL)
         x_exact, samples = held_command_response(s.time, kp_prime=kp1, kv_prime=kv1, period=T)
         key = f"ratio_{r:g}".replace(".", "_")
         results[key] = result
-        item = dict(t=s.time, x=s["x"], omega=omega, diverged=err is not None, deviation=None)
+        item = dict(t=s.time, x=s["x"], omega=omega, diverged=err is not None, deviation=None,
+                    diverged_at=None if err is None else err.time)
         unstable = np.max(np.abs(_held_poles(kp1, kv1, T))) >= 1.0
         if not unstable:
             item["deviation"] = _deviation(s["x"], design)
@@ -259,21 +277,21 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
             # identify (a1, a2) from the logged samples; its roots are the sampled loop's poles.
             stride = int(round(T / log_period))
             e = s["x"][::stride] - GOAL
-            e = e[np.abs(e) < 1e5][-12:]
+            e = e[np.abs(e) < 1e5][-12:]  # the last samples logged, the transient gone
             lhs = np.column_stack([e[1:-1], e[:-2]])
             a1, a2 = np.linalg.lstsq(lhs, e[2:], rcond=None)[0]
             measured = float(np.max(np.abs(np.roots([1.0, -a1, -a2]))))
             comparisons.append(Comparison(
                 f"|dominant pole| of the sampled loop, omega = {r:g} omega_s/5 (> 1: diverges)",
                 float(np.max(np.abs(_held_poles(kp1, kv1, T)))), measured, 1e-6, "=", "7.4.1"))
-            item["diverged_at"] = None if err is None else err.time
         runs[r] = item
-    below = runs[0.25]
-    comparisons.append(Comparison(
-        f"deviation within the limit, omega = 0.25 omega_s/5 (design band {DESIGN_BAND:g})",
-        DESIGN_BAND, below["deviation"], 0.0, "<", "7.4.1"))
+    for r, relation, where in ((1.0, "<", "at"), (2.5, ">", "beyond")):
+        if runs[r]["deviation"] is not None:
+            comparisons.append(Comparison(
+                f"deviation {where} the limit, omega = {r:g} omega_s/5 (design band {DESIGN_BAND:g})",
+                DESIGN_BAND, runs[r]["deviation"], 0.0, relation, "7.4.1"))
 
-    ratios = np.linspace(0.02, 1.2, 60)
+    ratios = np.linspace(0.05, 6.0, 120)
     t_grid = np.linspace(0.0, duration, 4001)
     sweep = []
     for r in ratios:
@@ -281,19 +299,20 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
         x, _ = held_command_response(t_grid, kp_prime=kp1, kv_prime=kv1, period=T)
         sweep.append(_deviation(x, analyze_second_order(1.0, kv1, kp1).response(t_grid, 0, 0, x_eq=GOAL)))
     boundary = _stability_boundary(
-        lambda r: np.max(np.abs(_held_poles(*unit_mass_gains(r * omega_max, zeta), T))) < 1.0, 0.01, 5.0)
+        lambda r: np.max(np.abs(_held_poles(*unit_mass_gains(r * omega_max, zeta), T))) < 1.0, 0.01, 20.0)
 
     def plot(fig):
         unit = analyze_second_order(1.0, 2 * zeta, 1.0)
         _plot_limit(fig, runs, lambda tau: unit.response(tau, 0.0, 0.0, x_eq=GOAL),
                     (ratios, np.minimum(sweep, 10.0)),
-                    limit_label=f"omega_s/5 = {omega_max:.3g} rad/s", variable="held command",
+                    limit_label=f"omega_s/5 = 1/(5T) = {omega_max:.3g} rad/s", variable="held command",
                     title=f"servo sampled every T = {T:g} s, zeta = {zeta:g}", stable_up_to=boundary)
 
     return FigureRun(diagram=loop0.diagram, results=results, comparisons=comparisons, plot=plot,
-                     notes=dict(sampling_period=T, omega_sampling=2 * math.pi / T, omega_max=omega_max,
+                     notes=dict(sampling_period=T, omega_sampling=1 / T, omega_max=omega_max,
                                 zeta=zeta, ratios=SAMPLING_RATIOS,
-                                stable_up_to_ratio=boundary,
+                                stable_up_to_ratio=boundary, stable_up_to_omega_T=boundary * omega_max * T,
+                                divergence_limit=SAMPLING_DIVERGENCE_LIMIT * abs(GOAL),
                                 diverged={str(r): runs[r].get("diverged_at") for r in runs},
                                 **PRECISE))
 
