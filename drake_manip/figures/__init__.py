@@ -73,6 +73,8 @@ class FigureRun:
         comparisons: Predictions against measurements.
         plot: Draws the response into a matplotlib Figure.
         notes: Free text for the summary (settings used).
+        attachments: Further files for the figure's folder, name -> text or bytes
+            (e.g. ``"replay.html"``, a Meshcat replay).
     """
 
     diagram: object
@@ -80,6 +82,7 @@ class FigureRun:
     comparisons: list
     plot: Callable
     notes: dict = field(default_factory=dict)
+    attachments: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

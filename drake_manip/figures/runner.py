@@ -4,7 +4,8 @@
 - ``diagram.dot`` and ``diagram.svg``: the control structure;
 - ``response.png``: the simulated response against the chapter's prediction;
 - ``<run>.npz``: the logged signals of every run;
-- ``summary.json``: the prediction-against-measurement table.
+- ``summary.json``: the prediction-against-measurement table;
+- the run's attachments, e.g. ``replay.html`` (a Meshcat replay).
 """
 
 from __future__ import annotations
@@ -82,6 +83,14 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
 
     for name, result in run.results.items():
         files[f"log:{name}"] = result.save_npz(folder / f"{name}.npz")
+
+    for name, content in run.attachments.items():
+        path = folder / name
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content, encoding="utf-8")
+        files[f"attachment:{name}"] = path
 
     summary = dict(name=figure.name, number=figure.number, title=figure.title,
                    section=figure.section, equations=list(figure.equations),
