@@ -35,6 +35,25 @@ from .control_model import ControlModel, actuation_pseudoinverse, check_control_
 __all__ = ["JointSpaceDecoupling", "JointSpaceDecoupling_"]
 
 
+class _ModelState:
+    """A control model's Context and the MultibodyForces of its force elements (one cache entry)."""
+
+    __slots__ = ("model", "context", "forces")
+
+    def __init__(self, model, forces_type):
+        self.model = model
+        self.context = model.CreateDefaultContext()
+        self.forces = forces_type(model)
+
+    def __deepcopy__(self, memo):
+        # Cloning a system Context clones its cache values: an exact, independent copy.
+        copy = _ModelState(self.model, type(self.forces))
+        copy.context.SetTimeStateAndParametersFrom(self.context)
+        copy.forces.SetZero()
+        copy.forces.AddInForces(self.forces)
+        return copy
+
+
 @TemplateSystem.define("JointSpaceDecoupling_", T_list=[float, AutoDiffXd])
 def JointSpaceDecoupling_(T):
     class Impl(LeafSystem_[T], ControlModel):
@@ -48,9 +67,11 @@ def JointSpaceDecoupling_(T):
         ``actuation`` is u = B^+ tau for the model's actuation matrix B (the
         identity for the chapter's arms).
 
-        The control model's Context and its force elements live in cache
-        entries of this system's Context, recomputed only when
-        ``estimated_state`` changes.
+        The control model's Context and its force elements live in one cache
+        entry of this system's Context (each simulation context has its own),
+        recomputed only when ``estimated_state`` changes: per new state one
+        callback sets q, v and evaluates the force elements, and the output
+        is one ``CalcInverseDynamics`` call.
 
         .. pydrake_system::
 
@@ -86,15 +107,17 @@ def JointSpaceDecoupling_(T):
             self._estimated_state = self.DeclareVectorInputPort("estimated_state", nx)
             self._commanded_acceleration = self.DeclareVectorInputPort(
                 "commanded_acceleration", nv)
-            self._declare_control_model(control_model, self._estimated_state)
+            # The control model's Context and its force elements, in one cache entry (one
+            # callback per new estimated state instead of two).
+            self._control_model = control_model
 
-            def allocate_forces():
-                return AbstractValue.Make(MultibodyForces_[T](control_model))
+            def allocate():
+                return AbstractValue.Make(_ModelState(control_model, MultibodyForces_[T]))
 
-            self._forces_cache = self.DeclareCacheEntry(
-                "control_model_force_elements",
-                ValueProducer(allocate=allocate_forces, calc=self._calc_forces),
-                prerequisites_of_calc={self._control_context_cache.ticket()})
+            self._model_state_cache = self.DeclareCacheEntry(
+                "control_model_state", ValueProducer(allocate=allocate, calc=self._calc_model_state),
+                prerequisites_of_calc={
+                    self.input_port_ticket(self._estimated_state.get_index())})
 
             self._Binv = None
             self._identity_actuation = False
@@ -156,16 +179,20 @@ def JointSpaceDecoupling_(T):
             """The sampling period [s], or None for a continuous law."""
             return self._period
 
-        def _calc_forces(self, context, abstract_value):
-            forces = abstract_value.get_mutable_value()
-            self._control_model.CalcForceElementsContribution(
-                self._control_context(context), forces)
+        def _calc_model_state(self, context, abstract_value):
+            state = abstract_value.get_mutable_value()
+            self._control_model.SetPositionsAndVelocities(
+                state.context, self._estimated_state.Eval(context))
+            self._control_model.CalcForceElementsContribution(state.context, state.forces)
+
+        def _control_context(self, context):
+            """The control model's Context at this context's estimated state."""
+            return self._model_state_cache.Eval(context).context
 
         def _law(self, context):
+            state = self._model_state_cache.Eval(context)
             return self._control_model.CalcInverseDynamics(
-                self._control_context(context),
-                self._commanded_acceleration.Eval(context),
-                self._forces_cache.Eval(context))
+                state.context, self._commanded_acceleration.Eval(context), state.forces)
 
         def _calc_tau(self, context, output):
             output.SetFromVector(self._law(context))
