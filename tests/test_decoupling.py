@@ -156,3 +156,22 @@ def test_bad_arguments():
     plant, _ = make_plant("two_link_arm")
     with pytest.raises(ValueError, match="sampling_period must be positive"):
         JointSpaceDecoupling(plant, sampling_period=-0.1)
+
+
+def test_cloned_contexts_keep_their_own_control_model_state():
+    plant, _ = make_plant("two_link_arm", damping=DAMPING_FOR_CLONE)
+    law = JointSpaceDecoupling(plant)
+    (q, w), (q2, w2) = STATES[4], STATES[5]
+    a = np.array([0.2, -0.4])
+    context = _fixed(law, np.concatenate([q, w]), a)
+    before = law.get_output_port_generalized_force().Eval(context).copy()
+    clone = context.Clone()
+    np.testing.assert_array_equal(law.get_output_port_generalized_force().Eval(clone), before)
+    law.get_input_port_estimated_state().FixValue(clone, np.concatenate([q2, w2]))
+    M, v, g = hand_terms(q2, w2, 2.0, 1.0, 1.0, 1.0)
+    np.testing.assert_allclose(law.get_output_port_generalized_force().Eval(clone),
+                               M @ a + v + g + np.array(DAMPING_FOR_CLONE) * w2, atol=1e-11)
+    np.testing.assert_array_equal(law.get_output_port_generalized_force().Eval(context), before)
+
+
+DAMPING_FOR_CLONE = (0.3, 0.6)
