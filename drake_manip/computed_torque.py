@@ -122,8 +122,11 @@ class ComputedTorqueController(Diagram):
             ``integral_limit`` is not given (default True; False lets the
             integral grow while the actuators saturate, for comparison).
         sampling_period: None for a continuous law; else the period [s] at
-            which tau is computed and held (the decoupling is the sampled
-            block; the servo feeds it the current state's tau' at each sample).
+            which tau is computed and held.  The decoupling is the sampled
+            block: at each sample it evaluates the servo's tau' of the current
+            state, so the sampled law has no extra delay; the servo itself
+            stays continuous (a PID integral is continuous state, as in
+            Drake's ``InverseDynamicsController``).
 
     Raises:
         ValueError: A bad gain, model, limit or period (the message names it).
@@ -179,7 +182,7 @@ class ComputedTorqueController(Diagram):
         self._saturation = None
         if self._effort_limits is None:
             builder.ExportOutput(decoupling.get_output_port_generalized_force(), "generalized_force")
-            if self._decoupling._Binv is not None:
+            if self._decoupling.fully_actuated:
                 builder.ExportOutput(decoupling.get_output_port_actuation(), "actuation")
         else:
             self._saturation = builder.AddNamedSystem(

@@ -179,6 +179,11 @@ def JointSpaceDecoupling_(T):
             """The sampling period [s], or None for a continuous law."""
             return self._period
 
+        @property
+        def fully_actuated(self):
+            """Whether the control model is fully actuated (then there is an ``actuation`` output)."""
+            return self._Binv is not None
+
         def _calc_model_state(self, context, abstract_value):
             state = abstract_value.get_mutable_value()
             self._control_model.SetPositionsAndVelocities(

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamicsController
-from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
+from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.systems.primitives import Linearize
 
 from drake_manip.computed_torque import (
@@ -22,7 +22,7 @@ from drake_manip.computed_torque import (
     actuator_effort_limits,
     integral_authority_limit,
 )
-from drake_manip.models import TwoLinkParams, make_control_model, make_plant
+from drake_manip.models import make_control_model, make_plant
 from drake_manip.simulation import LoopBuilder
 from drake_manip.trajectories import DesiredTrajectorySource, quintic_segment, set_point
 

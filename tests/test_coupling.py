@@ -9,7 +9,6 @@ matrix (diagonal: a prismatic joint along the link has no inertial coupling).
 import math
 
 import numpy as np
-import pytest
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_manip.coupling import (
