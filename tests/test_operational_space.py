@@ -217,6 +217,33 @@ def test_linearized_closed_loop_has_the_designed_task_poles():
                                np.sort_complex(designed), atol=1e-9)
 
 
+def test_seven_dof_linearization_has_task_and_posture_poles():
+    # Pose task (6 axes, each its own omega and zeta) on the 7-DOF arm: 12 task poles, and the
+    # one-dimensional self-motion gets the posture servo's double pole -omega_0 (zeta_0 = 1).
+    plant, _ = make_plant("iiwa14")
+    model, _ = make_plant("iiwa14")
+    q0 = np.array([0.1, 0.6, -0.1, -1.3, 0.2, 0.9, 0.3])
+    context = model.CreateDefaultContext()
+    model.SetPositions(context, q0)
+    X0 = model.GetFrameByName("end_effector").CalcPoseInWorld(context)
+    omega = np.array([10.0, 11.0, 12.0, 13.0, 14.0, 15.0])
+    zeta = np.array([0.5, 0.6, 0.7, 0.8, 0.9, 0.4])
+    osc = OperationalSpaceController(model, OperationalTask.pose(), omega=omega, zeta=zeta,
+                                     posture=q0, posture_omega=3.0)
+    goal = np.concatenate([X0.rotation().ToQuaternion().wxyz(), X0.translation()])
+    loop = osc_loop(plant, osc, goal=goal)
+    lin = Linearize(loop.diagram, loop.create_context(positions=q0, velocities=np.zeros(7)),
+                    equilibrium_check_tolerance=1e-9)
+    poles = list(np.linalg.eigvals(lin.A()))
+    assert len(poles) == 14
+    for p in np.concatenate([-zeta * omega + 1j * omega * np.sqrt(1 - zeta**2),
+                             -zeta * omega - 1j * omega * np.sqrt(1 - zeta**2)]):
+        i = int(np.argmin(np.abs(np.array(poles) - p)))
+        assert abs(poles.pop(i) - p) < 1e-9
+    # The double pole of the posture servo (it splits by ~sqrt(rounding error)).
+    np.testing.assert_allclose(poles, [-3.0, -3.0], atol=1e-5)
+
+
 def test_servo_kinematics_and_decoupling_wired_equal_the_controller():
     model, _ = make_plant("iiwa14")
     task = OperationalTask.pose(point=(0.0, 0.0, 0.05))
