@@ -1,24 +1,20 @@
-# The figures of sections 7.5-7.6 (Fig 7.15, 7.17, 7.18, 7.19): every prediction agrees, files are written.
-"""Figure tests for :mod:`drake_manip.figures.gear_reduction`, ``independent_pd`` and
-``joint_space_control``.
+# The figures of sections 7.5 and 7.6.2 (Fig 7.15, 7.19): every prediction agrees, files are written.
+"""Figure tests for :mod:`drake_manip.figures.gear_reduction` and ``joint_space_control``.
 
 Each figure compares its simulation with the chapter's closed forms (7.50-7.52,
-7.54-7.57, 7.62, 7.65-7.68), Newton's rest point, an RK4 integration of (7.65)
-and Drake's ``InverseDynamicsController``; here every comparison must agree,
-the pictures and logs must be written, and a few numbers are re-derived by hand.
+7.65-7.68), an RK4 integration of (7.65) and Drake's
+``InverseDynamicsController``; here every comparison must agree, the pictures
+and logs must be written, and a few numbers are re-derived by hand.  Fig 7.17
+and 7.18 are in ``test_fig_independent_pd.py``.
 """
 
 import json
 import math
 
-import numpy as np
 import pytest
 
 from drake_manip.figures import get_figure
-from drake_manip.figures.independent_pd import coupled_poles, rest_point
 from drake_manip.figures.runner import run_figure
-
-G0 = 9.81
 
 
 _OUTPUTS = {}
@@ -31,7 +27,7 @@ def figure_output(name, folder):
     return _OUTPUTS[name]
 
 
-@pytest.mark.parametrize("name", ["fig7_15", "fig7_17", "fig7_18", "fig7_19"])
+@pytest.mark.parametrize("name", ["fig7_15", "fig7_19"])
 def test_figure_predictions_agree_and_files_are_written(name, tmp_path_factory):
     out = figure_output(name, tmp_path_factory.mktemp("out"))
     bad = [(c.quantity, c.predicted, c.measured) for c in out.run.comparisons if not c.agrees]
@@ -57,15 +53,3 @@ def test_gear_reduction_numbers_by_hand(tmp_path_factory):
     # The designed overshoot exp(-pi zeta / sqrt(1 - zeta^2)) at zeta = 0.5.
     assert rows["gains from I_eff: overshoot [%]"].measured == pytest.approx(
         100 * math.exp(-math.pi * 0.5 / math.sqrt(0.75)), abs=1e-5)
-
-
-def test_rest_point_and_coupled_poles_by_hand():
-    kp = np.array([80.0, 20.0])
-    q_d = np.array([0.5, -0.2])
-    q = rest_point(kp, q_d)
-    g = G0 * np.array([3 * math.cos(q[0]) + math.cos(q[0] + q[1]), math.cos(q[0] + q[1])])
-    np.testing.assert_allclose(kp * (q - q_d), -g, atol=1e-10)
-    # A diagonal M gives each joint's own poles: s^2 m + k_v s + k_p = 0.
-    poles = np.sort_complex(coupled_poles(np.diag([2.0, 0.5]), [8.0, 2.0], [2.0, 0.5]))
-    expected = np.sort_complex(np.concatenate([np.roots([2.0, 2.0, 8.0]), np.roots([0.5, 0.5, 2.0])]))
-    np.testing.assert_allclose(poles, expected, atol=1e-12)
