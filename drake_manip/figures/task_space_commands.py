@@ -375,7 +375,7 @@ def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
 
 FIGURE_7_3 = register(Figure(
     name="fig7_03", number="7.3", title="Control with inverse kinematics",
-    section="7.1", equations=("Fig 7.3",), run=run_7_3, options=("omega", "zeta"),
+    section="7.1", equations=(), run=run_7_3, options=("omega", "zeta"),
     default_duration=3.0))
 
 FIGURE_7_4 = register(Figure(
