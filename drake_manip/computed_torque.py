@@ -147,6 +147,11 @@ class ComputedTorqueController(Diagram):
         if effort_limits is None:
             self._effort_limits = None
         else:
+            if not self._decoupling.fully_actuated:
+                raise ValueError(
+                    "effort_limits need a fully actuated control_model (limits act on the "
+                    f"actuation u); it has {control_model.num_actuators()} actuators for "
+                    f"{nv} velocities")
             if isinstance(effort_limits, str):
                 if effort_limits != "model":
                     raise ValueError(
@@ -156,8 +161,6 @@ class ComputedTorqueController(Diagram):
                 limits = as_gain_vector("effort_limits", effort_limits,
                                         control_model.num_actuators(), positive=True)
             self._effort_limits = limits
-            # Reaches the decoupling's actuation port, or raises if there is none.
-            self._decoupling.get_output_port_actuation()
         probe_ki = (np.zeros(nv) if ki is None else as_gain_vector("ki", ki, nv))
         if (integral_limit is None and anti_windup and self._effort_limits is not None
                 and np.any(probe_ki > 0)):

@@ -339,3 +339,12 @@ def test_bad_arguments():
         ComputedTorqueController(plant, omega=1.0, effort_limits=[1.0, 0.0])
     with pytest.raises(ValueError, match="control_model must be a MultibodyPlant"):
         ComputedTorqueController(None, omega=1.0)
+
+
+def test_effort_limits_need_a_fully_actuated_model():
+    plant, _ = make_plant("flexible_joint")
+    with pytest.raises(ValueError, match="effort_limits need a fully actuated control_model"):
+        ComputedTorqueController(plant, omega=1.0, effort_limits="model")
+    ct = ComputedTorqueController(plant, omega=1.0)
+    with pytest.raises(RuntimeError, match="not fully actuated"):
+        ct.get_output_port_actuation()
