@@ -316,9 +316,13 @@ class _Law:
         self.w_rot = np.sqrt(np.sum(S[:, :3] ** 2, axis=1))
         self.w_trans = np.sqrt(np.sum(S[:, 3:] ** 2, axis=1))
         self.mixed = bool(np.any(self.w_rot > 0.0) and np.any(self.w_trans > 0.0))
+        self.blocks = None
         if self.mixed:  # weights of the block means in task_scaling
             self.w_rot2 = self.w_rot**2 / np.sum(self.w_rot**2)
             self.w_trans2 = self.w_trans**2 / np.sum(self.w_trans**2)
+            if self.frame.rows is not None:
+                self.blocks = ([i for i in range(m) if self.w_rot[i] > 0.0],
+                               [i for i in range(m) if self.w_trans[i] > 0.0])
         self.ones = np.ones(m)
         self.eye = np.eye(m)
 
@@ -326,6 +330,14 @@ class _Law:
         """d of :func:`task_scaling` from the diagonal of J M^-1 J^T (floats)."""
         if not self.mixed:
             return self.ones
+        if self.blocks is not None:  # axis-aligned rows: plain sums over Python floats
+            values = diag.tolist()
+            rot, trans = self.blocks
+            tr_rot = sum(values[i] for i in rot) / len(rot)
+            tr_trans = sum(values[i] for i in trans) / len(trans)
+            if not (tr_rot > 0.0 and tr_trans > 0.0):
+                return self.ones
+            return np.where(self.w_rot > 0.0, math.sqrt(tr_trans / tr_rot), 1.0)
         tr_rot = self.w_rot2 @ diag
         tr_trans = self.w_trans2 @ diag
         if not (tr_rot > 0.0 and tr_trans > 0.0):
@@ -343,7 +355,7 @@ class _Law:
         tau = plant.CalcInverseDynamics(c, self.zero_v, self.forces)
         if self.has_posture:
             x = plant.GetPositionsAndVelocities(c)
-            a0 = -self.posture_kp * (x[:self.nq] - q_posture) - self.posture_kv * x[self.nq:]
+            a0 = self.posture_kp * (q_posture - x[:self.nq]) - self.posture_kv * x[self.nq:]
             tau = tau + M @ a0
             r = r - J @ a0
         if self.scalar:

@@ -37,6 +37,7 @@ on the task's m axes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -302,10 +303,16 @@ class TaskFrame:
 
     def spatial_error(self, X, x_desired):
         """[e_o; p_WP - p_d] (6) against a desired pose vector."""
-        qd = x_desired[:4]
-        qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
-        e_o = relative_rotation_vector(X.rotation().ToQuaternion().wxyz(), qd)
-        return np.concatenate([e_o, self.position(X) - x_desired[4:]])
+        q = X.rotation().ToQuaternion().wxyz()
+        if x_desired.dtype != object and q.dtype != object:
+            # Python floats: scalar arithmetic on them is several times faster than on numpy's.
+            q, qd = q.tolist(), x_desired[:4].tolist()
+            n = math.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
+            qd = [qd[0] / n, qd[1] / n, qd[2] / n, qd[3] / n]
+        else:
+            qd = x_desired[:4]
+            qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
+        return np.concatenate([relative_rotation_vector(q, qd), self.position(X) - x_desired[4:]])
 
     def errors(self, X, J6, v, x_desired, V_desired=None):
         """(e, e') on the task axes: S [e_o; p - p_d] and S (J6 v - V_d)."""

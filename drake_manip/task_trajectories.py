@@ -188,7 +188,7 @@ def TaskTrajectorySource_(T):
 
         def _time(self, context):
             t = context.get_time()
-            return t.value() if hasattr(t, "value") else float(t)
+            return t if T is float else t.value()
 
         def _moving(self, trajectory, t):
             return trajectory.start_time() <= t <= trajectory.end_time()
