@@ -9,7 +9,7 @@ import numpy as np
 
 from .sections import DRAKE, OPEN, OURS_CT, REST
 
-__all__ = ["TARGETS", "evaluate_targets", "plot_scaling", "render"]
+__all__ = ["TARGETS", "evaluate_targets", "other_load", "plot_scaling", "render"]
 
 TARGETS = (
     ("computed torque / Drake, two-link arm, discrete 1 kHz", "<=", 1.0),
@@ -22,14 +22,14 @@ TARGETS = (
 """Issue 6's targets: (what, comparison, bound)."""
 
 
-def _fmt(x, digits=3):
-    if x is None:
-        return "-"
-    if isinstance(x, str):
-        return x
-    if abs(x) >= 1000 or (abs(x) < 1e-3 and x != 0):
-        return f"{x:.{digits}g}"
-    return f"{x:.{digits}g}" if abs(x) < 1 else f"{x:.{digits + 1}g}"
+def other_load(machine: dict) -> bool:
+    """Whether other processes loaded the machine during the run.
+
+    The run keeps one core busy, which puts the 1-minute load average near 1; more than 1.25
+    before it, or more than 1.6 at any section's end or after it, means others ran too.
+    """
+    during = list(machine.get("load_during", [])) + [machine.get("load_after", [0.0])[0]]
+    return bool(machine["load_before"][0] > 1.25 or max(during) > 1.6)
 
 
 def _ms(summary):
@@ -87,7 +87,7 @@ def plot_scaling(scaling: dict, path: Path) -> Path | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig, ax = plt.subplots(figsize=(7.0, 5.6))
     drawn = False
     for name, by_dofs in scaling["points"].items():
         xs = sorted(int(n) for n, p in by_dofs.items() if "cost_per_step_us" in p)
@@ -110,11 +110,15 @@ def plot_scaling(scaling: dict, path: Path) -> Path | None:
         return None
     ax.set_xscale("log")
     ax.set_yscale("log")
+    dofs = sorted({int(n) for by in scaling["points"].values() for n in by})
+    ax.set_xticks(dofs)
+    ax.set_xticklabels([str(n) for n in dofs])
+    ax.minorticks_off()
     ax.set_xlabel("degrees of freedom")
     ax.set_ylabel("controller cost per step [us]\n(closed loop - open loop at rest)")
     ax.set_title("Controller cost per step against DOF (discrete plant, 1 kHz)")
-    ax.legend(fontsize=7)
-    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=1)
+    ax.grid(True, which="major", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -129,10 +133,13 @@ def _machine_lines(results):
         f"after: {', '.join(f'{x:.2f}' for x in m['load_after'])}",
         f"- Wall time of the run: {m['run_seconds']:.0f} s",
     ]
-    if m.get("other_load"):
-        lines.append("- **Measured with other load on the machine** (the load average before the run "
-                     "exceeded what this run alone puts on it); ratios are paired per repetition to "
-                     "cancel it, absolute times are inflated.")
+    if m.get("load_during"):
+        lines.insert(2, "- Load average (1 min) at the end of each section: "
+                     + ", ".join(f"{x:.2f}" for x in m["load_during"]))
+    if other_load(m):
+        lines.append("- **Measured with other load on the machine** (other developers' jobs: the "
+                     "load average exceeded what this run alone puts on it); ratios are paired per "
+                     "repetition to cancel it, absolute times and spreads are inflated.")
     lines.append("- Versions: " + ", ".join(f"{k} {val}" for k, val in v.items()))
     return lines
 

@@ -6,6 +6,7 @@ Usage::
     python -m benchmarks.run                  # the full run (make bench), a few minutes
     python -m benchmarks.run --config quick   # a few steps of everything (what the tests run)
     python -m benchmarks.run --sections controllers,bdsim --out /tmp/bench
+    python -m benchmarks.run --render-only    # RESULTS.md again from results.json and NOTES.md
 
 Writes ``RESULTS.md``, ``results.json``, ``scaling.png`` and ``profiles/`` into the
 output directory (default: this ``benchmarks/`` directory).
@@ -27,7 +28,8 @@ from pathlib import Path
 from . import accuracy, report, sections
 from .profiling import profile_section
 
-__all__ = ["CONFIGS", "Config", "SECTIONS", "machine_info", "main", "run", "versions"]
+__all__ = ["CONFIGS", "Config", "SECTIONS", "machine_info", "main", "run", "versions",
+           "write_report"]
 
 HERE = Path(__file__).resolve().parent
 
@@ -141,28 +143,34 @@ def run(config: Config = CONFIGS["full"], *, only=SECTIONS, out_dir: Path = HERE
             t0 = time.perf_counter()
             log(f"[bench] {name} ...")
             results["sections"][name] = runners[name]()
+            machine.setdefault("load_during", []).append(os.getloadavg()[0])
             log(f"[bench] {name} done in {time.perf_counter() - t0:.1f} s")
     machine["load_after"] = list(os.getloadavg())
     machine["run_seconds"] = time.perf_counter() - start
-    # This run keeps one core busy; a 1-minute load average well above 1 before it means others ran.
-    machine["other_load"] = bool(machine["load_before"][0] > 1.25)
+    machine["other_load"] = report.other_load(machine)
     results["finished"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     results["targets"] = report.evaluate_targets(results)
     results["files"] = {}
     if write:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        plot = None
-        if "scaling" in results["sections"]:
-            plot = report.plot_scaling(results["sections"]["scaling"], out_dir / "scaling.png")
-        notes_path = HERE / "NOTES.md"
-        notes = notes_path.read_text() if notes_path.is_file() else ""
-        text = report.render(results, plot_name=None if plot is None else plot.name, notes=notes)
-        (out_dir / "RESULTS.md").write_text(text)
-        (out_dir / "results.json").write_text(json.dumps(results, indent=1, default=float))
-        results["files"] = {"report": str(out_dir / "RESULTS.md"),
-                            "json": str(out_dir / "results.json"),
-                            "plot": None if plot is None else str(plot)}
+        write_report(results, out_dir)
     return results
+
+
+def write_report(results: dict, out_dir: Path = HERE) -> dict:
+    """Writes RESULTS.md (with ``NOTES.md`` beside this file, if any), results.json and scaling.png."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    plot = None
+    if "scaling" in results["sections"]:
+        plot = report.plot_scaling(results["sections"]["scaling"], out_dir / "scaling.png")
+    notes_path = HERE / "NOTES.md"
+    notes = notes_path.read_text() if notes_path.is_file() else ""
+    results["files"] = {"report": str(out_dir / "RESULTS.md"), "json": str(out_dir / "results.json"),
+                        "plot": None if plot is None else str(plot)}
+    text = report.render(results, plot_name=None if plot is None else plot.name, notes=notes)
+    (out_dir / "RESULTS.md").write_text(text)
+    (out_dir / "results.json").write_text(json.dumps(results, indent=1, default=float))
+    return results["files"]
 
 
 def main(argv=None) -> int:
@@ -171,7 +179,16 @@ def main(argv=None) -> int:
     parser.add_argument("--sections", default=",".join(SECTIONS),
                         help=f"comma-separated, from {','.join(SECTIONS)}")
     parser.add_argument("--out", type=Path, default=HERE, help="output directory")
+    parser.add_argument("--render-only", action="store_true",
+                        help="rewrite RESULTS.md from the output directory's results.json")
     args = parser.parse_args(argv)
+    if args.render_only:
+        source = args.out / "results.json"
+        if not source.is_file():
+            parser.error(f"--render-only needs {source}")
+        files = write_report(json.loads(source.read_text()), args.out)
+        print(f"wrote {files['report']}")
+        return 0
     only = tuple(s for s in args.sections.split(",") if s)
     try:
         results = run(CONFIGS[args.config], only=only, out_dir=args.out)

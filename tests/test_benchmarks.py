@@ -51,6 +51,14 @@ def test_tiny_run_reports_every_section_and_writes_its_files(tiny_run):
     assert (out / "scaling.png").stat().st_size > 0
 
 
+def test_report_renders_again_from_its_json(tiny_run, capsys):
+    _, out = tiny_run
+    before = (out / "RESULTS.md").read_text()
+    assert run.main(["--render-only", "--out", str(out)]) == 0
+    assert (out / "RESULTS.md").read_text() == before
+    assert "wrote" in capsys.readouterr().out
+
+
 def test_controller_cases_hold_summaries_ratios_and_agree_with_drake(tiny_run):
     results, _ = tiny_run
     cases = results["sections"]["controllers"]["cases"]
