@@ -23,22 +23,29 @@ task: J M^-1 N^T = 0.  Expanded, both terms together are
 .. math::  \\tau = \\hat M a_0 + \\hat h + J^T \\hat\\Lambda (F' - \\dot J \\dot q - J a_0),
            \\qquad \\hat h = \\hat v + \\hat g,
 
-which is what the systems compute: one solve with M for M^-1 J^T, one
-symmetric m x m solve for Lambda (F' - ...), never an explicit inverse.
-h^ comes from the control model's inverse dynamics at zero acceleration
-(Coriolis and centrifugal terms, gravity, joint damping and springs).
+which is what the systems compute: one solve with M for M^-1 J^T and one
+symmetric m x m eigendecomposition for Lambda (F' - ...), never an explicit
+inverse.  h^ comes from the control model's inverse dynamics at zero
+acceleration (Coriolis and centrifugal terms, gravity, joint damping and
+springs).
 
-Near a singularity J M^-1 J^T loses rank.  Its eigenvalues are the squared
-singular values sigma_i^2 of the mass-weighted Jacobian J L^-T (M = L L^T);
-with r = sigma_min / sigma_max, a scale-free measure (the inverse condition
-number), Lambda is regularized as (J M^-1 J^T + delta^2 I)^-1 with
+Near a singularity J M^-1 J^T loses rank.  Rotational and translational task
+axes carry different units, so it is first made unit-free,
+D J M^-1 J^T D with D = diag(d) (:func:`task_scaling`: a length scale on the
+rotational axes taken from the matrix itself).  Its eigenvalues are the
+squared singular values sigma_i^2 of the scaled, mass-weighted Jacobian
+D J L^-T (M = L L^T); with r = sigma_min / sigma_max, a scale-free measure
+(the inverse condition number), Lambda is regularized as
+(J M^-1 J^T + delta^2 D^-2)^-1 with
 
     delta^2 = 0                                        for r >= r_0,
     delta^2 = r_0^2 sigma_max^2 (1 - (r / r_0)^2)^2     for r < r_0,
 
-zero away from the singularity, smooth as it is entered, and bounding
-Lambda's eigenvalues by 1 / (r_0^2 sigma_max^2) at it.  Torques are then
-saturated at the control model's actuator effort limits.
+zero away from the singularity, smooth as it is entered, and bounding the
+scaled Lambda's eigenvalues by 1 / (r_0^2 sigma_max^2) at it.  Torques are
+then saturated at the control model's actuator effort limits.  (On
+AutoDiffXd, delta^2 and D are computed from the values: their derivatives
+are dropped, which is exact wherever delta^2 = 0.)
 
 A subset of the task axes can be force controlled (``force_axes``): there F'
 is replaced by a commanded task force F_d, F = Lambda Omega F' + Omega_bar F_d
@@ -77,7 +84,7 @@ __all__ = [
 ]
 
 DEFAULT_SINGULARITY_THRESHOLD = 0.01
-"""Default r_0: Lambda is regularized when sigma_min / sigma_max of J L^-T drops below it."""
+"""Default r_0: Lambda is regularized when sigma_min / sigma_max of D J L^-T drops below it."""
 
 
 def _value(x):
@@ -160,12 +167,6 @@ def _cholesky_solve(A, B):
     for i in reversed(range(n)):  # back substitution L^T X = Y
         Y[i] = (Y[i] - L[i + 1:, i] @ Y[i + 1:]) / L[i, i]
     return Y.ravel() if vector else Y
-
-
-def _spd_solve(A, B):
-    if A.dtype == object or np.asarray(B).dtype == object:
-        return _cholesky_solve(np.asarray(A, dtype=object), np.asarray(B, dtype=object))
-    return np.linalg.solve(A, B)
 
 
 def effort_limits(plant) -> np.ndarray:
@@ -278,9 +279,9 @@ def operational_space_terms(plant, context, task, *,
     Lambda_inv = J @ Minv_JT
     Lambda_inv = 0.5 * (Lambda_inv + Lambda_inv.T)
     d = task_scaling(Lambda_inv, S)
-    scaled = Lambda_inv * np.outer(d, d)
-    delta2 = singularity_damping(np.linalg.eigvalsh(scaled), singularity_threshold)
-    Lambda = np.outer(d, d) * np.linalg.inv(scaled + delta2 * np.eye(len(d)))
+    lam, U = np.linalg.eigh(Lambda_inv * np.outer(d, d))
+    delta2 = singularity_damping(lam, singularity_threshold)
+    Lambda = np.outer(d, d) * ((U / (lam + delta2)) @ U.T)
     Jbar = Minv_JT @ Lambda
     N = np.eye(M.shape[0]) - Jbar @ J
     mu = Jbar.T @ (h - g) - Lambda @ Jdot_v
