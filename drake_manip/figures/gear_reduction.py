@@ -135,18 +135,26 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         Comparison("effective inertia M = I_L + eta^2 I_m [kg]", i_eff, M, 1e-9, "=", "7.50"),
         Comparison("gains from I_eff: max |x - designed response| [m]", 0.0,
                    float(np.max(np.abs(s_eff["x"] - x_designed))), 1e-8, "=", "7.51, 7.52"),
-        Comparison("gains from I_eff: overshoot [%]", pct(_designed_overshoot(zeta)),
-                   pct(_peak_overshoot(s_eff)), 1e-4, "=", "7.51, 7.52"),
-        Comparison(f"gains from I_L alone: omega [rad/s] (designed {omega:g})",
-                   closed_link.omega_n, w_link, 1e-4, "=", "7.23, 7.50"),
-        Comparison(f"gains from I_L alone: zeta (designed {zeta:g})", closed_link.zeta, z_link,
-                   1e-4, "=", "7.24, 7.50"),
-        Comparison("gains from I_L alone: overshoot [%]", pct(_designed_overshoot(closed_link.zeta)),
-                   pct(_peak_overshoot(s_link)), 1e-4, "=", "7.24, 7.50"),
-        Comparison("motor damping: max |x - (7.50) with b_L + eta^2 b_m| [m]", 0.0,
-                   float(np.max(np.abs(s_damp["x"] - predicted["motor_damping"][1]))), 1e-8, "=",
-                   "7.50"),
     ]
+    if zeta < 1.0:
+        comparisons.append(Comparison("gains from I_eff: overshoot [%]", pct(_designed_overshoot(zeta)),
+                                      pct(_peak_overshoot(s_eff)), 1e-4, "=", "7.51, 7.52"))
+    comparisons.append(Comparison("gains from I_L alone: max |x - (7.50) with I_eff| [m]", 0.0,
+                                  float(np.max(np.abs(s_link["x"] - predicted["link_only"][1]))),
+                                  1e-8, "=", "7.50"))
+    if closed_link.zeta < 1.0:
+        comparisons += [
+            Comparison(f"gains from I_L alone: omega [rad/s] (designed {omega:g})",
+                       closed_link.omega_n, w_link, 1e-4, "=", "7.23, 7.50"),
+            Comparison(f"gains from I_L alone: zeta (designed {zeta:g})", closed_link.zeta, z_link,
+                       1e-4, "=", "7.24, 7.50"),
+            Comparison("gains from I_L alone: overshoot [%]",
+                       pct(_designed_overshoot(closed_link.zeta)), pct(_peak_overshoot(s_link)),
+                       1e-4, "=", "7.24, 7.50"),
+        ]
+    comparisons.append(Comparison("motor damping: max |x - (7.50) with b_L + eta^2 b_m| [m]", 0.0,
+                                  float(np.max(np.abs(s_damp["x"] - predicted["motor_damping"][1]))),
+                                  1e-8, "=", "7.50"))
 
     def plot(fig):
         ax = fig.add_subplot(1, 1, 1)

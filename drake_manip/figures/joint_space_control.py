@@ -138,8 +138,9 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     comparisons = [
         Comparison("perfect model: max |e_i - closed form of (7.68)| [rad]", 0.0,
                    float(np.max(np.abs(e - e_pred))), 1e-6, "=", "7.66-7.68"),
+        # A double pole (zeta = 1) is computed only to about sqrt(machine epsilon) relative.
         Comparison("perfect model: max |pole of Linearize - designed pole| [rad/s]", 0.0,
-                   pole_error, 1e-9, "=", "7.68"),
+                   pole_error, 1e-9 if abs(zeta - 1.0) > 1e-3 else 1e-6 * omega, "=", "7.68"),
         Comparison("20% mass error, no friction: max |x - (7.65) integrated| [rad, rad/s]", 0.0,
                    model_gap, 1e-6, "=", "7.65"),
         Comparison("Drake's InverseDynamicsController, same gains: max |x - ours| [rad, rad/s]",
