@@ -398,8 +398,8 @@ def TaskSpaceServo_(T):
             F' = S A_d - k'_v S (V - V_d) - k'_p S e,   e = [e_o; p - p_d]
 
         on the task's m axes (S its selection), with e_o the rotation vector of
-        R_WE R_WD^T.  Without ``A_WE_desired`` connected the feed-forward is zero
-        (a goal-position servo).  Gains per task axis, designed from omega and
+        R_WE R_WD^T.  ``V_WE_desired`` and ``A_WE_desired`` are optional (zero
+        when not connected: a goal-position servo).  Gains per task axis, designed from omega and
         zeta as k'_p = omega^2, k'_v = 2 zeta omega (7.27, 7.28).
 
         .. pydrake_system::
@@ -409,7 +409,7 @@ def TaskSpaceServo_(T):
             - X_WE
             - V_WE
             - X_WE_desired
-            - V_WE_desired
+            - V_WE_desired (optional)
             - A_WE_desired (optional)
             output_ports:
             - commanded_acceleration
@@ -481,7 +481,10 @@ def TaskSpaceServo_(T):
 
         def _law(self, context):
             e = self._S @ pose_error(self._pose.Eval(context), self._pose_d.Eval(context))
-            edot = self._S @ (self._velocity.Eval(context) - self._velocity_d.Eval(context))
+            V = self._velocity.Eval(context)
+            if self._velocity_d.HasValue(context):
+                V = V - self._velocity_d.Eval(context)
+            edot = self._S @ V
             f = -self._kv * edot - self._kp * e
             if self._acceleration_d.HasValue(context):
                 f = f + self._S @ self._acceleration_d.Eval(context)
