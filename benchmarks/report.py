@@ -141,6 +141,11 @@ def _machine_lines(results):
                      "load average exceeded what this run alone puts on it); ratios are paired per "
                      "repetition to cancel it, absolute times and spreads are inflated.")
     lines.append("- Versions: " + ", ".join(f"{k} {val}" for k, val in v.items()))
+    src = results.get("source")
+    if src:
+        modified = (f"; library files modified in the working tree: {', '.join(src['modified'])}"
+                    if src["modified"] else "")
+        lines.append(f"- drake_manip at commit {src['commit']}{modified}")
     return lines
 
 

@@ -28,7 +28,7 @@ from pathlib import Path
 from . import accuracy, report, sections
 from .profiling import profile_section
 
-__all__ = ["CONFIGS", "Config", "SECTIONS", "machine_info", "main", "run", "versions",
+__all__ = ["CONFIGS", "Config", "SECTIONS", "machine_info", "main", "run", "source_state", "versions",
            "write_report"]
 
 HERE = Path(__file__).resolve().parent
@@ -92,6 +92,21 @@ def versions() -> dict[str, str]:
     return out
 
 
+def source_state() -> dict:
+    """The checkout measured: its commit, and the library files that differ from it."""
+    import subprocess
+
+    root = HERE.parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, text=True,
+                                capture_output=True, check=True).stdout.strip()
+        changed = subprocess.run(["git", "status", "--porcelain", "--", "drake_manip", "models"],
+                                 cwd=root, text=True, capture_output=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return {"commit": "unknown", "modified": []}
+    return {"commit": commit, "modified": [line[3:] for line in changed.splitlines()]}
+
+
 def _cpu_model() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -126,7 +141,7 @@ def run(config: Config = CONFIGS["full"], *, only=SECTIONS, out_dir: Path = HERE
     out_dir = Path(out_dir)
     machine = machine_info()
     start = time.perf_counter()
-    results = {"machine": machine, "versions": versions(),
+    results = {"machine": machine, "versions": versions(), "source": source_state(),
                "config": {k: (list(v) if isinstance(v, tuple) else v)
                           for k, v in dataclasses.asdict(config).items()},
                "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"), "sections": {}}

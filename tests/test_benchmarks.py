@@ -43,6 +43,7 @@ def test_tiny_run_reports_every_section_and_writes_its_files(tiny_run):
     assert set(results["sections"]) == set(DEV_SECTIONS)
     assert {"cpu_model", "cores", "load_before", "load_after", "run_seconds"} <= set(results["machine"])
     assert {"Python", "drake", "numpy", "bdsim", "roboticstoolbox-python"} <= set(results["versions"])
+    assert set(results["source"]) == {"commit", "modified"}
     text = (out / "RESULTS.md").read_text()
     for heading in ("## Machine", "## Targets (issue 6)", "## 1-2.", "## 5. Scaling", "## Speed levers"):
         assert heading in text
