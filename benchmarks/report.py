@@ -259,10 +259,9 @@ def _osc_lines(osc):
     lines = ["## 3. Operational space control, 7-DOF arm at 1 kHz", ""]
     if "not_measured" in osc:
         return lines + [f"Not measured: {osc['not_measured']}", ""]
-    rtf = osc["real_time_factor"]
     lines += [f"{osc['arm']}, {osc['plant']} plant, {osc['duration']:g} s; task: {osc['task']}. "
               f"The desired motion comes from drake_manip's `TaskTrajectorySource` (Python) and is "
-              f"part of the loop's cost. Final task position error {osc['final_task_error']:.1e} m "
+              f"part of the loop's cost. Largest final task error {osc['final_task_error']:.1e} (rad, m) "
               f"({'tracks' if osc['tracks'] else 'DOES NOT track: no real-time factor reported'}).", "",
               "| | median wall [ms] | spread | real-time factor | overhead over open loop at rest |",
               "|---|---|---|---|---|",
