@@ -259,10 +259,12 @@ def operational_space_terms(plant, context, task, *,
 
     This is the analysis counterpart of :class:`OperationalSpaceDecoupling`
     (it forms every matrix); use it to inspect the task dynamics or to combine
-    the task inertias of several arms (Fig 7.20).
+    the task inertias of several arms (Fig 7.20).  It works on float and on
+    AutoDiffXd plants (then the regularization's delta^2 and D are taken from
+    the values, as in the controllers).
 
     Args:
-        plant: A finalized MultibodyPlant (float).
+        plant: A finalized MultibodyPlant.
         context: Its Context with q and v set.
         task: An :class:`~drake_manip.task_space.OperationalTask`.
         singularity_threshold: r_0 of the regularization.
@@ -274,14 +276,25 @@ def operational_space_terms(plant, context, task, *,
     _, J6, A6 = TaskFrame(plant, task).kinematics(context)
     J, Jdot_v = S @ J6, S @ A6
     M = plant.CalcMassMatrix(context)
-    h, g = _bias_and_gravity(plant, context, MultibodyForces_[float](plant))
-    Minv_JT = np.linalg.solve(M, J.T)
+    T = type(M.flat[0]) if M.dtype == object else float
+    h, g = _bias_and_gravity(plant, context, MultibodyForces_[T](plant))
+    m = S.shape[0]
+    if T is float:
+        Minv_JT = np.linalg.solve(M, J.T)
+    else:
+        Minv_JT = _cholesky_solve(M, J.T)
     Lambda_inv = J @ Minv_JT
     Lambda_inv = 0.5 * (Lambda_inv + Lambda_inv.T)
-    d = task_scaling(Lambda_inv, S)
-    lam, U = np.linalg.eigh(Lambda_inv * np.outer(d, d))
-    delta2 = singularity_damping(lam, singularity_threshold)
-    Lambda = np.outer(d, d) * ((U / (lam + delta2)) @ U.T)
+    d = task_scaling(_values(Lambda_inv), S)
+    if T is float:
+        lam, U = np.linalg.eigh(Lambda_inv * np.outer(d, d))
+        delta2 = singularity_damping(lam, singularity_threshold)
+        Lambda = np.outer(d, d) * ((U / (lam + delta2)) @ U.T)
+    else:
+        scaled = Lambda_inv * np.outer(d, d)
+        delta2 = singularity_damping(np.linalg.eigvalsh(_values(scaled)), singularity_threshold)
+        Lambda = np.outer(d, d) * _cholesky_solve(scaled + delta2 * np.eye(m),
+                                                  np.eye(m).astype(object))
     Jbar = Minv_JT @ Lambda
     N = np.eye(M.shape[0]) - Jbar @ J
     mu = Jbar.T @ (h - g) - Lambda @ Jdot_v

@@ -458,6 +458,21 @@ def test_autodiff_matches_float():
     np.testing.assert_allclose(taus[1], taus[0], rtol=1e-10)
 
 
+def test_terms_on_autodiff_match_float():
+    plant, _ = make_plant("iiwa14")
+    plant_ad = plant.ToAutoDiffXd()
+    x = np.concatenate([[0.1, 0.6, 0.2, -1.2, 0.3, 0.9, 0.1], np.full(7, 0.3)])
+    c, c_ad = plant.CreateDefaultContext(), plant_ad.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(c, x)
+    plant_ad.SetPositionsAndVelocities(c_ad, x)
+    task = OperationalTask.pose()
+    a = operational_space_terms(plant, c, task)
+    b = operational_space_terms(plant_ad, c_ad, task)
+    value = np.vectorize(lambda z: z.value())
+    for name in ("Lambda", "mu", "p", "Jbar", "N"):
+        np.testing.assert_allclose(value(getattr(b, name)), getattr(a, name), rtol=1e-9, atol=1e-11)
+
+
 def test_bad_arguments():
     two_link, _ = make_plant("two_link_arm")
     with pytest.raises(ValueError, match="task has 6 axes but the control model only 2 velocities"):
