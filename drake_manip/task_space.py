@@ -308,6 +308,9 @@ class TaskFrame:
             # Python floats: scalar arithmetic on them is several times faster than on numpy's.
             q, qd = q.tolist(), x_desired[:4].tolist()
             n = math.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
+            if not n > 0.0:  # zero or NaN: no orientation to servo to
+                raise RuntimeError(
+                    f"X_WE_desired must start with a nonzero quaternion (qw, qx, qy, qz), got {qd}")
             qd = [qd[0] / n, qd[1] / n, qd[2] / n, qd[3] / n]
         else:
             qd = x_desired[:4]

@@ -157,3 +157,13 @@ def test_trajectory_source_ports():
     assert source.ToAutoDiffXd() is not None
     with pytest.raises(ValueError, match="position must be a 3-row PiecewisePolynomial"):
         TaskTrajectorySource([0.0, 1.0])
+
+
+def test_zero_desired_quaternion_is_reported():
+    from drake_manip.task_space import TaskFrame
+
+    plant, _ = make_plant("iiwa14")
+    frame = TaskFrame(plant, OperationalTask.pose())
+    X = frame.frame.CalcPoseInWorld(plant.CreateDefaultContext())
+    with pytest.raises(RuntimeError, match="X_WE_desired must start with a nonzero quaternion"):
+        frame.spatial_error(X, np.zeros(7))
