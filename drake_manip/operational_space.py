@@ -65,7 +65,7 @@ from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from . import _linalg
-from ._checks import as_gain_vector, check_positive, check_sampling_period
+from ._checks import check_positive, check_sampling_period
 from .control_model import ControlModel, actuation_pseudoinverse, check_control_model
 from .servo import servo_gains
 from .task_space import POSE_SIZE, OperationalTask, TaskFrame
