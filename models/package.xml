@@ -5,8 +5,9 @@
   <version>0.1.0</version>
   <description>
     Robot models of CS223A chapter 7 (Manipulator Control) for Drake: a 1-DOF prismatic
-    mass, a planar two-link RR arm with point masses, a planar RP arm, and a flexible joint
-    (motor rotor and link coupled by a torsional spring). No meshes: primitive visuals only.
+    mass, a planar two-link RR arm with point masses, a planar RP arm, a flexible joint
+    (motor rotor and link coupled by a torsional spring), and a 7-DOF arm in the style of the
+    KUKA LBR iiwa 14 (iiwa14). No meshes: primitive visuals only.
   </description>
   <maintainer email="drake_manip@example.com">drake_manip developers</maintainer>
   <license>BSD-3-Clause</license>
