@@ -3,31 +3,13 @@
 """Runs figure fig7_18 and prints the chapter's predictions beside the measurements.
 
 Writes out/fig7_18/: diagram.dot, diagram.svg, response.png, the logs (.npz) and summary.json.
+
+Options as for `drake-manip run fig7_18` (--duration, --out, --csv and the figure's own).
 """
 
-import argparse
 import sys
 
-from drake_manip.figures import get_figure
-from drake_manip.figures.runner import run_figure
-
-NAME = "fig7_18"
-
-
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", default="out", help="output folder (default: out)")
-    parser.add_argument("--duration", type=float, help="simulated time [s]")
-    parser.add_argument("--omega", type=float, help="designed closed-loop frequency [rad/s]")
-    parser.add_argument("--zeta", type=float, help="designed damping ratio")
-    args = parser.parse_args(argv)
-    out = run_figure(get_figure(NAME), args.out, duration=args.duration, omega=args.omega,
-                     zeta=args.zeta)
-    for c in out.run.comparisons:
-        print(f"{c.quantity}: predicted {c.predicted:.6g}, measured {c.measured:.6g}"
-              f" ({'agrees' if c.agrees else 'DISAGREES'})")
-    return 0 if all(c.agrees for c in out.run.comparisons) else 1
-
+from drake_manip.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(["run", "fig7_18", *sys.argv[1:]]))
