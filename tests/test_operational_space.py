@@ -293,10 +293,10 @@ def _seven_dof_circle_run(posture_source, q0, X0):
                                      posture=q0, posture_omega=6.0, torque_limits=None)
     loop = osc_loop(plant, osc, source=source, posture_source=posture_source,
                     publish_period=0.01)
-    # The arm starts 1 cm and 0.05 rad away from the path: a transient every run must share.
-    plant_context = plant.CreateDefaultContext()
+    # The arm starts off the path (joints 2, 4, 6 offset by 0.02-0.05 rad): a transient both
+    # runs must share.
     return loop.simulate(1.2, positions=q0 + np.array([0.0, 0.02, 0.0, -0.02, 0.0, 0.05, 0.0]),
-                         velocities=np.zeros(7), integrator="runge_kutta5", accuracy=1e-9,
+                         velocities=np.zeros(7), integrator="runge_kutta5", accuracy=1e-10,
                          max_step=1e-2)
 
 
