@@ -218,11 +218,17 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                                   float(np.linalg.norm(x_on[-1] - x_end)), 1e-6, "=", "7.85"))
 
     context = loop.create_context(positions=Q_START, velocities=[0.0, 0.0])
-    poles = np.sort_complex(np.linalg.eigvals(
-        Linearize(loop.diagram, context, equilibrium_check_tolerance=1e-9).A()))
+    A = Linearize(loop.diagram, context, equilibrium_check_tolerance=1e-9).A()
+    poles = np.sort_complex(np.linalg.eigvals(A))
     designed = design_poles(omega, zeta)
-    comparisons.append(Comparison("max |pole of Linearize(closed loop) - design pole| [rad/s]", 0.0,
-                                  float(np.max(np.abs(poles - designed))), 1e-9, "=", "7.27, 7.28"))
+    # Characteristic polynomials rather than roots: a repeated (critically damped) pole is
+    # only found to sqrt(rounding) by an eigenvalue solver, its polynomial to rounding.
+    char = np.poly(A)
+    char_designed = np.polymul([1.0, kv[0], kp[0]], [1.0, kv[1], kp[1]])
+    comparisons.append(Comparison(
+        "max relative difference, det(sI - A) of Linearize(closed loop) and of the design", 0.0,
+        float(np.max(np.abs(char - char_designed) / np.abs(char_designed))), 1e-9, "=",
+        "7.27, 7.28"))
 
     # 7-DOF: the circle, with a held and with a swinging posture target.
     runs7 = {}
