@@ -9,40 +9,74 @@ and disturbances, wired to a MultibodyPlant with a DiagramBuilder.
 The chapter's figures are in :mod:`drake_manip.figures`.
 """
 
+from .actuation import GearReduction
 from .compensation import MassFrictionCompensation
+from .computed_torque import ComputedTorqueController
+from .coupling import JointCoupling, independent_joint_gains
+from .decoupling import JointSpaceDecoupling
 from .disturbance import Constant, DisturbanceSource, Noise, Sinusoid, Step
+from .energy import EnergyMonitor
 from .friction import FrictionModel, JointFriction
 from .graphviz import diagram_dot, save_diagram
+from .jacobian_transpose import JacobianTransposeController
+from .models import add_model_to_builder, make_control_model, make_plant
+from .one_dof import build_one_dof_loop
+from .operational_space import OperationalSpaceController, OperationalSpaceDecoupling
 from .pd import PDController
 from .servo import UnitMassServo, servo_gains
 from .simulation import ControlLoop, LoopBuilder, Signal, SimulationDiverged, SimulationResult
+from .task_space import OperationalTask, TaskKinematics, TaskSpaceServo
+from .task_trajectories import TaskTrajectorySource
+from .task_transformation import InverseKinematicsTransformation, ResolvedMotionRateTransformation
 from .trajectories import (DesiredTrajectorySource, cubic_segment, quintic_segment, set_point,
                            via_points)
+from .user_robot import add_user_robot, make_user_plant
 from .wiring import connect_actuation, connect_applied_forces
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "ComputedTorqueController",
     "Constant",
     "ControlLoop",
     "DesiredTrajectorySource",
     "DisturbanceSource",
+    "EnergyMonitor",
     "FrictionModel",
+    "GearReduction",
+    "InverseKinematicsTransformation",
+    "JacobianTransposeController",
+    "JointCoupling",
     "JointFriction",
+    "JointSpaceDecoupling",
     "LoopBuilder",
     "MassFrictionCompensation",
     "Noise",
+    "OperationalSpaceController",
+    "OperationalSpaceDecoupling",
+    "OperationalTask",
     "PDController",
+    "ResolvedMotionRateTransformation",
     "Signal",
     "SimulationDiverged",
     "SimulationResult",
     "Sinusoid",
     "Step",
+    "TaskKinematics",
+    "TaskSpaceServo",
+    "TaskTrajectorySource",
     "UnitMassServo",
+    "add_model_to_builder",
+    "add_user_robot",
+    "build_one_dof_loop",
     "connect_actuation",
     "connect_applied_forces",
     "cubic_segment",
     "diagram_dot",
+    "independent_joint_gains",
+    "make_control_model",
+    "make_plant",
+    "make_user_plant",
     "quintic_segment",
     "save_diagram",
     "servo_gains",
