@@ -1,0 +1,283 @@
+# Fig 7.28: hybrid position/force control, pressing on a wall while sliding along it.
+"""Hybrid position/force control (Fig 7.28, Khatib's unified operational-space formulation).
+
+The vertical two-link arm carries a small spherical tool on a wrist force
+sensor and presses it on a rigid wall (the plane x = ``WALL_X``, Drake point
+contact on a discrete plant, Coulomb friction mu = ``FRICTION``) with a
+chosen normal force F_d while the tool slides down the wall.  The task is
+split by the selection of the compliance frame (rows z, x): z under motion
+control, x (the wall normal) under force control,
+
+    F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^,   tau = J^T F
+    F' = z''_d - k'_v e' - k'_p e                                    (7.85)
+    F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) dt - k_vf x'
+
+with F_m the wrist sensor's reading (the weld joint's reaction).  Two runs:
+
+- proportional force loop (k_i = 0): the friction's tangential force,
+  coupled through the off-diagonal task inertia Lambda_nt, moves the steady
+  normal force to the value :func:`~drake_manip.hybrid_force.steady_normal_force`
+  predicts from Lambda(q) along the path (the tool's radius included);
+- with the integral term: the normal force stays within 2 % of F_d while
+  sliding.
+
+In both, the tangential error is the steady error of a unit-mass servo under
+the friction force (7.40, 7.41), e_t = Lambda_tt^-1 F_c,t / k'_p
+(:func:`~drake_manip.hybrid_force.steady_tangential_error`); its largest value
+over the slide is the bound the figure states.  The wrist sensor is checked
+against the plant's contact results (the massless tool passes the contact
+wrench to the wrist unchanged).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.trajectories import PiecewisePolynomial
+
+from ..force_sensing import ContactForceSensor, WristForceSensor
+from ..hybrid_force import (ForceServo, HybridTask, contact_task_force, steady_normal_force,
+                            steady_tangential_error)
+from ..models import make_plant
+from ..operational_space import OperationalSpaceDecoupling, operational_space_terms
+from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..scenes import ContactParams, make_wall_scene
+from ..simulation import LoopBuilder
+from ..task_space import TaskKinematics, TaskSpaceServo
+from ..task_trajectories import TaskTrajectorySource
+from . import Comparison, Figure, FigureRun, register
+from ._one_dof import duration_or_default, omega_option, zeta_option
+
+__all__ = ["FIGURE", "HYBRID_TASK", "build", "predictions", "run", "slide", "start_configuration"]
+
+WALL_X = 1.5  # m: the wall's face, normal -x (towards the arm)
+TOOL_RADIUS = 0.01  # m
+FRICTION = 0.3
+CONTACT = ContactParams(stiffness=5e4, dissipation=10.0, friction=FRICTION, time_step=1e-3)
+DESIRED_FORCE = 10.0  # N, pushing along +x
+KF, KI, KVF = 0.5, 20.0, 200.0  # force loop: -, 1/s, N s/m
+INTEGRAL_LIMIT = 0.5 * DESIRED_FORCE / KI  # N s: the integral adds at most F_d / 2 (anti-windup)
+OMEGA, ZETA = 20.0, 1.0  # motion servo
+Z_START, SPEED = 0.35, -0.25  # m, m/s along the wall
+T_PRESS, T_ACCEL, T_CRUISE = 0.5, 0.4, 2.0  # s
+GAP = 0.002  # m between tool and wall at t = 0
+HYBRID_TASK = HybridTask.surface(normal=[1.0, 0.0, 0.0], tangents=[[0.0, 0.0, 1.0]])
+"""Rows (z, x): z motion controlled, x (into the wall) force controlled."""
+
+
+def slide(*, z_start=Z_START, speed=SPEED, t_press=T_PRESS, t_accel=T_ACCEL, t_cruise=T_CRUISE):
+    """The tool centre's path: held at z_start, then a trapezoidal-speed slide down the wall.
+
+    Returns:
+        (PiecewisePolynomial of p_WP, (start, end) of the constant-speed part [s]).
+    """
+    x = WALL_X - TOOL_RADIUS
+    t1, t2, t3 = t_press + t_accel, t_press + t_accel + t_cruise, t_press + 2 * t_accel + t_cruise
+    d = 0.5 * speed * t_accel
+    z = [z_start, z_start + d, z_start + d + speed * t_cruise, z_start + 2 * d + speed * t_cruise]
+    v = [0.0, speed, speed, 0.0]
+    breaks = [t_press, t1, t2, t3]
+    samples = np.array([[x] * 4, [0.0] * 4, z])
+    slopes = np.array([[0.0] * 4, [0.0] * 4, v])
+    return PiecewisePolynomial.CubicHermite(breaks, samples, slopes), (t1, t2)
+
+
+def start_configuration(z=Z_START, gap=GAP):
+    """q of the (elbow-up) arm with the tool centre at (WALL_X - r - gap, z)."""
+    x = WALL_X - TOOL_RADIUS - gap
+    c2 = (x * x + z * z - 2.0) / 2.0  # l1 = l2 = 1 m
+    q2 = -np.arccos(c2)
+    q1 = np.arctan2(z, x) - np.arctan2(np.sin(q2), 1.0 + np.cos(q2))
+    return np.array([q1, q2])
+
+
+def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRED_FORCE,
+          contact=CONTACT, integral_limit=INTEGRAL_LIMIT):
+    """The loop of Fig 7.28, box by box (a ControlLoop)."""
+    title = "Fig 7.28 hybrid position/force control" + ("" if ki > 0 else " (proportional force loop)")
+    loop = LoopBuilder(title)
+    scene = make_wall_scene(loop.builder, wall_point=[WALL_X, 0.0, 0.0], wall_normal=[-1.0, 0.0, 0.0],
+                            tool_radius=TOOL_RADIUS, contact=contact)
+    plant = scene.plant
+    plant.set_name("two-link arm, tool and wall (contact)")
+    model, _ = make_plant("two_link_arm")
+    task = HYBRID_TASK.task
+    path, _ = slide()
+    source = loop.add("x_d(t): slide along the wall", TaskTrajectorySource(path))
+    goal = loop.add("F_d", ConstantVectorSource([desired_force]))
+    kinematics = loop.add("x = f(q), x' = J q'", TaskKinematics(model, task))
+    servo = loop.add("motion servo F' = x''_d - k'_v e' - k'_p e (7.85)",
+                     TaskSpaceServo(task, omega=omega, zeta=zeta))
+    force_law = "F_force = F_d - k_f (F_m - F_d)" + (" - k_i int(F_m - F_d)" if ki > 0 else "") + " - k_vf x'"
+    force = loop.add(force_law, ForceServo(HYBRID_TASK, kf=kf, ki=ki, kvf=kvf,
+                                               integral_limit=integral_limit if ki > 0 else None))
+    decoupling = loop.add("F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^, tau = J^T F",
+                          OperationalSpaceDecoupling(model, task, force_axes=HYBRID_TASK.force_rows,
+                                                     torque_limits=None))
+    wrist = loop.add("wrist force sensor F_m", WristForceSensor(plant, scene.wrist))
+    contact_sum = loop.add("contact results", ContactForceSensor(plant, scene.tool))
+    state = plant.get_state_output_port()
+    loop.connect(state, kinematics.get_input_port_estimated_state())
+    loop.connect(state, decoupling.get_input_port_estimated_state())
+    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
+        loop.connect(source.GetOutputPort(name), servo.GetInputPort(name))
+    loop.connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
+    loop.connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
+    loop.connect(kinematics.get_output_port_V_WE(), force.get_input_port_V_WE())
+    loop.connect(goal.get_output_port(), force.get_input_port_desired_force())
+    loop.connect(plant.get_reaction_forces_output_port(), wrist.get_input_port_reaction_forces())
+    loop.connect(plant.get_body_poses_output_port(), wrist.get_input_port_body_poses())
+    loop.connect(plant.get_contact_results_output_port(), contact_sum.get_input_port_contact_results())
+    loop.connect(plant.get_body_poses_output_port(), contact_sum.get_input_port_body_poses())
+    loop.connect(wrist.get_output_port_F_W(), force.get_input_port_measured_force())
+    loop.connect(servo.get_output_port_commanded_acceleration(),
+                 decoupling.get_input_port_commanded_acceleration())
+    loop.connect(force.get_output_port_commanded_force(), decoupling.get_input_port_desired_force())
+    loop.connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
+    wrench = ["mx", "my", "mz", "fx", "fy", "fz"]
+    loop.log("state", state, ["q1", "q2", "q1dot", "q2dot"])
+    loop.log("wrist", wrist.get_output_port_F_W(), wrench)
+    loop.log("contact", contact_sum.get_output_port_F_W(), wrench)
+    loop.log("pose", kinematics.get_output_port_X_WE(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
+    loop.log("desired", source.get_output_port_X_WE_desired(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
+    return loop.build(plant, model=model, scene=scene, kp=omega**2, kf=kf, ki=ki)
+
+
+def predictions(model, q, *, desired_force=DESIRED_FORCE, kf=KF, kp=OMEGA**2, friction=FRICTION,
+                integral=True, sliding_direction=(0.0, 0.0, -1.0)):
+    """Steady normal force and tangential error at configurations ``q`` (one row each).
+
+    The contact's force on the robot per newton of normal force is
+    -n - mu v_hat at the contact point p + r n (n = +x into the wall, v_hat
+    the sliding direction), carried to the task by
+    :func:`~drake_manip.hybrid_force.contact_task_force`.
+
+    Returns:
+        (F_m, e_t) arrays: F_d with the integral term, else
+        :func:`~drake_manip.hybrid_force.steady_normal_force`; and
+        :func:`~drake_manip.hybrid_force.steady_tangential_error`.
+    """
+    n = np.array([1.0, 0.0, 0.0])
+    v = np.asarray(sliding_direction, dtype=float)
+    task = HYBRID_TASK.task
+    context = model.CreateDefaultContext()
+    frame = model.GetFrameByName("end_effector")
+    forces, errors = [], []
+    for qi in np.atleast_2d(q):
+        model.SetPositions(context, qi)
+        p = frame.CalcPoseInWorld(context).translation()
+        g = contact_task_force(model, context, task, p + TOOL_RADIUS * n, -n - friction * v)
+        Lambda = operational_space_terms(model, context, task).Lambda
+        F = desired_force if integral else steady_normal_force(desired_force, kf, Lambda, HYBRID_TASK, g)
+        forces.append(F)
+        errors.append(steady_tangential_error(F, Lambda, HYBRID_TASK, g, kp)[0])
+    return np.array(forces), np.array(errors)
+
+
+def _window(t, window, settle):
+    return (t >= window[0] + settle) & (t <= window[1])
+
+
+def run(duration=None, omega=None, zeta=None) -> FigureRun:
+    """Simulates Fig 7.28 with a proportional and a proportional-integral force loop.
+
+    Args:
+        duration: Simulated time [s] (default: the slide and 0.3 s at rest).
+        omega: Motion servo frequency [rad/s] (default 20).
+        zeta: Its damping ratio (default 1).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+    """
+    duration = duration_or_default(duration, FIGURE.default_duration)
+    omega = omega_option(omega, OMEGA)
+    zeta = zeta_option(zeta, ZETA)
+    _, window = slide()
+    settle = 6.0 / (zeta * omega)  # the servo's transient from the start of the cruise
+    results, comparisons, series = {}, [], {}
+    q0 = start_configuration()
+    for key, ki in (("proportional", 0.0), ("integral", KI)):
+        loop = build(ki=ki, omega=omega, zeta=zeta)
+        result = loop.simulate(duration, positions=q0)
+        results[key] = result
+        if ki > 0:
+            main_loop = loop
+        t = result["wrist"].time
+        Fm = result["wrist"]["fx"]
+        e_t = result["pose"]["z"] - result["desired"]["z"]
+        q = result["state"].values[:, :2]
+        in_window = _window(t, window, settle)
+        F_pred, e_steady = predictions(loop.info["model"], q[in_window], kp=omega**2,
+                                       integral=ki > 0)
+        # A slowly changing disturbance is followed with the servo's ramp lag k'_v / k'_p.
+        e_pred = e_steady - (2.0 * zeta / omega) * np.gradient(e_steady, t[in_window])
+        series[key] = dict(t=t, Fm=Fm, e_t=e_t, window=in_window, F_pred=F_pred, e_pred=e_pred,
+                           e_steady=e_steady,
+                           normal_gap=WALL_X - TOOL_RADIUS - result["pose"]["x"])
+        label = "PI force loop" if ki > 0 else "P force loop"
+        if in_window.any():
+            if ki > 0:
+                comparisons.append(Comparison(
+                    f"{label}: largest |F_m - F_d| / F_d while sliding", 0.0,
+                    float(np.max(np.abs(Fm[in_window] - DESIRED_FORCE)) / DESIRED_FORCE), 0.02, "=",
+                    "Fig 7.28"))
+            else:
+                comparisons.append(Comparison(
+                    f"{label}: largest |F_m - F_m,pred| / F_m,pred while sliding", 0.0,
+                    float(np.max(np.abs(Fm[in_window] - F_pred) / F_pred)), 0.005, "=",
+                    "Fig 7.28, Lambda_nt coupling"))
+                comparisons.append(Comparison(
+                    f"{label}: mean F_m while sliding [N]", float(np.mean(F_pred)),
+                    float(np.mean(Fm[in_window])), 0.005 * float(np.mean(F_pred)), "=",
+                    "Fig 7.28, Lambda_nt coupling"))
+            bound = float(np.max(np.abs(e_steady)))
+            comparisons.append(Comparison(
+                f"{label}: largest |e_t - e_t,pred| / max |e_t,pred| while sliding", 0.0,
+                float(np.max(np.abs(e_t[in_window] - e_pred))) / bound, 0.01, "=", "7.40, 7.41"))
+            comparisons.append(Comparison(
+                f"{label}: largest |e_t| while sliding [m], against max Lambda_tt^-1 F_t / k'_p",
+                bound, float(np.max(np.abs(e_t[in_window]))), 0.05 * bound, "=", "7.40, 7.41"))
+        W, C = result["wrist"].values, result["contact"].values
+        comparisons.append(Comparison(
+            f"{label}: largest |wrist sensor - contact results| / largest |contact force|", 0.0,
+            float(np.max(np.abs(W[:, 3:] - C[:, 3:])) / np.max(np.abs(C[:, 3:]))), 1e-3, "=",
+            "massless tool"))
+
+    def plot(fig):
+        ax = fig.add_subplot(1, 2, 1)
+        for key, label in (("proportional", "P force loop"), ("integral", "PI force loop")):
+            s = series[key]
+            plot_simulated(ax, s["t"], s["Fm"], f"F_m, {label} (wrist sensor)")
+            tw = s["t"][s["window"]]
+            plot_prediction(ax, tw, s["F_pred"], f"predicted, {label}",
+                            **({} if key == "proportional" else dict(color="grey")))
+        ax.axhspan(0.98 * DESIRED_FORCE, 1.02 * DESIRED_FORCE, color="green", alpha=0.12,
+                   label="F_d +- 2 %")
+        ax.set_ylim(0.0, 1.6 * DESIRED_FORCE)
+        finish_axes(ax, "normal force F_m [N]", fontsize=7,
+                    title="force-controlled row (x); the impact peak is cut")
+        ax = fig.add_subplot(1, 2, 2)
+        for key, label in (("proportional", "P force loop"), ("integral", "PI force loop")):
+            s = series[key]
+            plot_simulated(ax, s["t"], 1e3 * s["e_t"], f"e_t, {label}")
+            tw = s["t"][s["window"]]
+            plot_prediction(ax, tw, 1e3 * s["e_pred"], f"Lambda_tt^-1 F_t / k'_p with lag, {label}",
+                            **({} if key == "proportional" else dict(color="grey")))
+        finish_axes(ax, "tangential error z - z_d [mm]", fontsize=7,
+                    title="motion-controlled row (z)")
+
+    notes = dict(wall_x=WALL_X, tool_radius=TOOL_RADIUS, friction=FRICTION,
+                 contact_stiffness=CONTACT.stiffness, contact_dissipation=CONTACT.dissipation,
+                 contact_approximation=CONTACT.approximation, time_step=CONTACT.time_step,
+                 desired_force=DESIRED_FORCE, kf=KF, ki=KI, kvf=KVF, integral_limit=INTEGRAL_LIMIT,
+                 omega=omega, zeta=zeta, start_gap=GAP,
+                 sliding_speed=abs(SPEED), steady_window=[window[0] + settle, window[1]],
+                 force_measured_by="reaction force of the weld joint 'wrist' (tool on wrist)")
+    return FigureRun(diagram=main_loop.diagram, results=results, comparisons=comparisons, plot=plot,
+                     notes=notes)
+
+
+FIGURE = register(Figure(
+    name="fig7_28", number="7.28", title="Hybrid position/force control: pressing on a wall while sliding",
+    section="7.7", equations=("7.83", "7.85", "7.40", "7.41"),
+    run=run, options=("omega", "zeta"), default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3))
