@@ -47,12 +47,18 @@ def test_the_python_blocks_run(tmp_path, monkeypatch, capsys):
     simulated, chapter = re.search(r"x\(1 s\) = ([\d.]+) m, chapter: ([\d.]+) m", out).groups()
     assert simulated == chapter
     svg = "\n".join(ET.parse(tmp_path / "goal_control.svg").getroot().itertext())
+    for block in ("goal x_d", "servo", "model-based portion", "plant"):
+        assert block in svg
+    # The loop wired by hand is the same loop: the same x(1 s), its own block names.
+    by_hand = re.search(r"by hand: x\(1 s\) = ([\d.]+) m", out).group(1)
+    assert by_hand == chapter
+    svg = "\n".join(ET.parse(tmp_path / "by_hand.svg").getroot().itertext())
     for block in ("goal x_d", "servo f'", "alpha = m^", "plant", "log x"):
         assert block in svg
     assert (tmp_path / "pid.svg").is_file()
     assert (tmp_path / "logs" / "goal_control.npz").is_file()
-    assert (tmp_path / "logs" / "csv" / "x.csv").read_text().startswith("time,x,xdot\n")
-    assert "'x/labels', 'x/time', 'x/values'" in out
+    assert (tmp_path / "logs" / "csv" / "state.csv").read_text().startswith("time,x,xdot\n")
+    assert "'state/labels', 'state/time', 'state/values'" in out
 
 
 def test_the_shell_commands_run(tmp_path, monkeypatch, capsys):
