@@ -58,10 +58,9 @@ def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> Fig
 
 def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
     """Writes the files of one figure run into ``folder``; returns them by kind."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # A bare matplotlib Figure draws with the Agg canvas without touching
+    # pyplot's global backend, so a notebook's inline plots keep working.
+    from matplotlib.figure import Figure as PlotFigure
 
     folder.mkdir(parents=True, exist_ok=True)
     files = {}
@@ -71,15 +70,12 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
     files["svg"] = folder / "diagram.svg"
     files["svg"].write_bytes(render_dot(dot, "svg"))
 
-    fig = plt.figure(figsize=(8, 5))
-    try:
-        run.plot(fig)
-        fig.suptitle(f"Fig {figure.number}: {figure.title}", fontsize=11)
-        fig.tight_layout()
-        files["plot"] = folder / "response.png"
-        fig.savefig(files["plot"], dpi=110)
-    finally:
-        plt.close(fig)
+    fig = PlotFigure(figsize=(8, 5))
+    run.plot(fig)
+    fig.suptitle(f"Fig {figure.number}: {figure.title}", fontsize=11)
+    fig.tight_layout()
+    files["plot"] = folder / "response.png"
+    fig.savefig(files["plot"], dpi=110)
 
     for name, result in run.results.items():
         files[f"log:{name}"] = result.save_npz(folder / f"{name}.npz")
