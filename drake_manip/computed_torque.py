@@ -10,11 +10,14 @@
 
 With perfect estimates every joint's error obeys its own
 e'' + k'_v e' + k'_p e = 0 (7.68), decoupled from the others.
-:class:`ComputedTorqueController` is a small Diagram of the two parts,
-:class:`~drake_manip.servo.UnitMassServo` and
-:class:`~drake_manip.decoupling.JointSpaceDecoupling`, with an optional
-``Saturation`` at the actuators' effort limits; it exports the ports of
-Drake's ``InverseDynamicsController``, so either can take the other's place.
+:class:`ComputedTorqueController` is a small Diagram of the two parts, the
+servo and :class:`~drake_manip.decoupling.JointSpaceDecoupling` (Drake's C++
+``InverseDynamics`` of the control model), with an optional ``Saturation``
+at the actuators' effort limits; it exports the ports of Drake's
+``InverseDynamicsController``, so either can take the other's place.  The
+servo is :class:`~drake_manip.servo.LinearUnitMassServo` (Drake's C++
+blocks) when k'_i = 0, and :class:`~drake_manip.servo.UnitMassServo` (the
+LeafSystem with the PID integral and anti-windup) otherwise.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from pydrake.systems.primitives import MatrixGain, Saturation
 from ._checks import as_gain_vector
 from .control_model import check_control_model
 from .decoupling import JointSpaceDecoupling
-from .servo import UnitMassServo
+from .servo import LinearUnitMassServo, UnitMassServo
 
 __all__ = ["ComputedTorqueController", "actuator_effort_limits", "integral_authority_limit"]
 
@@ -103,6 +106,16 @@ class ComputedTorqueController(Diagram):
     kd = k'_v, ki = k'_i computes the same torque (its integral state is
     the negative of this servo's, int (q_d - q) dt).
 
+    Which servo is inside (:attr:`servo`) follows from ``ki``: with
+    k'_i = 0 (the default) the law is linear and the servo is a
+    :class:`~drake_manip.servo.LinearUnitMassServo`, Drake's C++
+    ``Multiplexer`` and ``MatrixGain``; with any k'_i > 0 it is a
+    :class:`~drake_manip.servo.UnitMassServo`, whose integral is continuous
+    state (clamped by ``integral_limit``).  Both compute the same tau' and
+    treat an unconnected ``desired_acceleration`` as zero.  The decoupling
+    is always Drake's C++ ``InverseDynamics``, so without an integral no
+    Python runs while the controller is simulated.
+
     Args:
         control_model: Finalized MultibodyPlant of the estimates M^, v^, g^;
             it needs num_positions() == num_velocities().
@@ -167,8 +180,11 @@ class ComputedTorqueController(Diagram):
             bound = integral_authority_limit(control_model, self._effort_limits, probe_ki)
             # Joints without an integral keep a finite (unused) bound for the servo.
             integral_limit = np.where(np.isfinite(bound), bound, 1.0)
-        self._servo = UnitMassServo(nv, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
-                                    integral_limit=integral_limit)
+        if np.any(probe_ki > 0):
+            self._servo = UnitMassServo(nv, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
+                                        integral_limit=integral_limit)
+        else:
+            self._servo = LinearUnitMassServo(nv, omega=omega, zeta=zeta, kp=kp, kv=kv)
         self._integral_limit = (None if integral_limit is None
                                 else as_gain_vector("integral_limit", integral_limit, nv, positive=True))
         self._period = self._decoupling.sampling_period
@@ -229,7 +245,8 @@ class ComputedTorqueController(Diagram):
 
     @property
     def servo(self):
-        """The :class:`~drake_manip.servo.UnitMassServo` inside."""
+        """The servo inside: a :class:`~drake_manip.servo.LinearUnitMassServo`
+        when k'_i = 0, else a :class:`~drake_manip.servo.UnitMassServo`."""
         return self._servo
 
     @property

@@ -14,64 +14,75 @@ Applied to the robot M(q) q'' + v(q, q') + g(q) = tau (7.63) it leaves
 and with perfect estimates the unit masses q'' = tau' (7.66), one per joint.
 The estimates are those of a *control model*, a MultibodyPlant that may
 differ from the simulated one.  The whole right-hand side of (7.64) is one
-recursive Newton-Euler pass, ``CalcInverseDynamics(q, q', tau')``, with the
-control model's force elements (gravity, springs, joint damping) evaluated by
-``CalcForceElementsContribution``: M^ is never formed.  Reflected rotor
-inertia eta^2 I_m of the model's actuators is part of M^.
+recursive Newton-Euler pass of the control model with the desired
+acceleration tau' and the model's force elements (gravity, springs, joint
+damping): Drake's C++ ``InverseDynamics`` in its ``kInverseDynamics`` mode,
+which keeps the control model's Context in a cache entry.  M^ is never
+formed; reflected rotor inertia eta^2 I_m of the model's actuators is part
+of M^.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.tree import MultibodyForces_
-from pydrake.systems.framework import LeafSystem_, ValueProducer
-from pydrake.systems.scalar_conversion import TemplateSystem
+from pydrake.common.cpp_template import TemplateClass
+from pydrake.multibody.plant import MultibodyPlant_
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import DiagramBuilder_, Diagram_
+from pydrake.systems.primitives import MatrixGain_, ZeroOrderHold_
 
 from ._checks import check_sampling_period
-from .control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from .control_model import actuation_pseudoinverse, check_control_model
 
 __all__ = ["JointSpaceDecoupling", "JointSpaceDecoupling_"]
 
 
-class _ModelState:
-    """A control model's Context and the MultibodyForces of its force elements (one cache entry)."""
+def _inverse_dynamics(T, control_model):
+    """Drake's C++ ``InverseDynamics`` (kInverseDynamics) of ``control_model``, for scalar ``T``.
 
-    __slots__ = ("model", "context", "forces")
+    pydrake binds the constructor for float only.  For AutoDiffXd the float
+    system of a float copy of the model is scalar-converted by Drake, which
+    gives an ``InverseDynamics<AutoDiffXd>`` owning its converted copy of the
+    model (the same system a closed loop's ``ToAutoDiffXd()`` makes).
+    """
+    mode = InverseDynamics.InverseDynamicsMode.kInverseDynamics
+    if T is float:
+        return InverseDynamics(control_model, mode)
+    # The float copy must live until the conversion has copied it (the float
+    # system only refers to it).
+    float_model = control_model.ToScalarType[float]()
+    float_law = InverseDynamics(float_model, mode)
+    return float_law.ToAutoDiffXd()
 
-    def __init__(self, model, forces_type):
-        self.model = model
-        self.context = model.CreateDefaultContext()
-        self.forces = forces_type(model)
 
-    def __deepcopy__(self, memo):
-        # Cloning a system Context clones its cache values: an exact, independent copy.
-        copy = _ModelState(self.model, type(self.forces))
-        copy.context.SetTimeStateAndParametersFrom(self.context)
-        copy.forces.SetZero()
-        copy.forces.AddInForces(self.forces)
-        return copy
+@TemplateClass.define("JointSpaceDecoupling_", param_list=[(float,), (AutoDiffXd,)])
+def JointSpaceDecoupling_(param):
+    T, = param
 
-
-@TemplateSystem.define("JointSpaceDecoupling_", T_list=[float, AutoDiffXd])
-def JointSpaceDecoupling_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(Diagram_[T]):
         """Dynamic decoupling tau = M^(q) tau' + v^(q, q') + g^(q) (7.64).
 
         ``commanded_acceleration`` is the unit-mass command tau' (the servo's
-        output, 7.67); ``estimated_state`` is [q; v].  The law is evaluated as
-        the control model's inverse dynamics with the desired generalized
-        acceleration tau' and the model's force elements, which is (7.64)
-        exactly (plus the model's joint damping b^ v, when it has any).
-        ``actuation`` is u = B^+ tau for the model's actuation matrix B (the
-        identity for the chapter's arms).
+        output, 7.67); ``estimated_state`` is [q; v].  The law is Drake's C++
+        ``InverseDynamics`` of the control model (mode ``kInverseDynamics``):
+        ``CalcInverseDynamics(q, q', tau')`` with the model's force elements,
+        which is (7.64) exactly (plus the model's joint damping b^ v, when it
+        has any).  ``actuation`` is u = B^+ tau for the model's actuation
+        matrix B: the same port as ``generalized_force`` when B is the
+        identity (the chapter's arms), else a ``MatrixGain`` B^+.
 
-        The control model's Context and its force elements live in one cache
-        entry of this system's Context (each simulation context has its own),
-        recomputed only when ``estimated_state`` changes: per new state one
-        callback sets q, v and evaluates the force elements, and the output
-        is one ``CalcInverseDynamics`` call.
+        The system is a small Diagram of Drake's C++ blocks, so a
+        simulation step costs no Python call; the control model's Context
+        lives in ``InverseDynamics``' cache (each simulation context has its
+        own).  A closed loop holding it converts to AutoDiffXd for
+        ``Linearize`` (Drake's ``InverseDynamics`` scalar-converts, copying
+        its control model); ``JointSpaceDecoupling_[AutoDiffXd]`` takes an
+        AutoDiffXd control model and evaluates the law on such a copy.
+
+        With a ``sampling_period`` a ``ZeroOrderHold`` holds tau: at every
+        sample it takes (7.64) of that instant's inputs and holds it until
+        the next sample (zero before the first, at t = 0).
 
         .. pydrake_system::
 
@@ -85,82 +96,75 @@ def JointSpaceDecoupling_(T):
 
         Args:
             control_model: A finalized MultibodyPlant holding the estimates
-                M^, v^, g^ (``drake_manip.models.make_control_model``).
+                M^, v^, g^ (``drake_manip.models.make_control_model``), of
+                this system's scalar type.  It must outlive this system.
             sampling_period: None for a continuous law; else the period [s]
                 of a sampled controller that evaluates (7.64) at every sample
                 and holds tau (and u) until the next.
 
         Raises:
-            ValueError: ``control_model`` is not a finalized MultibodyPlant,
-                or ``sampling_period`` is not positive.
+            ValueError: ``control_model`` is not a finalized MultibodyPlant
+                of this scalar type, or ``sampling_period`` is not positive.
         """
 
-        def _construct(self, control_model, *, sampling_period=None, converter=None):
-            LeafSystem_[T].__init__(self, converter)
+        def __init__(self, control_model, *, sampling_period=None):
+            Diagram_[T].__init__(self)
             check_control_model(control_model)
+            if not isinstance(control_model, MultibodyPlant_[T]):
+                raise ValueError(
+                    f"control_model must be a MultibodyPlant of scalar type {T.__name__}, "
+                    f"got {type(control_model).__name__}")
             self._period = check_sampling_period(sampling_period)
-            self._args = dict(sampling_period=self._period)
-            nx = control_model.num_positions() + control_model.num_velocities()
-            nv = control_model.num_velocities()
-            self._nv = nv
-
-            self._estimated_state = self.DeclareVectorInputPort("estimated_state", nx)
-            self._commanded_acceleration = self.DeclareVectorInputPort(
-                "commanded_acceleration", nv)
-            # The control model's Context and its force elements, in one cache entry (one
-            # callback per new estimated state instead of two).
             self._control_model = control_model
-
-            def allocate():
-                return AbstractValue.Make(_ModelState(control_model, MultibodyForces_[T]))
-
-            self._model_state_cache = self.DeclareCacheEntry(
-                "control_model_state", ValueProducer(allocate=allocate, calc=self._calc_model_state),
-                prerequisites_of_calc={
-                    self.input_port_ticket(self._estimated_state.get_index())})
+            nv = control_model.num_velocities()
 
             self._Binv = None
-            self._identity_actuation = False
             if control_model.num_actuators() > 0:
                 try:
                     self._Binv = actuation_pseudoinverse(control_model)
                 except ValueError:
                     self._Binv = None
+
+            builder = DiagramBuilder_[T]()
+            law = builder.AddNamedSystem("M^ tau' + v^ + g^ (7.64)",
+                                         _inverse_dynamics(T, control_model))
+            builder.ExportInput(law.GetInputPort("estimated_state"), "estimated_state")
+            builder.ExportInput(law.GetInputPort("desired_acceleration"),
+                                "commanded_acceleration")
+            tau = law.GetOutputPort("generalized_force")
+            if self._period is not None:
+                hold = builder.AddNamedSystem("zero-order hold",
+                                              ZeroOrderHold_[T](self._period, nv))
+                builder.Connect(tau, hold.get_input_port())
+                tau = hold.get_output_port()
+            builder.ExportOutput(tau, "generalized_force")
             if self._Binv is not None:
-                nu = self._Binv.shape[0]
-                self._identity_actuation = (
-                    self._Binv.shape == (nv, nv) and np.array_equal(self._Binv, np.eye(nv)))
+                if self._Binv.shape == (nv, nv) and np.array_equal(self._Binv, np.eye(nv)):
+                    builder.ExportOutput(tau, "actuation")
+                else:
+                    to_u = builder.AddNamedSystem("u = B^+ tau", MatrixGain_[T](self._Binv))
+                    builder.Connect(tau, to_u.get_input_port())
+                    builder.ExportOutput(to_u.get_output_port(), "actuation")
+            builder.BuildInto(self)
+            self.set_name("joint-space decoupling")
 
-            if self._period is None:
-                tickets = {self.all_input_ports_ticket()}
-                self._tau_port = self.DeclareVectorOutputPort(
-                    "generalized_force", nv, self._calc_tau, prerequisites_of_calc=tickets)
-                if self._Binv is not None:
-                    # With B = I, u is tau: one inverse-dynamics pass, not two
-                    # calls, for the port a plant's actuation input reads.
-                    calc = self._calc_tau if self._identity_actuation else self._calc_u
-                    self._u_port = self.DeclareVectorOutputPort(
-                        "actuation", nu, calc, prerequisites_of_calc=tickets)
-            else:
-                self._held_tau = self.DeclareDiscreteState(nv)
-                self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
-                if self._Binv is not None:
-                    self._held_u = self.DeclareDiscreteState(nu)
-                    self._u_port = self.DeclareStateOutputPort("actuation", self._held_u)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        def ToAutoDiffXd(self):
+            """This decoupling for AutoDiffXd, on the AutoDiffXd copy of its control model.
 
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._control_model.ToScalarType[T](),
-                            converter=converter, **other._args)
+            (Inside a larger Diagram, Drake's own conversion gives a plain
+            Diagram with the same ports and blocks.)
+            """
+            return JointSpaceDecoupling_[AutoDiffXd](
+                self._control_model.ToScalarType[AutoDiffXd](), sampling_period=self._period)
 
         def get_input_port_estimated_state(self):
-            return self._estimated_state
+            return self.GetInputPort("estimated_state")
 
         def get_input_port_commanded_acceleration(self):
-            return self._commanded_acceleration
+            return self.GetInputPort("commanded_acceleration")
 
         def get_output_port_generalized_force(self):
-            return self._tau_port
+            return self.GetOutputPort("generalized_force")
 
         def get_output_port_actuation(self):
             """The actuation u = B^+ tau.
@@ -172,7 +176,12 @@ def JointSpaceDecoupling_(T):
                 raise RuntimeError(
                     "this JointSpaceDecoupling's control model is not fully actuated, "
                     "so it has no actuation output (use generalized_force)")
-            return self._u_port
+            return self.GetOutputPort("actuation")
+
+        @property
+        def control_model(self):
+            """The MultibodyPlant whose estimates this decoupling uses."""
+            return self._control_model
 
         @property
         def sampling_period(self):
@@ -183,34 +192,6 @@ def JointSpaceDecoupling_(T):
         def fully_actuated(self):
             """Whether the control model is fully actuated (then there is an ``actuation`` output)."""
             return self._Binv is not None
-
-        def _calc_model_state(self, context, abstract_value):
-            state = abstract_value.get_mutable_value()
-            self._control_model.SetPositionsAndVelocities(
-                state.context, self._estimated_state.Eval(context))
-            self._control_model.CalcForceElementsContribution(state.context, state.forces)
-
-        def _control_context(self, context):
-            """The control model's Context at this context's estimated state."""
-            return self._model_state_cache.Eval(context).context
-
-        def _law(self, context):
-            state = self._model_state_cache.Eval(context)
-            return self._control_model.CalcInverseDynamics(
-                state.context, self._commanded_acceleration.Eval(context), state.forces)
-
-        def _calc_tau(self, context, output):
-            output.SetFromVector(self._law(context))
-
-        def _calc_u(self, context, output):
-            output.SetFromVector(self._Binv @ self._tau_port.Eval(context))
-
-        def _update(self, context, discrete_state):
-            tau = self._law(context)
-            discrete_state.get_mutable_vector(self._held_tau).SetFromVector(tau)
-            if self._Binv is not None:
-                u = tau if self._identity_actuation else self._Binv @ tau
-                discrete_state.get_mutable_vector(self._held_u).SetFromVector(u)
 
     return Impl
 

@@ -15,18 +15,31 @@ acceleration), the trajectory-tracking law (7.35) and the PID law (7.43).
 The gains are either given directly as unit-mass gains or designed from a
 closed-loop frequency and damping ratio, k'_p = omega^2 (7.27),
 k'_v = 2 zeta omega (7.28).
+
+Two systems compute it:
+
+- :class:`UnitMassServo`, a LeafSystem: every form of the law (PD, tracking,
+  PID with anti-windup, continuous or sampled);
+- :class:`LinearUnitMassServo`, a Diagram of Drake's C++ primitives for the
+  law without an integral, continuous: f' = [-K_p  -K_v  K_p  K_v  I]
+  [x; xd; x_d; xd_d; xdd_d] is linear, so a ``Multiplexer`` and a
+  ``MatrixGain`` compute it with no Python call per evaluation.  Same ports,
+  accessors and outputs as :class:`UnitMassServo` with k'_i = 0.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
-from pydrake.systems.framework import BasicVector_, LeafSystem_
+from pydrake.common.cpp_template import TemplateClass
+from pydrake.systems.framework import BasicVector_, DiagramBuilder_, Diagram_, LeafSystem_
+from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ._checks import as_gain_vector, check_positive, check_sampling_period, check_size
 
-__all__ = ["UnitMassServo", "UnitMassServo_", "servo_gains"]
+__all__ = ["LinearUnitMassServo", "LinearUnitMassServo_", "UnitMassServo", "UnitMassServo_",
+           "servo_gains"]
 
 
 def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
@@ -252,3 +265,109 @@ def UnitMassServo_(T):
 
 
 UnitMassServo = UnitMassServo_[None]
+
+
+@TemplateClass.define("LinearUnitMassServo_", param_list=[(float,), (AutoDiffXd,)])
+def LinearUnitMassServo_(param):
+    T, = param
+
+    class Impl(Diagram_[T]):
+        """Unit-mass tracking servo without an integral, from Drake's C++ blocks (7.35).
+
+        Computes, per axis,
+
+            f' = xdd_d - k'_v (xd - xd_d) - k'_p (x - x_d),
+
+        the law of :class:`UnitMassServo` with k'_i = 0, continuous.  The law
+        is linear in its inputs,
+
+            f' = K [x; xd; x_d; xd_d; xdd_d],
+            K = [-diag(k'_p)  -diag(k'_v)  diag(k'_p)  diag(k'_v)  I],
+
+        so it is a ``Multiplexer`` into a ``MatrixGain`` K: a simulation step
+        costs no Python call.  ``desired_acceleration`` passes through Drake's
+        ``PassThrough``, whose output is zero while its input is unconnected:
+        as with :class:`UnitMassServo`, leaving it unconnected gives the
+        goal-position law of 7.3.1.  Use :class:`UnitMassServo` for the PID
+        law (7.43), anti-windup or a sampled servo.  Converts to AutoDiffXd
+        (every block is Drake's).
+
+        .. pydrake_system::
+
+            name: LinearUnitMassServo
+            input_ports:
+            - estimated_state
+            - desired_state
+            - desired_acceleration (optional)
+            output_ports:
+            - commanded_acceleration
+
+        Args:
+            num_dofs: Number of axes n; ``estimated_state`` and
+                ``desired_state`` are [x; xd] of size 2n.
+            omega: Desired closed-loop frequency [rad/s] (7.27, 7.28).
+            zeta: Desired damping ratio (default 1, critically damped).
+            kp: k'_p, instead of omega.
+            kv: k'_v, instead of omega.
+
+        Raises:
+            ValueError: A bad size or gain (see :func:`servo_gains`).
+        """
+
+        def __init__(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None):
+            Diagram_[T].__init__(self)
+            n = check_size("num_dofs", num_dofs)
+            self._n = n
+            self._kp, self._kv, self._ki = servo_gains(n, omega=omega, zeta=zeta, kp=kp, kv=kv)
+            builder = DiagramBuilder_[T]()
+            feedforward = builder.AddNamedSystem(
+                "xdd_d (zero when unconnected)", PassThrough_[T](n))
+            inputs = builder.AddNamedSystem("[x; x_d; xdd_d]", Multiplexer_[T]([2 * n, 2 * n, n]))
+            gain = builder.AddNamedSystem("f' = xdd_d - k'_v e' - k'_p e (7.35)",
+                                          MatrixGain_[T](self.gain_matrix))
+            builder.Connect(feedforward.get_output_port(), inputs.get_input_port(2))
+            builder.Connect(inputs.get_output_port(), gain.get_input_port())
+            builder.ExportInput(inputs.get_input_port(0), "estimated_state")
+            builder.ExportInput(inputs.get_input_port(1), "desired_state")
+            builder.ExportInput(feedforward.get_input_port(), "desired_acceleration")
+            builder.ExportOutput(gain.get_output_port(), "commanded_acceleration")
+            builder.BuildInto(self)
+            self.set_name("linear unit-mass servo")
+
+        def ToAutoDiffXd(self):
+            """This servo for AutoDiffXd (inside a larger Diagram, Drake's own
+            conversion gives a plain Diagram with the same ports and blocks)."""
+            return LinearUnitMassServo_[AutoDiffXd](self._n, kp=self._kp, kv=self._kv)
+
+        def get_input_port_estimated_state(self):
+            return self.GetInputPort("estimated_state")
+
+        def get_input_port_desired_state(self):
+            return self.GetInputPort("desired_state")
+
+        def get_input_port_desired_acceleration(self):
+            return self.GetInputPort("desired_acceleration")
+
+        def get_output_port_commanded_acceleration(self):
+            return self.GetOutputPort("commanded_acceleration")
+
+        @property
+        def gains(self):
+            """The unit-mass gains (k'_p, k'_v, k'_i) as float arrays (k'_i is zero)."""
+            return self._kp.copy(), self._kv.copy(), self._ki.copy()
+
+        @property
+        def gain_matrix(self):
+            """K of f' = K [x; xd; x_d; xd_d; xdd_d], n x 5n."""
+            kp, kv = np.diag(self._kp), np.diag(self._kv)
+            return np.hstack([-kp, -kv, kp, kv, np.eye(self._n)])
+
+        @property
+        def sampling_period(self):
+            """None: this servo is a continuous law."""
+            return None
+
+    return Impl
+
+
+LinearUnitMassServo = LinearUnitMassServo_[None]

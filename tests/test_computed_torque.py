@@ -23,6 +23,7 @@ from drake_manip.computed_torque import (
     integral_authority_limit,
 )
 from drake_manip.models import make_control_model, make_plant
+from drake_manip.servo import LinearUnitMassServo, UnitMassServo
 from drake_manip.simulation import LoopBuilder
 from drake_manip.trajectories import DesiredTrajectorySource, quintic_segment, set_point
 
@@ -348,3 +349,39 @@ def test_effort_limits_need_a_fully_actuated_model():
     ct = ComputedTorqueController(plant, omega=1.0)
     with pytest.raises(RuntimeError, match="not fully actuated"):
         ct.get_output_port_actuation()
+
+
+def test_servo_is_the_linear_diagram_without_an_integral_and_the_leaf_system_with_one():
+    plant, _ = make_plant("two_link_arm")
+    for kwargs in (dict(), dict(ki=0.0), dict(ki=[0.0, 0.0]), dict(sampling_period=1e-3)):
+        ct = ComputedTorqueController(plant, omega=OMEGA, zeta=ZETA, **kwargs)
+        assert isinstance(ct.servo, LinearUnitMassServo)
+        assert ct.num_continuous_states() == 0
+        np.testing.assert_allclose(ct.gains[0], KP)
+        np.testing.assert_array_equal(ct.gains[2], [0.0, 0.0])
+    ct = ComputedTorqueController(plant, omega=OMEGA, zeta=ZETA, ki=[0.0, 2.0])
+    assert isinstance(ct.servo, UnitMassServo)
+    assert ct.num_continuous_states() == 2
+
+
+def test_seven_dof_closed_loop_linearizes_to_the_designed_poles():
+    """iiwa14 under computed torque with its own model: 7 decoupled e'' + k'_v e' + k'_p e = 0 (7.68)."""
+    omega = np.linspace(4.0, 10.0, 7)
+    zeta = np.linspace(0.3, 0.9, 7)
+    plant, _ = make_plant("iiwa14")
+    ct = ComputedTorqueController(make_plant("iiwa14")[0], omega=omega, zeta=zeta)
+    loop = LoopBuilder("linearize 7-DOF")
+    loop.add("plant", plant)
+    loop.add("controller", ct)
+    q_d = np.array([0.1, 0.6, -0.2, -1.2, 0.3, 0.8, 0.0])
+    goal = loop.add("goal", ConstantVectorSource(np.concatenate([q_d, np.zeros(7)])))
+    loop.connect(plant.get_state_output_port(), ct.get_input_port_estimated_state())
+    loop.connect(goal.get_output_port(), ct.get_input_port_desired_state())
+    loop.connect(ct.get_output_port_actuation(), plant.get_actuation_input_port())
+    closed = loop.build(plant)
+    context = closed.create_context(positions=q_d, velocities=np.zeros(7))
+    poles = np.sort_complex(np.linalg.eigvals(Linearize(closed.diagram, context).A()))
+    designed = []
+    for w, z in zip(omega, zeta):
+        designed += [complex(-z * w, s * w * math.sqrt(1 - z * z)) for s in (-1, 1)]
+    np.testing.assert_allclose(poles, np.sort_complex(np.array(designed)), atol=1e-9)

@@ -3,7 +3,9 @@
 
 The expected values are the hand-derived point-mass dynamics of (7.53),
 written out again here (not imported), and Drake's own MultibodyPlant
-queries, which the closed forms are checked against first.
+queries, which the closed forms are checked against first: M a + C v - tau_g,
+and (7.64) as one ``CalcInverseDynamics`` pass with the force elements
+evaluated directly on the control model (what the decoupling must compute).
 """
 
 import math
@@ -11,11 +13,17 @@ import math
 import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
+from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import (FixedOffsetFrame, MultibodyForces, RevoluteJoint, RotationalInertia,
+                                    SpatialInertia)
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Linearize
 
 from drake_manip.decoupling import JointSpaceDecoupling, JointSpaceDecoupling_
 from drake_manip.models import TwoLinkParams, make_control_model, make_plant
+from drake_manip.servo import LinearUnitMassServo
 from drake_manip.two_link import two_link_terms
 
 G0 = 9.81
@@ -175,3 +183,126 @@ def test_cloned_contexts_keep_their_own_control_model_state():
 
 
 DAMPING_FOR_CLONE = (0.3, 0.6)
+
+
+def one_pass(plant, x, a):
+    """(7.64) as one recursive pass with the plant's force elements, evaluated directly."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositionsAndVelocities(context, x)
+    forces = MultibodyForces(plant)
+    plant.CalcForceElementsContribution(context, forces)
+    return plant.CalcInverseDynamics(context, a, forces)
+
+
+def test_decoupling_equals_closed_form_and_one_pass_to_1e_12():
+    damping = (0.4, 0.25)
+    plant, _ = make_plant("two_link_arm", damping=damping)
+    law = JointSpaceDecoupling(plant)
+    for q, w in STATES:
+        x, a = np.concatenate([q, w]), RNG.normal(size=2)
+        tau = law.get_output_port_generalized_force().Eval(_fixed(law, x, a))
+        M, v, g = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+        np.testing.assert_allclose(tau, M @ a + v + g + np.array(damping) * w, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(tau, one_pass(plant, x, a), rtol=0, atol=1e-12)
+
+
+def test_seven_dof_decoupling_is_M_a_plus_bias_minus_gravity_plus_damping():
+    plant, _ = make_plant("iiwa14")
+    law = JointSpaceDecoupling(plant)
+    n = plant.num_velocities()
+    damping = np.concatenate([plant.get_joint(i).default_damping_vector()
+                              for i in plant.GetJointIndices()])
+    assert damping.shape == (n,)
+    context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(764)
+    for _ in range(4):
+        q, w, a = rng.uniform(-1.5, 1.5, n), rng.uniform(-2, 2, n), rng.normal(size=n)
+        plant.SetPositions(context, q)
+        plant.SetVelocities(context, w)
+        expected = (plant.CalcMassMatrix(context) @ a + plant.CalcBiasTerm(context)
+                    - plant.CalcGravityGeneralizedForces(context) + damping * w)
+        x = np.concatenate([q, w])
+        tau = law.get_output_port_actuation().Eval(_fixed(law, x, a))
+        scale = max(1.0, np.abs(expected).max())
+        np.testing.assert_allclose(tau, expected, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(tau, one_pass(plant, x, a), rtol=0, atol=1e-12 * scale)
+
+
+def permuted_actuator_arm():
+    """Two point-mass links on revolute joints, actuators added in reverse joint order: B = [[0, 1], [1, 0]]."""
+    plant = MultibodyPlant(0.0)
+    parent, joints = plant.world_body(), []
+    for i, (mass, length) in enumerate(((2.0, 1.0), (1.0, 1.0))):
+        body = plant.AddRigidBody(f"link{i + 1}", SpatialInertia.MakeFromCentralInertia(
+            mass, [length, 0.0, 0.0], RotationalInertia(0.0, 0.0, 0.0)))
+        frame = parent.body_frame()
+        if i > 0:
+            frame = plant.AddFrame(FixedOffsetFrame(f"elbow{i}", frame, RigidTransform([1.0, 0.0, 0.0])))
+        joints.append(plant.AddJoint(RevoluteJoint(f"joint{i + 1}", frame, body.body_frame(),
+                                                   [0.0, 1.0, 0.0])))
+        parent = body
+    for joint in reversed(joints):
+        plant.AddJointActuator(f"motor of {joint.name()}", joint)
+    plant.Finalize()
+    return plant
+
+
+def test_actuation_is_B_pseudoinverse_tau_for_a_permuted_actuation_matrix():
+    plant = permuted_actuator_arm()
+    B = plant.MakeActuationMatrix()
+    np.testing.assert_array_equal(B, [[0.0, 1.0], [1.0, 0.0]])
+    for period in (None, 0.01):
+        law = JointSpaceDecoupling(plant, sampling_period=period)
+        assert law.fully_actuated
+        for q, w in STATES[:3]:
+            x, a = np.concatenate([q, w]), RNG.normal(size=2)
+            context = _fixed(law, x, a)
+            if period is not None:
+                Simulator(law, context).AdvanceTo(0.5 * period)
+            tau = law.get_output_port_generalized_force().Eval(context)
+            np.testing.assert_allclose(tau, one_pass(plant, x, a), rtol=0, atol=1e-12)
+            np.testing.assert_array_equal(law.get_output_port_actuation().Eval(context), tau[::-1])
+
+
+def test_autodiff_decoupling_equals_float_and_converts_in_a_closed_loop():
+    plant, _ = make_plant("two_link_arm", damping=(0.4, 0.25))
+    law = JointSpaceDecoupling(plant)
+    law_ad = law.ToAutoDiffXd()
+    assert isinstance(law_ad, JointSpaceDecoupling_[AutoDiffXd])
+    assert law_ad.fully_actuated and law_ad.sampling_period is None
+    for q, w in STATES:
+        x, a = np.concatenate([q, w]), RNG.normal(size=2)
+        context = law_ad.CreateDefaultContext()
+        law_ad.get_input_port_estimated_state().FixValue(context, [AutoDiffXd(v) for v in x])
+        law_ad.get_input_port_commanded_acceleration().FixValue(context, [AutoDiffXd(v) for v in a])
+        tau = law_ad.get_output_port_actuation().Eval(context)
+        np.testing.assert_allclose([t.value() for t in tau], one_pass(plant, x, a), rtol=0, atol=1e-12)
+
+
+def test_decoupled_unit_masses_linearize_to_the_servo_poles():
+    """Servo + decoupling on the arm they model: Linearize (AutoDiffXd) gives s^2 + k'_v s + k'_p per joint."""
+    plant, _ = make_plant("two_link_arm")
+    kp, kv = np.array([16.0, 49.0]), np.array([4.0, 7.0])
+    builder = DiagramBuilder()
+    builder.AddSystem(plant)
+    servo = builder.AddSystem(LinearUnitMassServo(2, kp=kp, kv=kv))
+    law = builder.AddSystem(JointSpaceDecoupling(make_plant("two_link_arm")[0]))
+    goal = builder.AddSystem(ConstantVectorSource([0.3, -0.5, 0.0, 0.0]))
+    builder.Connect(plant.get_state_output_port(), servo.get_input_port_estimated_state())
+    builder.Connect(plant.get_state_output_port(), law.get_input_port_estimated_state())
+    builder.Connect(goal.get_output_port(), servo.get_input_port_desired_state())
+    builder.Connect(servo.get_output_port_commanded_acceleration(),
+                    law.get_input_port_commanded_acceleration())
+    builder.Connect(law.get_output_port_actuation(), plant.get_actuation_input_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(context), [0.3, -0.5])
+    poles = np.sort_complex(np.linalg.eigvals(Linearize(diagram, context).A()))
+    designed = np.sort_complex(np.concatenate([np.roots([1.0, kv[i], kp[i]]) for i in range(2)]))
+    np.testing.assert_allclose(poles, designed, atol=1e-9)
+
+
+def test_control_model_of_the_wrong_scalar_type():
+    plant, _ = make_plant("two_link_arm")
+    with pytest.raises(ValueError, match="control_model must be a MultibodyPlant of scalar type AutoDiffXd"):
+        JointSpaceDecoupling_[AutoDiffXd](plant)

@@ -15,7 +15,7 @@ from pydrake.systems.primitives import (ConstantVectorSource, Integrator, Linear
                                         TrajectorySource)
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_manip.servo import UnitMassServo, servo_gains
+from drake_manip.servo import LinearUnitMassServo, LinearUnitMassServo_, UnitMassServo, servo_gains
 
 X = np.array([0.3, -1.2, 0.7, 0.4])  # [q; v] for two axes
 XD = np.array([0.1, 0.5, -0.2, 1.1])  # [q_d; v_d]
@@ -298,3 +298,67 @@ def test_bad_arguments(kwargs, message):
 def test_bad_num_dofs(num_dofs):
     with pytest.raises(ValueError, match="num_dofs must be a positive integer"):
         UnitMassServo(num_dofs, kp=1.0, kv=1.0)
+
+
+# ----------------------------------------------------------------------------- the linear servo
+
+@pytest.mark.parametrize("xdd", [XDD, None])
+def test_linear_servo_output_is_the_tracking_law(xdd):
+    """Drake's Multiplexer + MatrixGain compute (7.35); unconnected xdd_d is zero."""
+    servo = LinearUnitMassServo(2, kp=KP, kv=KV)
+    rng = np.random.default_rng(35)
+    for x, xd in [(X, XD)] + [(rng.uniform(-3, 3, 4), rng.uniform(-3, 3, 4)) for _ in range(4)]:
+        context = _fixed_context(servo, x=x, xd=xd, xdd=xdd)
+        ff = np.zeros(2) if xdd is None else xdd
+        np.testing.assert_allclose(_output(servo, context), _expected(x, xd, ff, KP, KV),
+                                   rtol=0, atol=1e-12)
+
+
+def test_linear_servo_has_the_ports_and_gains_of_unit_mass_servo():
+    servo = LinearUnitMassServo(2, omega=[3.0, 5.0], zeta=0.5)
+    for name in ("estimated_state", "desired_state", "desired_acceleration"):
+        assert getattr(servo, f"get_input_port_{name}")().get_name() == name
+    assert servo.get_output_port_commanded_acceleration().get_name() == "commanded_acceleration"
+    assert servo.get_input_port_estimated_state().size() == 4
+    kp, kv, ki = servo.gains
+    np.testing.assert_allclose(kp, [9.0, 25.0], rtol=1e-15)  # (7.27)
+    np.testing.assert_allclose(kv, [3.0, 5.0], rtol=1e-15)  # (7.28)
+    np.testing.assert_array_equal(ki, [0.0, 0.0])
+    assert servo.sampling_period is None
+    assert servo.num_continuous_states() == 0 and servo.num_discrete_state_groups() == 0
+    np.testing.assert_array_equal(
+        servo.gain_matrix, [[-9, 0, -3, 0, 9, 0, 3, 0, 1, 0], [0, -25, 0, -5, 0, 25, 0, 5, 0, 1]])
+
+
+def test_linear_servo_closed_loop_poles_match_design():
+    """Linearize converts the Diagram of Drake blocks to AutoDiffXd: poles -zeta w +- i w sqrt(1 - zeta^2)."""
+    omega, zeta = 4.0, 0.4
+    poles = _poles(_servo_on_unit_mass(LinearUnitMassServo(1, omega=omega, zeta=zeta)))
+    wd = omega * np.sqrt(1 - zeta**2)
+    np.testing.assert_allclose(poles, np.sort_complex([-zeta * omega - 1j * wd, -zeta * omega + 1j * wd]),
+                               atol=1e-12)
+
+
+def test_linear_servo_autodiff_gradient_is_the_gain_matrix():
+    servo = LinearUnitMassServo(2, kp=KP, kv=KV).ToAutoDiffXd()
+    assert isinstance(servo, LinearUnitMassServo_[AutoDiffXd])
+    inputs = np.concatenate([X, XD, XDD])
+    seeded = [AutoDiffXd(v, np.eye(10)[i]) for i, v in enumerate(inputs)]
+    context = _fixed_context(servo, x=seeded[:4], xd=seeded[4:8], xdd=seeded[8:])
+    f = _output(servo, context)
+    np.testing.assert_allclose([v.value() for v in f], _expected(X, XD, XDD, KP, KV), atol=1e-12)
+    K = np.hstack([-np.diag(KP), -np.diag(KV), np.diag(KP), np.diag(KV), np.eye(2)])
+    np.testing.assert_array_equal(np.vstack([v.derivatives() for v in f]), K)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(omega=2.0, kp=1.0, kv=1.0), "not both"),
+    (dict(kp=1.0), "both kp and kv"),
+    (dict(omega=-1.0), "omega must be positive"),
+    (dict(kp=[1.0, 2.0, 3.0], kv=1.0), r"kp must be a scalar or have length 2"),
+])
+def test_linear_servo_bad_arguments(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        LinearUnitMassServo(2, **kwargs)
+    with pytest.raises(ValueError, match="num_dofs must be a positive integer"):
+        LinearUnitMassServo(0, kp=1.0, kv=1.0)
