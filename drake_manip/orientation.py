@@ -50,6 +50,33 @@ def _value(x) -> float:
     return x.value() if hasattr(x, "value") else float(x)
 
 
+def _rotation_vector_gain(w: float, s2: float) -> float:
+    """k with theta u = k (x, y, z) for a quaternion (w >= 0, |xyz|^2 = s2)."""
+    s = math.sqrt(s2)
+    if s > _SMALL:
+        return 2.0 * math.atan2(s, w) / s
+    return (2.0 / w) * (1.0 - s2 / (3.0 * w * w))
+
+
+def _rotation_vector_floats(w: float, x: float, y: float, z: float) -> tuple:
+    """:func:`rotation_vector_from_quaternion` on Python floats, as a tuple of three floats."""
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    k = _rotation_vector_gain(w, x * x + y * y + z * z)
+    return (k * x, k * y, k * z)
+
+
+def _relative_rotation_vector_floats(q_WE, q_WD) -> tuple:
+    """:func:`relative_rotation_vector` on sequences of Python floats, as a tuple of three floats."""
+    w1, x1, y1, z1 = q_WE
+    w2, x2, y2, z2 = q_WD
+    return _rotation_vector_floats(
+        w1 * w2 + x1 * x2 + y1 * y2 + z1 * z2,
+        w2 * x1 - w1 * x2 - (y1 * z2 - z1 * y2),
+        w2 * y1 - w1 * y2 - (z1 * x2 - x1 * z2),
+        w2 * z1 - w1 * z2 - (x1 * y2 - y1 * x2))
+
+
 def rotation_vector_from_quaternion(w, xyz) -> np.ndarray:
     """The rotation vector theta k of the unit quaternion (w, xyz), theta in [0, pi].
 
@@ -64,15 +91,13 @@ def rotation_vector_from_quaternion(w, xyz) -> np.ndarray:
         The rotation vector, length 3, of the same scalar type.
     """
     x, y, z = xyz[0], xyz[1], xyz[2]
+    if isinstance(w, float) and isinstance(x, float):
+        return np.array(_rotation_vector_floats(w, x, y, z))
     if _value(w) < 0.0:
         w, x, y, z = -w, -x, -y, -z
     s2 = x * x + y * y + z * z
     if isinstance(s2, float):
-        s = math.sqrt(s2)
-        if s > _SMALL:
-            k = 2.0 * math.atan2(s, w) / s
-        else:
-            k = (2.0 / w) * (1.0 - s2 / (3.0 * w * w))
+        k = _rotation_vector_gain(w, s2)
         return np.array([k * x, k * y, k * z])
     if math.sqrt(_value(s2)) > _SMALL:
         s = np.sqrt(s2)

@@ -44,13 +44,14 @@ import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.eigen_geometry import Quaternion_
 from pydrake.math import RigidTransform_, RotationMatrix_
+from pydrake.multibody.plant import MultibodyPlant_
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ._checks import check_sampling_period
 from .control_model import ControlModel, check_control_model
-from .orientation import relative_rotation_vector
+from .orientation import _relative_rotation_vector_floats, relative_rotation_vector
 from .servo import servo_gains
 
 __all__ = [
@@ -266,6 +267,7 @@ class TaskFrame:
         aligned = bool(np.all(np.count_nonzero(S, axis=1) == 1) and np.all(np.abs(S).sum(axis=1) == 1))
         self.rows = np.array([int(np.flatnonzero(row)[0]) for row in S]) if aligned else None
         self.full = aligned and m == 6 and np.array_equal(self.rows, np.arange(6))
+        self.scalar_is_float = type(plant) is MultibodyPlant_[float]
 
     @property
     def num_axes(self) -> int:
@@ -303,25 +305,36 @@ class TaskFrame:
 
     def spatial_error(self, X, x_desired):
         """[e_o; p_WP - p_d] (6) against a desired pose vector."""
+        if x_desired.dtype != object and self.scalar_is_float:
+            return np.array(self._spatial_error_floats(X, x_desired))
         q = X.rotation().ToQuaternion().wxyz()
-        if x_desired.dtype != object and q.dtype != object:
-            # Python floats: scalar arithmetic on them is several times faster than on numpy's.
-            q, qd = q.tolist(), x_desired[:4].tolist()
-            n = math.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
-            if not n > 0.0:  # zero or NaN: no orientation to servo to
-                raise RuntimeError(
-                    f"X_WE_desired must start with a nonzero quaternion (qw, qx, qy, qz), got {qd}")
-            qd = [qd[0] / n, qd[1] / n, qd[2] / n, qd[3] / n]
-        else:
-            qd = x_desired[:4]
-            qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
+        qd = x_desired[:4]
+        qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
         return np.concatenate([relative_rotation_vector(q, qd), self.position(X) - x_desired[4:]])
+
+    def _spatial_error_floats(self, X, x_desired) -> list:
+        """:meth:`spatial_error` as a list of six Python floats (float plant and pose).
+
+        Scalar arithmetic on Python floats is several times faster than numpy's
+        on arrays of three or four entries.
+        """
+        wd, xd, yd, zd, px, py, pz = x_desired.tolist()
+        n = math.sqrt(wd * wd + xd * xd + yd * yd + zd * zd)
+        if not n > 0.0:  # zero or NaN: no orientation to servo to
+            raise RuntimeError(
+                "X_WE_desired must start with a nonzero quaternion (qw, qx, qy, qz), "
+                f"got {[wd, xd, yd, zd]}")
+        e = list(_relative_rotation_vector_floats(X.rotation().ToQuaternion().wxyz().tolist(),
+                                                  (wd / n, xd / n, yd / n, zd / n)))
+        p = (X.multiply(self.point) if self.has_point else X.translation()).tolist()
+        e += (p[0] - px, p[1] - py, p[2] - pz)
+        return e
 
     def errors(self, X, J6, v, x_desired, V_desired=None):
         """(e, e') on the task axes: S [e_o; p - p_d] and S (J6 v - V_d)."""
         V6 = J6 @ v
         if V_desired is not None:
-            V6 = V6 - V_desired
+            V6 -= V_desired
         return self.select(self.spatial_error(X, x_desired)), self.select(V6)
 
 
