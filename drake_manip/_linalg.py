@@ -1,9 +1,10 @@
 # Small dense solves for the controllers' inner loops: numpy's LAPACK kernels without the wrapper overhead.
 """Dense linear algebra for per-step controller computations.
 
-A controller at 1 kHz solves a 7 x 7 system and a 6 x 6 symmetric
-eigenproblem every step; ``np.linalg.solve`` and ``np.linalg.eigh`` spend
-more time checking their arguments (about 3-4 us) than in LAPACK.  This
+A controller at 1 kHz solves a 7 x 7 system and inverts a 6 x 6 one every
+step (and near a singularity solves a 6 x 6 symmetric eigenproblem);
+``np.linalg.solve``, ``inv`` and ``eigh`` spend more time checking their
+arguments (about 3-4 us) than in LAPACK.  This
 module calls the generalized ufuncs those functions are built on (numpy's
 ``linalg._umath_linalg``, present in numpy 1.x and 2.x) when they are there,
 and the public functions otherwise.  Arguments must be finite float64 arrays
@@ -14,14 +15,14 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["eigh", "solve"]
+__all__ = ["eigh", "inv", "solve"]
 
 try:
     from numpy.linalg import _umath_linalg as _kernels
 except ImportError:  # pragma: no cover
     _kernels = None
 
-if _kernels is not None and hasattr(_kernels, "solve") and hasattr(_kernels, "eigh_lo"):
+if _kernels is not None and all(hasattr(_kernels, name) for name in ("solve", "eigh_lo", "inv")):
 
     def solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
         """X with A X = B (A square, B a matrix with A's rows)."""
@@ -31,6 +32,17 @@ if _kernels is not None and hasattr(_kernels, "solve") and hasattr(_kernels, "ei
         """(eigenvalues ascending, eigenvectors) of the symmetric matrix A (lower triangle)."""
         return _kernels.eigh_lo(A)
 
+    def inv(A: np.ndarray) -> np.ndarray:
+        """A^-1 of the square matrix A (NaN where A is exactly singular)."""
+        return _kernels.inv(A)
+
 else:  # pragma: no cover
     solve = np.linalg.solve
     eigh = np.linalg.eigh
+
+    def inv(A: np.ndarray) -> np.ndarray:
+        """A^-1 of the square matrix A (NaN where A is exactly singular)."""
+        try:
+            return np.linalg.inv(A)
+        except np.linalg.LinAlgError:
+            return np.full_like(A, np.nan)

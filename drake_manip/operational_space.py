@@ -59,9 +59,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
-from pydrake.common.value import AbstractValue
 from pydrake.multibody.tree import MultibodyForces_
-from pydrake.systems.framework import LeafSystem_, ValueProducer
+from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from . import _linalg
@@ -319,12 +318,19 @@ class _Law:
         self.posture = posture
         self.posture_kp, self.posture_kv = posture_kp, posture_kv
         self.has_posture = posture_kp is not None and self.nv > m
+        if self.has_posture:
+            # a_0 = G [q; v] + k'_p0 q_0 with G = [-diag(k'_p0), -diag(k'_v0)]: one product.
+            self.posture_gain = np.hstack([-np.diag(posture_kp), -np.diag(posture_kv)])
+            self.posture_offset = posture_kp * posture
         self.force_rows = np.asarray(force_axes, dtype=int)
         self.motion_mask = np.ones(m)
         self.motion_mask[self.force_rows] = 0.0
         self.threshold = singularity_threshold
+        self.t2 = singularity_threshold * singularity_threshold
         self.limits = torque_limits
         self.saturate = torque_limits is not None and bool(np.any(np.isfinite(torque_limits)))
+        if self.saturate:
+            self.neg_limits = -torque_limits
         self.forces = MultibodyForces_[T](plant)
         self.zero_v = np.zeros(self.nv)
         self.w_rot = np.sqrt(np.sum(S[:, :3] ** 2, axis=1))
@@ -337,6 +343,7 @@ class _Law:
             if self.frame.rows is not None:
                 self.blocks = ([i for i in range(m) if self.w_rot[i] > 0.0],
                                [i for i in range(m) if self.w_trans[i] > 0.0])
+                self.is_rot = [self.w_rot[i] > 0.0 for i in range(m)]
         self.ones = np.ones(m)
         self.eye = np.eye(m)
 
@@ -344,22 +351,74 @@ class _Law:
         """d of :func:`task_scaling` from the diagonal of J M^-1 J^T (floats)."""
         if not self.mixed:
             return self.ones
-        if self.blocks is not None:  # axis-aligned rows: plain sums over Python floats
-            values = diag.tolist()
-            rot, trans = self.blocks
-            tr_rot = sum(values[i] for i in rot) / len(rot)
-            tr_trans = sum(values[i] for i in trans) / len(trans)
-            if not (tr_rot > 0.0 and tr_trans > 0.0):
-                return self.ones
-            return np.where(self.w_rot > 0.0, math.sqrt(tr_trans / tr_rot), 1.0)
+        if self.blocks is not None:
+            d2 = self._scaling_squares(diag.tolist())
+            return self.ones if d2 is None else np.sqrt(d2)
         tr_rot = self.w_rot2 @ diag
         tr_trans = self.w_trans2 @ diag
         if not (tr_rot > 0.0 and tr_trans > 0.0):
             return self.ones
         return self.w_rot * math.sqrt(tr_trans / tr_rot) + self.w_trans
 
-    def torque(self, c, J6, A6, f_prime, q_posture, task_force):
+    def _scaling_squares(self, diag):
+        """d_i^2 of :func:`task_scaling` as Python floats from the diagonal (a list), or None for d = 1."""
+        if not self.mixed:
+            return None
+        if self.blocks is None:
+            d = self._scaling(np.array(diag))
+            return (d * d).tolist()
+        rot, trans = self.blocks  # axis-aligned rows: plain sums over Python floats
+        tr_rot = sum(diag[i] for i in rot) / len(rot)
+        tr_trans = sum(diag[i] for i in trans) / len(trans)
+        if not (tr_rot > 0.0 and tr_trans > 0.0):
+            return None
+        L2 = tr_trans / tr_rot
+        return [L2 if rot_axis else 1.0 for rot_axis in self.is_rot]
+
+    def _regularized_solve(self, Lambda_inv, r):
+        """Lambda r with Lambda = (J M^-1 J^T + delta^2 D^-2)^-1 (floats).
+
+        delta^2 = 0 whenever r_0^2 <= 1 / (tr(A) tr(A^-1)) for the scaled
+        A = D J M^-1 J^T D: the product of the traces bounds the condition
+        number, tr(A) >= lambda_max and tr(A^-1) >= 1 / lambda_min, so the
+        bound proves sigma_min / sigma_max >= r_0, and Lambda r = A^-1 r in
+        D's units needs one inverse and no eigendecomposition.  Only when the
+        bound cannot prove it (within a factor m of r_0 from a singularity) is
+        the symmetric eigendecomposition formed that gives delta^2 exactly.
+        """
+        diag = Lambda_inv.diagonal().tolist()
+        d2 = self._scaling_squares(diag)
+        if min(diag) > 0.0:
+            inverse = _linalg.inv(Lambda_inv)
+            inv_diag = inverse.diagonal().tolist()
+            if d2 is None:
+                trace, inv_trace = sum(diag), sum(inv_diag)
+            else:
+                trace = sum(a * b for a, b in zip(diag, d2))
+                inv_trace = sum(a / b for a, b in zip(inv_diag, d2))
+            if min(inv_diag) > 0.0 and trace * inv_trace * self.t2 <= 1.0:
+                return inverse @ r
+        if d2 is None:
+            lam, U = _linalg.eigh(Lambda_inv)
+            delta2 = singularity_damping(lam, self.threshold)
+            return U @ ((U.T @ r) / (lam + delta2))
+        d = np.sqrt(d2)
+        lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
+        delta2 = singularity_damping(lam, self.threshold)
+        return d * (U @ ((U.T @ (d * r)) / (lam + delta2)))
+
+    def posture_acceleration(self, x, q_posture):
+        """a_0 = k'_p0 (q_0 - q) - k'_v0 q' (floats or AutoDiffXd)."""
+        if q_posture is self.posture:
+            a0 = self.posture_gain @ x
+            a0 += self.posture_offset
+            return a0
+        return self.posture_kp * (q_posture - x[:self.nq]) - self.posture_kv * x[self.nq:]
+
+    def torque(self, c, J6, A6, f_prime, q_posture, task_force, x=None):
         """tau = M a_0 + h + J^T Lambda (F' - J' v - J a_0) [+ J^T F_force], saturated."""
+        if self.scalar:
+            return self._torque_float(c, J6, A6, f_prime, q_posture, task_force, x)
         plant = self.plant
         J = self.frame.select(J6)
         r = f_prime * self.motion_mask if len(self.force_rows) else f_prime
@@ -372,31 +431,40 @@ class _Law:
             a0 = self.posture_kp * (q_posture - x[:self.nq]) - self.posture_kv * x[self.nq:]
             tau = tau + M @ a0
             r = r - J @ a0
-        if self.scalar:
-            Lambda_inv = J @ _linalg.solve(M, J.T)
-            if self.mixed:
-                d = self._scaling(Lambda_inv.diagonal())
-                lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
-                delta2 = singularity_damping(lam, self.threshold)
-                F = d * (U @ ((U.T @ (d * r)) / (lam + delta2)))
-            else:
-                lam, U = _linalg.eigh(Lambda_inv)
-                delta2 = singularity_damping(lam, self.threshold)
-                F = U @ ((U.T @ r) / (lam + delta2))
-        else:
-            Lambda_inv = J @ _cholesky_solve(M, J.T)
-            d = self._scaling(_values(np.diag(Lambda_inv)))
-            scaled = Lambda_inv * np.outer(d, d)
-            delta2 = singularity_damping(np.linalg.eigvalsh(_values(scaled)), self.threshold)
-            F = d * _cholesky_solve(scaled + delta2 * self.eye, d * r)
+        Lambda_inv = J @ _cholesky_solve(M, J.T)
+        d = self._scaling(_values(np.diag(Lambda_inv)))
+        scaled = Lambda_inv * np.outer(d, d)
+        delta2 = singularity_damping(np.linalg.eigvalsh(_values(scaled)), self.threshold)
+        F = d * _cholesky_solve(scaled + delta2 * self.eye, d * r)
         if task_force is not None:
             F = F + task_force
         tau = tau + J.T @ F
         if self.saturate:
-            if self.scalar:
-                tau = np.minimum(np.maximum(tau, -self.limits), self.limits)
-            else:
-                tau = _clamp(tau, self.limits)
+            tau = _clamp(tau, self.limits)
+        return tau
+
+    def _torque_float(self, c, J6, A6, f_prime, q_posture, task_force, x):
+        # M^ a_0 + h^ in one inverse-dynamics pass; M^ only for M^-1 J^T (one solve).
+        plant = self.plant
+        J = self.frame.select(J6)
+        r = f_prime * self.motion_mask if len(self.force_rows) else f_prime
+        r = r - self.frame.select(A6)
+        M = plant.CalcMassMatrix(c)
+        plant.CalcForceElementsContribution(c, self.forces)
+        if self.has_posture:
+            if x is None:
+                x = plant.GetPositionsAndVelocities(c)
+            a0 = self.posture_acceleration(x, q_posture)
+            tau = plant.CalcInverseDynamics(c, a0, self.forces)
+            r -= J @ a0
+        else:
+            tau = plant.CalcInverseDynamics(c, self.zero_v, self.forces)
+        F = self._regularized_solve(J @ _linalg.solve(M, J.T), r)
+        if task_force is not None:
+            F += task_force
+        tau += F @ J
+        if self.saturate:
+            np.minimum(np.maximum(tau, self.neg_limits, out=tau), self.limits, out=tau)
         return tau
 
 
@@ -503,14 +571,10 @@ class _OutputsMixin:
             self._Binv_is_identity = False
         self._period = args["sampling_period"]
         if self._period is None:
-            self._tau_cache = self.DeclareCacheEntry(
-                "generalized_force",
-                ValueProducer(allocate=AbstractValue.Make(np.zeros(nv, dtype=object)).Clone,
-                              calc=self._calc_tau_cache),
-                prerequisites_of_calc={self.all_input_ports_ticket()})
-            tickets = {self._tau_cache.ticket()}
+            # The output port's own cache holds tau; actuation reads it from there.
+            tickets = {self.all_input_ports_ticket()}
             self._tau_port = self.DeclareVectorOutputPort(
-                "generalized_force", nv, self._copy_tau, prerequisites_of_calc=tickets)
+                "generalized_force", nv, self._calc_tau, prerequisites_of_calc=tickets)
             if self._Binv is not None:
                 self._u_port = self.DeclareVectorOutputPort(
                     "actuation", self._Binv.shape[0], self._copy_u, prerequisites_of_calc=tickets)
@@ -569,14 +633,11 @@ class _OutputsMixin:
             F[law.force_rows] = Fd
         return q0, F
 
-    def _calc_tau_cache(self, context, value):
-        value.set_value(self._tau(context))
-
-    def _copy_tau(self, context, output):
-        output.SetFromVector(self._tau_cache.Eval(context))
+    def _calc_tau(self, context, output):
+        output.SetFromVector(self._tau(context))
 
     def _copy_u(self, context, output):
-        tau = self._tau_cache.Eval(context)
+        tau = self._tau_port.Eval(context)
         output.SetFromVector(tau if self._Binv_is_identity else self._Binv @ tau)
 
     def _update(self, context, discrete_state):
@@ -728,6 +789,7 @@ def OperationalSpaceController_(T):
                                 torque_limits, sampling_period)
             m = args["task"].num_axes
             self._kp, self._kv, _ = servo_gains(m, omega=omega, zeta=zeta, kp=kp, kv=kv)
+            self._nkv = -self._kv
             nx = control_model.num_positions() + control_model.num_velocities()
             self._state = self.DeclareVectorInputPort("estimated_state", nx)
             self._declare_control_model(control_model, self._state)
@@ -778,20 +840,22 @@ def OperationalSpaceController_(T):
             c = self._control_context(context)
             X, J6, _ = law.frame.kinematics(c)
             e, edot = law.frame.errors(X, J6, self._control_model.GetVelocities(c),
-                                 self._pose_d.Eval(context), self._desired_velocity(context))
+                                       self._pose_d.Eval(context), self._desired_velocity(context))
             output.SetFromVector(np.concatenate([e, edot]))
 
         def _tau(self, context):
             law = self._law
             c = self._control_context(context)
             X, J6, A6 = law.frame.kinematics(c)
-            e, edot = law.frame.errors(X, J6, self._control_model.GetVelocities(c),
-                                 self._pose_d.Eval(context), self._desired_velocity(context))
-            f = -self._kv * edot - self._kp * e
+            x = self._control_model.GetPositionsAndVelocities(c)
+            e, edot = law.frame.errors(X, J6, x[law.nq:], self._pose_d.Eval(context),
+                                       self._desired_velocity(context))
+            f = self._nkv * edot
+            f -= self._kp * e
             if self._acceleration_d.HasValue(context):
-                f = f + law.frame.select(self._acceleration_d.Eval(context))
+                f += law.frame.select(self._acceleration_d.Eval(context))
             q0, F = self._posture_and_force(context)
-            return law.torque(c, J6, A6, f, q0, F)
+            return law.torque(c, J6, A6, f, q0, F, x)
 
     return Impl
 
