@@ -22,16 +22,6 @@ PREVIEW_DURATION = 0.01
 """Simulated time [s] of the run that yields a figure's Diagram when it has no ``build``."""
 
 
-def _given_options(figure, options: dict) -> dict:
-    given = {k: v for k, v in options.items() if v is not None}
-    unknown = set(given) - set(figure.options)
-    if unknown:
-        takes = ", ".join(figure.options) or "no options"
-        raise ValueError(
-            f"figure {figure.name} does not take {', '.join(sorted(unknown))} (it takes {takes})")
-    return given
-
-
 def figure_diagram(figure, **options):
     """The Diagram of ``figure``, built with ``options``.
 
@@ -46,10 +36,9 @@ def figure_diagram(figure, **options):
     Raises:
         ValueError: An option the figure does not take, or one the figure rejects.
     """
-    given = _given_options(figure, options)
-    build = getattr(figure, "build", None)
-    if build is not None:
-        return build(**given)
+    given = figure.given_options(options)
+    if figure.diagram is not None:
+        return figure.diagram(**given)
     duration = min(PREVIEW_DURATION, figure.default_duration)
     return figure.run(duration=duration, **given).diagram
 

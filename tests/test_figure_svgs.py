@@ -1,13 +1,13 @@
 # Every registered figure's Graphviz picture renders and names the figure's blocks.
 import re
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain
 
 from drake_manip import figures as registry
+from drake_manip.figures import Figure
 from drake_manip.export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram,
                                 leaf_system_names, subsystem_names)
 from drake_manip.graphviz import diagram_dot, render_dot
@@ -48,23 +48,17 @@ def test_the_svg_of_every_figure_names_its_blocks(figure):
 
 # --- drake_manip.export on test-only figures -------------------------------------------------
 
-@dataclass(frozen=True)
-class BuildableFigure:
-    """A figure with a ``build`` that gives its Diagram without simulating."""
-
-    name: str = "test_buildable"
-    options: tuple = ("omega",)
-    default_duration: float = 5.0
-
-    def build(self, *, omega=4.0):
-        return build_pd_goal(omega=omega).diagram
-
-    def run(self, duration=None, **options):
-        raise AssertionError("figure_diagram must not simulate a figure that has build()")
+def _must_not_run(duration=None, **options):
+    raise AssertionError("figure_diagram must not simulate a figure that has a diagram function")
 
 
-def test_figure_diagram_uses_build_when_the_figure_has_it():
-    diagram = figure_diagram(BuildableFigure(), omega=5.0, zeta=None)
+def _buildable_figure():
+    return Figure("test_buildable", "7.9", "t", "7.3", (), run=_must_not_run, options=("omega",),
+                  diagram=lambda omega=4.0: build_pd_goal(omega=omega).diagram)
+
+
+def test_figure_diagram_uses_the_figures_diagram_function():
+    diagram = figure_diagram(_buildable_figure(), omega=5.0, zeta=None)
     assert set(BLOCKS) <= set(subsystem_names(diagram))
 
 
@@ -111,7 +105,7 @@ def test_leaf_and_subsystem_names_of_a_nested_diagram():
 
 
 def test_export_figure_diagram_writes_each_format(tmp_path):
-    figure = BuildableFigure()
+    figure = _buildable_figure()
     svg = export_figure_diagram(figure, tmp_path / "d.svg")
     assert all(b in svg_text(svg.read_bytes()) for b in BLOCKS)
     png = export_figure_diagram(figure, tmp_path / "d.png")

@@ -100,3 +100,25 @@ def test_bad_arguments(tmp_path):
     with pytest.raises(ValueError, match="max_depth must be a non-negative integer or None, got 1.5"):
         diagram_dot(_diagram(), max_depth=1.5)
     assert not (tmp_path / "loop.pdf").exists()
+
+
+def test_the_plant_is_split_into_its_outputs_and_its_inputs():
+    """Drake draws a split system's inputs and outputs as two boxes: one node more in the DOT."""
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from drake_manip.models import add_model
+
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlantSceneGraph(builder, 0.0)
+    add_model(plant, "prismatic_1dof")
+    plant.Finalize()
+    zero = builder.AddNamedSystem("zero force", ConstantVectorSource([0.0]))
+    builder.Connect(zero.get_output_port(), plant.get_actuation_input_port())
+    diagram = builder.Build()
+    split = diagram_dot(diagram)
+    joined = diagram_dot(diagram, split=())
+    assert "(split)" in split and "(split)" not in joined
+    with pytest.raises(ValueError, match="split must be a sequence of system names"):
+        diagram_dot(diagram, split="plant")

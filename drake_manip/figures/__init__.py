@@ -99,6 +99,9 @@ class Figure:
         run: ``run(duration=None, **options) -> FigureRun``.
         options: Which of ``omega``, ``zeta``, ``period``, ``model`` ``run`` accepts.
         default_duration: Simulated time [s] when none is given.
+        diagram: ``diagram(**options) -> Diagram``, the figure's Diagram built
+            without simulating it (optional: without it the picture comes from
+            a short run).
     """
 
     name: str
@@ -109,6 +112,7 @@ class Figure:
     run: Callable
     options: tuple = ()
     default_duration: float = 5.0
+    diagram: Callable | None = None
 
     def __post_init__(self):
         if not re.fullmatch(r"[a-z0-9_]+", self.name):
@@ -116,6 +120,20 @@ class Figure:
         unknown = set(self.options) - set(OPTION_NAMES)
         if unknown:
             raise ValueError(f"options must be among {OPTION_NAMES}, got {sorted(unknown)}")
+
+    def given_options(self, options: dict) -> dict:
+        """The options that are set (not None), checked against those the figure takes.
+
+        Raises:
+            ValueError: An option the figure does not take.
+        """
+        given = {k: v for k, v in options.items() if v is not None}
+        unknown = set(given) - set(self.options)
+        if unknown:
+            takes = ", ".join(self.options) or "no options"
+            raise ValueError(
+                f"figure {self.name} does not take {', '.join(sorted(unknown))} (it takes {takes})")
+        return given
 
     @property
     def sort_key(self):

@@ -20,7 +20,11 @@ import numpy as np
 from ..graphviz import diagram_dot, render_dot
 from . import Figure, FigureRun
 
-__all__ = ["FigureOutput", "run_figure", "write_figure"]
+__all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]
+
+#: Nesting depth of the written diagram: the top level and the insides of the
+#: composite controllers (servo and decoupling of computed torque, for instance).
+DIAGRAM_DEPTH = 2
 
 
 @dataclass
@@ -44,11 +48,7 @@ def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> Fig
     Raises:
         ValueError: An option the figure does not take.
     """
-    given = {k: v for k, v in options.items() if v is not None}
-    unknown = set(given) - set(figure.options)
-    if unknown:
-        takes = ", ".join(figure.options) or "no options"
-        raise ValueError(f"figure {figure.name} does not take {', '.join(sorted(unknown))} (it takes {takes})")
+    given = figure.given_options(options)
     start = time.perf_counter()
     run = figure.run(duration=duration, **given)
     seconds = time.perf_counter() - start
@@ -64,7 +64,7 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
 
     folder.mkdir(parents=True, exist_ok=True)
     files = {}
-    dot = diagram_dot(run.diagram, max_depth=1)
+    dot = diagram_dot(run.diagram, max_depth=DIAGRAM_DEPTH)
     files["dot"] = folder / "diagram.dot"
     files["dot"].write_text(dot)
     files["svg"] = folder / "diagram.svg"
