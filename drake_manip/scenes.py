@@ -12,7 +12,19 @@ all built in code from Drake primitives:
 - :func:`make_wall_scene`: a discrete plant with an arm, its tool and a wall;
 - :func:`add_arm`, :func:`make_arm_control_model`: one of the chapter's
   robots placed at a base pose (two arms side by side), and the matching
-  control model.
+  control model;
+- :func:`make_cooperative_scene`: arms holding one object rigidly, the
+  object welded to the first arm's end effector (a weld joint, part of the
+  tree) and closed to the others by weld constraints.
+
+The closing weld constraint is MultibodyPlant's ``AddWeldConstraint``, which
+the SAP solver of a discrete plant imposes implicitly at every step, near
+rigidly (its regularization acts on the time-step scale, so the grasp stays
+closed to a small fraction of a millimetre under the arms' forces).  A stiff
+bushing (``LinearBushingRollPitchYaw``) would be an explicit force element:
+rigid enough to hold the object it would be stiffer than the step can
+integrate, soft enough to integrate it would add a grasp mode the
+augmented-object model does not have.
 
 Contact is Drake's point contact on a discrete plant (:class:`ContactParams`):
 the "lagged" discrete approximation (Drake's default), a convex model whose
@@ -40,11 +52,13 @@ from .models import LoadedModel, add_model, default_params, model_urdf
 
 __all__ = [
     "ContactParams",
+    "CooperativeScene",
     "WallScene",
     "add_arm",
     "add_tool",
     "add_wall",
     "make_arm_control_model",
+    "make_cooperative_scene",
     "make_wall_scene",
 ]
 
@@ -293,3 +307,72 @@ def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm"
     plant.Finalize()
     return plant, loaded
 
+
+
+@dataclass
+class CooperativeScene:
+    """Arms rigidly holding one object, in a discrete plant.
+
+    Attributes:
+        plant: The finalized plant (time step ``time_step``, SAP).
+        scene_graph: Its SceneGraph.
+        arms: Each arm's :class:`~drake_manip.models.LoadedModel`, by name.
+        object_body: The object's body (frame O).
+        grasp: The weld joint from the first arm's end effector to the object.
+        constraints: The weld constraint ids closing the grasp of the other arms.
+        X_EO: Each arm's grasp (O in its end-effector frame), by name.
+    """
+
+    plant: MultibodyPlant
+    scene_graph: object
+    arms: dict
+    object_body: object
+    grasp: object
+    constraints: tuple
+    X_EO: dict
+
+
+def make_cooperative_scene(builder, *, base_poses, X_EO, obj, arm_model="iiwa14", object_size=None,
+                           time_step=1e-3, color=(0.1, 0.6, 0.3, 1.0)) -> CooperativeScene:
+    """Adds arms holding one object to ``builder``: a discrete plant with SAP.
+
+    Args:
+        builder: A DiagramBuilder.
+        base_poses: Arm name -> base pose (RigidTransform or translation); the
+            first arm carries the object on a weld joint, the others close on it
+            with weld constraints.
+        X_EO: Arm name -> the object frame O in that arm's end-effector frame.
+        obj: The object's :class:`~drake_manip.cooperative.GraspedObject`.
+        arm_model: The chapter's robot used for every arm.
+        object_size: (lx, ly, lz) of the box drawn for the object [m] (default: none drawn).
+        time_step: The plant's period [s].
+        color: RGBA of the object's box.
+
+    Returns:
+        A :class:`CooperativeScene`.
+    """
+    names = list(base_poses)
+    if len(names) < 2 or set(names) != set(X_EO):
+        raise ValueError("base_poses and X_EO must name the same two or more arms, "
+                         f"got {names} and {list(X_EO)}")
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=check_positive("time_step", time_step))
+    arms = {name: add_arm(plant, arm_model, instance_name=name, base_pose=base_poses[name])
+            for name in names}
+    instance = plant.AddModelInstance("object")
+    body = plant.AddRigidBody("object", instance, obj.spatial_inertia())
+    if object_size is not None:
+        plant.RegisterVisualGeometry(body, RigidTransform(), Box(*object_size), "object_visual",
+                                     np.asarray(color))
+    grasps = {name: X if isinstance(X, RigidTransform) else RigidTransform(np.asarray(X, dtype=float))
+              for name, X in X_EO.items()}
+    frames = {name: arms[name].end_effector_frame(plant) for name in names}
+    first = names[0]
+    grasp = plant.AddJoint(WeldJoint(f"{first}_grasp", frames[first], body.body_frame(), grasps[first]))
+    constraints = []
+    for name in names[1:]:
+        frame = frames[name]
+        X_BP = frame.GetFixedPoseInBodyFrame() @ grasps[name]
+        constraints.append(plant.AddWeldConstraint(frame.body(), X_BP, body, RigidTransform()))
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    plant.Finalize()
+    return CooperativeScene(plant, scene_graph, arms, body, grasp, tuple(constraints), grasps)

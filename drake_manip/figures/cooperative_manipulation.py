@@ -1,0 +1,261 @@
+# Fig 7.20: two arms moving one object, controlled in the object's operational space (augmented object).
+"""Two arms manipulating one object (section 7.7, Fig 7.20).
+
+Two 7-DOF arms (``iiwa14``) stand side by side, 0.9 m apart, and hold a
+2 kg bar from above at its two ends: the bar is welded to the left flange
+and the right flange closes on it with a weld constraint (SAP, discrete
+plant, 1 ms).  :class:`~drake_manip.cooperative.CooperativeController`
+controls the bar's pose directly: the arms' task inertias at the bar's
+frame are added to the bar's (Lambda_+ = Lambda_L + Lambda_left +
+Lambda_right), F_+ = Lambda_+ F' + mu_+ + p_+, and the bar's wrench is
+shared through the grasp matrix with no internal force.  No joint
+coordination is computed anywhere.  Measured against the chapter:
+
+- from an initial pose error (3, -2, 2 cm and 0.1 rad about z) every axis of
+  the bar follows its own unit-mass error dynamics e'' + k'_v e' + k'_p e = 0
+  (7.84, 7.85): the closed form e0 (1 + omega t) exp(-omega t) per axis, to
+  1 % of the largest initial error, the size of the discrete plant's
+  first-order time stepping, omega dt = 1 % (the grasp constraint stays
+  closed to a micrometre and adds no visible error);
+- the left flange's weld carries exactly the left arm's share of the bar's
+  wrench (the grasp's reaction force against the controller's share): no
+  internal force;
+- moved along a straight line (10 cm up, 12 cm back, 8 cm sideways,
+  orientation held) it stays on its path to the first-order time stepping's
+  dt |x''_d| / omega; this run is written as a Meshcat replay
+  (``replay.html``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.primitives import ConstantVectorSource
+
+from ..cooperative import CooperatingArm, CooperativeController, GraspedObject, grasping_positions
+from ..force_sensing import WristForceSensor
+from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..replay import REPLAY_FILE, Replay
+from ..scenes import make_arm_control_model, make_cooperative_scene
+from ..simulation import LoopBuilder
+from ..task_space import pose_error, pose_vector
+from ..task_trajectories import TaskTrajectorySource, straight_line
+from . import Comparison, Figure, FigureRun, register
+from ._one_dof import duration_or_default, omega_option
+
+__all__ = ["FIGURE", "ARM_NAMES", "build", "closed_form_error", "grasp_violation", "run", "setup"]
+
+ARM_NAMES = ("left", "right")
+BASES = {"left": RigidTransform([0.0, 0.45, 0.0]), "right": RigidTransform([0.0, -0.45, 0.0])}
+BAR_SIZE = (0.08, 0.5, 0.08)  # m
+BAR = GraspedObject.box(2.0, BAR_SIZE)
+X_WO_START = RigidTransform([0.6, 0.0, 0.45])
+GRASP_Y = 0.2  # m: the flanges sit on the bar's top, 0.2 m either side of its centre
+Q_GUESS = np.array([0.0, 0.6, 0.0, -1.2, 0.0, 1.0, 0.0])
+OMEGA = 10.0  # rad/s, critically damped
+TIME_STEP = 1e-3
+INITIAL_ERROR = np.array([0.0, 0.0, 0.1, 0.03, -0.02, 0.02])  # [e_o; e_p]: rad, m
+LIFT = np.array([-0.12, 0.08, 0.10])  # m, the tracking run's displacement
+T_MOVE = 1.5  # s
+
+
+def _grasps():
+    R_WE = RotationMatrix.MakeXRotation(np.pi)  # flange z pointing down
+    X_EO = {}
+    for name, y in zip(ARM_NAMES, (GRASP_Y, -GRASP_Y)):
+        X_WE = RigidTransform(R_WE, [0.6, y, X_WO_START.translation()[2] + 0.5 * BAR_SIZE[2]])
+        X_EO[name] = X_WE.inverse() @ X_WO_START
+    return X_EO
+
+
+def setup():
+    """The arms (:class:`~drake_manip.cooperative.CooperatingArm`, control models placed at
+    their bases, postures at the grasp) and their joint positions holding the bar at X_WO_START."""
+    X_EO = _grasps()
+    arms, positions = [], {}
+    for name in ARM_NAMES:
+        model, _ = make_arm_control_model("iiwa14", base_pose=BASES[name])
+        q = grasping_positions(CooperatingArm(name, model, X_EO[name]), X_WO_START, Q_GUESS)
+        arms.append(CooperatingArm(name, model, X_EO[name], posture=q))
+        positions[name] = q
+    return arms, positions
+
+
+def build(desired, *, omega=OMEGA, with_replay=False, time_step=TIME_STEP, arms=None):
+    """The loop of Fig 7.20: (ControlLoop, Replay or None).
+
+    Args:
+        desired: A constant pose vector of the bar, or a position PiecewisePolynomial
+            (orientation held at X_WO_START's).
+        omega: The bar's closed-loop frequency [rad/s].
+        with_replay: Record a Meshcat replay.
+        time_step: The plant's period [s].
+        arms: From :func:`setup` (computed when None).
+    """
+    loop = LoopBuilder("Fig 7.20 two arms moving one object")
+    if arms is None:
+        arms, _ = setup()
+    scene = make_cooperative_scene(loop.builder, base_poses=BASES, X_EO=_grasps(), obj=BAR,
+                                   object_size=BAR_SIZE, time_step=time_step)
+    plant = scene.plant
+    plant.set_name("two arms and the bar (weld + weld constraint)")
+    controller = loop.add("object servo F' (7.85), F_+ = Lambda_+ F' + mu_+ + p_+, shares",
+                          CooperativeController(arms, BAR, omega=omega, torque_limits=None))
+    if isinstance(desired, np.ndarray):
+        goal = loop.add("x_d (object pose)", ConstantVectorSource(desired))
+        loop.connect(goal.get_output_port(), controller.get_input_port_X_WO_desired())
+    else:
+        source = loop.add("x_d(t) (object path)",
+                          TaskTrajectorySource(desired, X_WO_START.rotation()))
+        loop.connect(source.get_output_port_X_WE_desired(), controller.get_input_port_X_WO_desired())
+        loop.connect(source.get_output_port_V_WE_desired(), controller.get_input_port_V_WO_desired())
+        loop.connect(source.get_output_port_A_WE_desired(), controller.get_input_port_A_WO_desired())
+        loop.log("desired", source.get_output_port_X_WE_desired(),
+                 ["qw", "qx", "qy", "qz", "x", "y", "z"], publish_period=time_step)
+    for name in ARM_NAMES:
+        instance = scene.arms[name].instance
+        loop.connect(plant.get_state_output_port(instance), controller.get_input_port_estimated_state(name))
+        loop.connect(controller.get_output_port_actuation(name), plant.get_actuation_input_port(instance))
+        loop.log(f"state_{name}", plant.get_state_output_port(instance), publish_period=time_step)
+    grasp = loop.add("left grasp force (weld reaction)", WristForceSensor(plant, scene.grasp))
+    loop.connect(plant.get_reaction_forces_output_port(), grasp.get_input_port_reaction_forces())
+    loop.connect(plant.get_body_poses_output_port(), grasp.get_input_port_body_poses())
+    # Logged at the plant's sample times: between them the state is held while x_d(t) moves on
+    # (a replay's visualizer adds steps at its own rate).
+    labels = ("rx", "ry", "rz", "x", "y", "z")
+    loop.log("object_error", controller.get_output_port_object_error(),
+             [f"e_{a}" for a in labels] + [f"edot_{a}" for a in labels], publish_period=time_step)
+    loop.log("X_WO", controller.get_output_port_X_WO(), ["qw", "qx", "qy", "qz", "x", "y", "z"],
+             publish_period=time_step)
+    loop.log("grasp_left", grasp.get_output_port_F_W(), ["mx", "my", "mz", "fx", "fy", "fz"],
+             publish_period=time_step)
+    loop.log("shares", controller.get_output_port_object_wrench_shares(),
+             [f"{n}_{c}" for n in ARM_NAMES for c in ("mx", "my", "mz", "fx", "fy", "fz")],
+             publish_period=time_step)
+    replay = Replay(loop.builder, scene.scene_graph) if with_replay else None
+    return loop.build(plant, scene=scene, controller=controller, arms=arms), replay
+
+
+def start_context(loop, positions):
+    """A root Context with both arms holding the bar at X_WO_START, at rest."""
+    context = loop.diagram.CreateDefaultContext()
+    plant = loop.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    for name in ARM_NAMES:
+        plant.SetPositions(plant_context, loop.info["scene"].arms[name].instance, positions[name])
+    return context
+
+
+def closed_form_error(t, e0, omega):
+    """e(t) = e0 (1 + omega t) exp(-omega t): e'' + 2 omega e' + omega^2 e = 0 from rest (7.14, zeta = 1)."""
+    t = np.asarray(t, dtype=float)
+    return np.outer((1.0 + omega * t) * np.exp(-omega * t), e0)
+
+
+def grasp_violation(arms, states):
+    """The largest pose difference [rad, m] between the bar as held by each arm (the grasp's closure)."""
+    contexts = [a.control_model.CreateDefaultContext() for a in arms]
+    worst = np.zeros(6)
+    for k in range(len(next(iter(states.values())))):
+        poses = []
+        for arm, context in zip(arms, contexts):
+            arm.control_model.SetPositions(context, states[arm.name][k, :7])
+            X = arm.control_model.GetFrameByName(arm.frame).CalcPoseInWorld(context) @ arm.X_EO
+            poses.append(pose_vector(X))
+        worst = np.maximum(worst, np.abs(pose_error(poses[1], poses[0])))
+    return worst
+
+
+def run(duration=None, omega=None) -> FigureRun:
+    """Simulates Fig 7.20: regulation from an initial pose error, then a move with a replay.
+
+    Args:
+        duration: Simulated time of each run [s] (default 1.5).
+        omega: The bar's closed-loop frequency [rad/s] (default 10).
+
+    Returns:
+        The :class:`~drake_manip.figures.FigureRun`.
+    """
+    duration = duration_or_default(duration, FIGURE.default_duration)
+    omega = omega_option(omega, OMEGA)
+    arms, positions = setup()
+    e0 = INITIAL_ERROR
+    X_WO_d = RigidTransform(RotationMatrix.MakeZRotation(-e0[2]), X_WO_START.translation() - e0[3:])
+    loop, _ = build(pose_vector(X_WO_d), omega=omega, arms=arms)
+    regulation = loop.simulate(duration, context=start_context(loop, positions), max_step=TIME_STEP)
+    t = regulation["object_error"].time
+    e = regulation["object_error"].values[:, :6]
+    predicted = closed_form_error(t, e0, omega)
+    scale = float(np.max(np.abs(e0)))
+    comparisons = []
+    for j, axis in enumerate(("rx", "ry", "rz", "x", "y", "z")):
+        comparisons.append(Comparison(
+            f"regulation: largest |e_{axis} - e0 (1 + omega t) exp(-omega t)| / max|e0|", 0.0,
+            float(np.max(np.abs(e[:, j] - predicted[:, j]))) / scale, 0.01, "=", "7.84, 7.85"))
+    states = {n: regulation[f"state_{n}"].values for n in ARM_NAMES}
+    violation = grasp_violation(arms, states)
+    comparisons.append(Comparison("grasp closure: largest rotation difference [rad]", 0.0,
+                                  float(np.max(violation[:3])), 1e-5, "=", "rigid grasp"))
+    comparisons.append(Comparison("grasp closure: largest position difference [m]", 0.0,
+                                  float(np.max(violation[3:])), 1e-5, "=", "rigid grasp"))
+    # The reaction sampled at t_k is the step's from t_(k-1), which applied the shares computed
+    # then; the first samples precede the constraint's first steps.
+    grasp = regulation["grasp_left"].values[3:]
+    share = regulation["shares"].values[2:-1, :6]
+    weight = BAR.mass * 9.81
+    comparisons.append(Comparison(
+        "left grasp force - its share, largest |difference| / (m g) (internal force)", 0.0,
+        float(np.max(np.abs(grasp[:, 3:] - share[:, 3:]))) / weight, 0.01, "=", "grasp matrix"))
+    comparisons.append(Comparison(
+        "left grasp moment - its share, largest |difference| / (m g l/2) (internal moment)", 0.0,
+        float(np.max(np.abs(grasp[:, :3] - share[:, :3]))) / (weight * 0.5 * BAR_SIZE[1]), 0.01,
+        "=", "grasp matrix"))
+
+    p0 = X_WO_START.translation()
+    path = straight_line(0.0, T_MOVE, p0, p0 + LIFT)
+    loop2, replay = build(path, omega=omega, arms=arms, with_replay=True)
+    with replay.recording():
+        move = loop2.simulate(max(duration, T_MOVE + 0.2), context=start_context(loop2, positions),
+                              max_step=TIME_STEP)
+    e_move = move["object_error"].values[:, :6]
+    # Zero in continuous time; a first-order step leaves about dt |x''_d| / omega.
+    a_max = float(np.max(np.abs(path.derivative(2).vector_values(np.linspace(0.0, T_MOVE, 301)))))
+    stepping = TIME_STEP * a_max / omega
+    comparisons.append(Comparison("move: largest position error [m]", 0.0,
+                                  float(np.max(np.abs(e_move[:, 3:]))), 2.0 * stepping, "=",
+                                  "7.84, 7.85"))
+    comparisons.append(Comparison("move: largest orientation error [rad]", 0.0,
+                                  float(np.max(np.abs(e_move[:, :3]))), 2.0 * stepping / GRASP_Y,
+                                  "=", "7.84, 7.85"))
+
+    def plot(fig):
+        ax = fig.add_subplot(1, 2, 1)
+        for j, axis in enumerate(("rz", "x", "y", "z")):
+            k = ("rx", "ry", "rz", "x", "y", "z").index(axis)
+            unit = "rad" if axis.startswith("r") else "m"
+            plot_simulated(ax, t, e[:, k], f"e_{axis} [{unit}]")
+            plot_prediction(ax, t, predicted[:, k], "e0 (1 + omega t) exp(-omega t)" if j == 0 else None)
+        finish_axes(ax, "object pose error e", fontsize=7, title="regulation: each axis a unit mass")
+        ax = fig.add_subplot(1, 2, 2)
+        tm = move["X_WO"].time
+        for k, axis in ((4, "x"), (5, "y"), (6, "z")):
+            plot_simulated(ax, tm, move["X_WO"].values[:, k], f"bar {axis}")
+            plot_prediction(ax, move["desired"].time, move["desired"].values[:, k],
+                            f"{axis}_d(t)")
+        finish_axes(ax, "bar position [m]", fontsize=7, title="move: straight line, orientation held")
+        ax.plot([], [], " ", label=f"largest |e|: {np.max(np.abs(e_move[:, 3:])) * 1e3:.3f} mm")
+        ax.legend(fontsize=7)
+
+    notes = dict(omega=omega, zeta=1.0, time_step=TIME_STEP, bar_mass=BAR.mass,
+                 bar_size=list(BAR_SIZE), initial_error=e0.tolist(), lift=LIFT.tolist(),
+                 t_move=T_MOVE, stepping_bound=stepping, grasp="object welded to the left flange, weld constraint to the right",
+                 distribution="min_norm", grasp_violation=violation.tolist())
+    return FigureRun(diagram=loop.diagram, results={"regulation": regulation, "move": move},
+                     comparisons=comparisons, plot=plot, notes=notes,
+                     attachments={REPLAY_FILE: replay.html})
+
+
+FIGURE = register(Figure(
+    name="fig7_20", number="7.20", title="Two arms moving one object in its operational space",
+    section="7.7", equations=("7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
+    run=run, options=("omega",), default_duration=1.5))
