@@ -43,7 +43,8 @@ from ..task_trajectories import TaskTrajectorySource, straight_line
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default, omega_option
 
-__all__ = ["FIGURE", "ARM_NAMES", "build", "closed_form_error", "grasp_violation", "run", "setup"]
+__all__ = ["FIGURE", "ARM_NAMES", "build", "closed_form_error", "diagram", "grasp_violation", "run",
+           "setup", "start_context"]
 
 ARM_NAMES = ("left", "right")
 BASES = {"left": RigidTransform([0.0, 0.45, 0.0]), "right": RigidTransform([0.0, -0.45, 0.0])}
@@ -255,7 +256,12 @@ def run(duration=None, omega=None) -> FigureRun:
                      attachments={REPLAY_FILE: replay.html})
 
 
+def diagram(omega=None):
+    """The Diagram of Fig 7.20 (holding the bar still), built without simulating it."""
+    return build(pose_vector(X_WO_START), omega=omega_option(omega, OMEGA))[0].diagram
+
+
 FIGURE = register(Figure(
     name="fig7_20", number="7.20", title="Two arms moving one object in its operational space",
     section="7.7", equations=("7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
-    run=run, options=("omega",), default_duration=1.5))
+    run=run, options=("omega",), default_duration=1.5, diagram=diagram))

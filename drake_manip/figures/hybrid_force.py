@@ -48,7 +48,7 @@ from ..task_trajectories import TaskTrajectorySource
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default, omega_option, zeta_option
 
-__all__ = ["FIGURE", "HYBRID_TASK", "build", "predictions", "run", "slide", "start_configuration"]
+__all__ = ["FIGURE", "HYBRID_TASK", "build", "diagram", "predictions", "run", "slide", "start_configuration"]
 
 WALL_X = 1.5  # m: the wall's face, normal -x (towards the arm)
 TOOL_RADIUS = 0.01  # m
@@ -277,7 +277,13 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                      notes=notes)
 
 
+def diagram(omega=None, zeta=None):
+    """The Diagram of Fig 7.28 (the integral force loop), built without simulating it."""
+    return build(omega=omega_option(omega, OMEGA), zeta=zeta_option(zeta, ZETA)).diagram
+
+
 FIGURE = register(Figure(
     name="fig7_28", number="7.28", title="Hybrid position/force control: pressing on a wall while sliding",
     section="7.7", equations=("7.83", "7.85", "7.40", "7.41"),
-    run=run, options=("omega", "zeta"), default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3))
+    run=run, options=("omega", "zeta"), default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
+    diagram=diagram))
