@@ -55,6 +55,7 @@ is replaced by a commanded task force F_d, F = Lambda Omega F' + Omega_bar F_d
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -302,6 +303,13 @@ def operational_space_terms(plant, context, task, *,
                                  Lambda=Lambda, damping=delta2, scaling=d, Jbar=Jbar, N=N, mu=mu, p=p)
 
 
+def _picker(indices):
+    """A function returning the entries ``indices`` of a list, as a sequence."""
+    if indices == list(range(indices[0], indices[-1] + 1)):
+        return operator.itemgetter(slice(indices[0], indices[-1] + 1))
+    return lambda values: [values[i] for i in indices]
+
+
 class _Law:
     """The control law shared by the decoupling and the full controller (one scalar type)."""
 
@@ -343,7 +351,8 @@ class _Law:
             if self.frame.rows is not None:
                 self.blocks = ([i for i in range(m) if self.w_rot[i] > 0.0],
                                [i for i in range(m) if self.w_trans[i] > 0.0])
-                self.is_rot = [self.w_rot[i] > 0.0 for i in range(m)]
+                self.pick_rot, self.pick_trans = (_picker(rows) for rows in self.blocks)
+                self.n_rot, self.n_trans = (len(rows) for rows in self.blocks)
         self.ones = np.ones(m)
         self.eye = np.eye(m)
 
@@ -352,57 +361,59 @@ class _Law:
         if not self.mixed:
             return self.ones
         if self.blocks is not None:
-            d2 = self._scaling_squares(diag.tolist())
-            return self.ones if d2 is None else np.sqrt(d2)
+            L2 = self._rotation_scale_squared(diag.tolist())
+            return self.ones if L2 is None else np.where(self.w_rot > 0.0, math.sqrt(L2), 1.0)
         tr_rot = self.w_rot2 @ diag
         tr_trans = self.w_trans2 @ diag
         if not (tr_rot > 0.0 and tr_trans > 0.0):
             return self.ones
         return self.w_rot * math.sqrt(tr_trans / tr_rot) + self.w_trans
 
-    def _scaling_squares(self, diag):
-        """d_i^2 of :func:`task_scaling` as Python floats from the diagonal (a list), or None for d = 1."""
-        if not self.mixed:
+    def _rotation_scale_squared(self, diag):
+        """L^2 of :func:`task_scaling` for axis-aligned rows, from the diagonal (a list), or None for d = 1."""
+        s_rot, s_trans = sum(self.pick_rot(diag)), sum(self.pick_trans(diag))
+        if not (s_rot > 0.0 and s_trans > 0.0):
             return None
-        if self.blocks is None:
-            d = self._scaling(np.array(diag))
-            return (d * d).tolist()
-        rot, trans = self.blocks  # axis-aligned rows: plain sums over Python floats
-        tr_rot = sum(diag[i] for i in rot) / len(rot)
-        tr_trans = sum(diag[i] for i in trans) / len(trans)
-        if not (tr_rot > 0.0 and tr_trans > 0.0):
-            return None
-        L2 = tr_trans / tr_rot
-        return [L2 if rot_axis else 1.0 for rot_axis in self.is_rot]
+        return (s_trans * self.n_rot) / (s_rot * self.n_trans)
 
     def _regularized_solve(self, Lambda_inv, r):
         """Lambda r with Lambda = (J M^-1 J^T + delta^2 D^-2)^-1 (floats).
 
-        delta^2 = 0 whenever r_0^2 <= 1 / (tr(A) tr(A^-1)) for the scaled
-        A = D J M^-1 J^T D: the product of the traces bounds the condition
-        number, tr(A) >= lambda_max and tr(A^-1) >= 1 / lambda_min, so the
-        bound proves sigma_min / sigma_max >= r_0, and Lambda r = A^-1 r in
-        D's units needs one inverse and no eigendecomposition.  Only when the
-        bound cannot prove it (within a factor m of r_0 from a singularity) is
-        the symmetric eigendecomposition formed that gives delta^2 exactly.
+        delta^2 = 0 whenever r_0^2 tr(A) tr(A^-1) <= 1 for the scaled
+        A = D J M^-1 J^T D: tr(A) >= lambda_max and tr(A^-1) >= 1 / lambda_min,
+        so the bound proves sigma_min / sigma_max >= r_0, and then
+        Lambda r = (J M^-1 J^T)^-1 r needs one inverse and no
+        eigendecomposition.  Only where the bound cannot prove it (closer than
+        a factor m to the threshold) is the symmetric eigendecomposition
+        formed that gives delta^2 exactly.
         """
         diag = Lambda_inv.diagonal().tolist()
-        d2 = self._scaling_squares(diag)
+        L2 = d2 = None
+        if self.blocks is not None:  # axis-aligned rotational and translational rows
+            L2 = self._rotation_scale_squared(diag)
+        elif self.mixed:
+            d2 = self._scaling(np.array(diag)) ** 2
         if min(diag) > 0.0:
             inverse = _linalg.inv(Lambda_inv)
             inv_diag = inverse.diagonal().tolist()
-            if d2 is None:
-                trace, inv_trace = sum(diag), sum(inv_diag)
+            if L2 is not None:
+                trace = L2 * sum(self.pick_rot(diag)) + sum(self.pick_trans(diag))
+                inv_trace = sum(self.pick_rot(inv_diag)) / L2 + sum(self.pick_trans(inv_diag))
+            elif d2 is not None:
+                trace = float(d2 @ np.array(diag))
+                inv_trace = float(np.array(inv_diag) @ (1.0 / d2))
             else:
-                trace = sum(a * b for a, b in zip(diag, d2))
-                inv_trace = sum(a / b for a, b in zip(inv_diag, d2))
+                trace, inv_trace = sum(diag), sum(inv_diag)
             if min(inv_diag) > 0.0 and trace * inv_trace * self.t2 <= 1.0:
                 return inverse @ r
-        if d2 is None:
+        if L2 is not None:
+            d = np.where(self.w_rot > 0.0, math.sqrt(L2), 1.0)
+        elif d2 is not None:
+            d = np.sqrt(d2)
+        else:
             lam, U = _linalg.eigh(Lambda_inv)
             delta2 = singularity_damping(lam, self.threshold)
             return U @ ((U.T @ r) / (lam + delta2))
-        d = np.sqrt(d2)
         lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
         delta2 = singularity_damping(lam, self.threshold)
         return d * (U @ ((U.T @ (d * r)) / (lam + delta2)))
