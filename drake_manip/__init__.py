@@ -12,12 +12,15 @@ The chapter's figures are in :mod:`drake_manip.figures`.
 from .actuation import GearReduction
 from .compensation import MassFrictionCompensation
 from .computed_torque import ComputedTorqueController
+from .cooperative import CooperatingArm, CooperativeController, GraspedObject
 from .coupling import JointCoupling, independent_joint_gains
 from .decoupling import JointSpaceDecoupling
 from .disturbance import Constant, DisturbanceSource, Noise, Sinusoid, Step
 from .energy import EnergyMonitor
+from .force_sensing import ContactForceSensor, WristForceSensor
 from .friction import FrictionModel, JointFriction
 from .graphviz import diagram_dot, save_diagram
+from .hybrid_force import ForceServo, HybridForceMotionController, HybridTask
 from .jacobian_transpose import JacobianTransposeController
 from .models import add_model_to_builder, make_control_model, make_plant
 from .one_dof import build_one_dof_loop
@@ -38,12 +41,19 @@ __version__ = "0.1.0"
 __all__ = [
     "ComputedTorqueController",
     "Constant",
+    "ContactForceSensor",
     "ControlLoop",
+    "CooperatingArm",
+    "CooperativeController",
     "DesiredTrajectorySource",
     "DisturbanceSource",
     "EnergyMonitor",
+    "ForceServo",
     "FrictionModel",
     "GearReduction",
+    "GraspedObject",
+    "HybridForceMotionController",
+    "HybridTask",
     "InverseKinematicsTransformation",
     "JacobianTransposeController",
     "JointCoupling",
@@ -66,6 +76,7 @@ __all__ = [
     "TaskSpaceServo",
     "TaskTrajectorySource",
     "UnitMassServo",
+    "WristForceSensor",
     "add_model_to_builder",
     "add_user_robot",
     "build_one_dof_loop",
