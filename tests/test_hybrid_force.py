@@ -10,10 +10,9 @@ steady-state analysis of the rigid contact in the module docstring of
 
 import numpy as np
 import pytest
-from pydrake.autodiffutils import AutoDiffXd
 from pydrake.geometry import AddCompliantHydroelasticProperties, AddRigidHydroelasticProperties, Box, Sphere
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, ContactModel, CoulombFriction
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, ContactModel
 from pydrake.multibody.tree import SpatialInertia, WeldJoint
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -25,7 +24,6 @@ from drake_manip.hybrid_force import (ForceServo, HybridForceMotionController, H
                                       contact_task_force, steady_normal_force,
                                       steady_tangential_error)
 from drake_manip.models import add_model, make_plant
-from drake_manip.operational_space import operational_space_terms
 from drake_manip.scenes import ContactParams, add_tool, add_wall, make_wall_scene
 from drake_manip.two_link import two_link_terms
 
