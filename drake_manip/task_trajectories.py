@@ -24,7 +24,9 @@ import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
-from pydrake.systems.framework import LeafSystem_
+from pydrake.common.cpp_template import TemplateClass
+from pydrake.systems.framework import DiagramBuilder_, Diagram_, LeafSystem_
+from pydrake.systems.primitives import AffineSystem, TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial, PiecewiseQuaternionSlerp
 
@@ -114,13 +116,129 @@ def _rotation(orientation):
         f"(w, x, y, z) or a 3x3 rotation matrix, got {orientation!r}")
 
 
-@TemplateSystem.define("TaskTrajectorySource_", T_list=[float, AutoDiffXd])
-def TaskTrajectorySource_(T):
+def _position_trajectory(position) -> PiecewisePolynomial:
+    if not isinstance(position, PiecewisePolynomial):
+        p = np.asarray(position, dtype=float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise ValueError(
+                f"position must be a 3-row PiecewisePolynomial or 3 numbers, got {position!r}")
+        position = PiecewisePolynomial(p.reshape(3, 1))
+    if position.rows() != 3 or position.cols() != 1:
+        raise ValueError(
+            f"position must have 3 rows and 1 column, got {position.rows()} x {position.cols()}")
+    return position
+
+
+class _DesiredMotion:
+    """p_d(t) and R_WD(t) evaluated in Python (float time): pose, velocity, acceleration."""
+
+    def __init__(self, position, orientation):
+        self.position = _position_trajectory(position)
+        self.velocity_trajectory = self.position.derivative(1)
+        self.acceleration_trajectory = self.position.derivative(2)
+        if orientation is None:
+            orientation = RotationMatrix()
+        self.orientation = orientation
+        if isinstance(orientation, PiecewiseQuaternionSlerp):
+            self.slerp = orientation
+            self.q_const = None
+        else:
+            self.slerp = None
+            q = _rotation(orientation).ToQuaternion().wxyz()
+            self.q_const = q if q[0] >= 0.0 else -q
+
+    @staticmethod
+    def _moving(trajectory, t):
+        return trajectory.start_time() <= t <= trajectory.end_time()
+
+    def pose(self, t):
+        q = self.q_const if self.slerp is None else self.slerp.orientation(t).wxyz()
+        return np.concatenate([q, self.position.value(t).ravel()])
+
+    def velocity(self, t):
+        out = np.zeros(6)
+        if self.slerp is not None and self._moving(self.slerp, t):
+            out[:3] = self.slerp.angular_velocity(t).ravel()
+        if self._moving(self.position, t):
+            out[3:] = self.velocity_trajectory.value(t).ravel()
+        return out
+
+    def acceleration(self, t):
+        out = np.zeros(6)
+        if self.slerp is not None and self._moving(self.slerp, t):
+            out[:3] = self.slerp.angular_acceleration(t).ravel()
+        if self._moving(self.position, t):
+            out[3:] = self.acceleration_trajectory.value(t).ravel()
+        return out
+
+
+@TemplateSystem.define("_SlerpTaskTrajectory_", T_list=[float, AutoDiffXd])
+def _SlerpTaskTrajectory_(T):
     class Impl(LeafSystem_[T]):
+        """The three ports of :class:`TaskTrajectorySource` evaluated in Python (slerp orientations).
+
+        .. pydrake_system::
+
+            name: _SlerpTaskTrajectory
+            output_ports:
+            - X_WE_desired
+            - V_WE_desired
+            - A_WE_desired
+        """
+
+        def _construct(self, position, orientation=None, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            self._motion = _DesiredMotion(position, orientation)
+            ticket = {self.time_ticket()}
+            self.DeclareVectorOutputPort("X_WE_desired", POSE_SIZE, self._calc_pose,
+                                         prerequisites_of_calc=ticket)
+            self.DeclareVectorOutputPort("V_WE_desired", 6, self._calc_velocity,
+                                         prerequisites_of_calc=ticket)
+            self.DeclareVectorOutputPort("A_WE_desired", 6, self._calc_acceleration,
+                                         prerequisites_of_calc=ticket)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other._motion.position, other._motion.orientation,
+                            converter=converter)
+
+        def _time(self, context):
+            t = context.get_time()
+            return t if T is float else t.value()
+
+        def _calc_pose(self, context, output):
+            output.SetFromVector(self._motion.pose(self._time(context)))
+
+        def _calc_velocity(self, context, output):
+            output.SetFromVector(self._motion.velocity(self._time(context)))
+
+        def _calc_acceleration(self, context, output):
+            output.SetFromVector(self._motion.acceleration(self._time(context)))
+
+    return Impl
+
+
+def _scalar(T, system):
+    """``system`` (float) for scalar type T (Drake's own conversion for AutoDiffXd)."""
+    return system if T is float else system.ToAutoDiffXd()
+
+
+@TemplateClass.define("TaskTrajectorySource_", param_list=[(float,), (AutoDiffXd,)])
+def TaskTrajectorySource_(param):
+    T, = param
+
+    class Impl(Diagram_[T]):
         """Emits a desired end-effector pose, spatial velocity and acceleration over time.
 
             X_WE_desired = [q_WD(t); p_d(t)],  V_WE_desired = [w_d; p'_d],
             A_WE_desired = [w'_d; p''_d]
+
+        With a constant orientation the system is a small Diagram of Drake's
+        C++ blocks: a ``TrajectorySource`` emitting [p_d; p'_d; p''_d] (its
+        derivatives zero outside the trajectory's time span) and one
+        ``AffineSystem`` per port that places them and the constant
+        quaternion, so a simulation step costs no Python call.  With a
+        ``PiecewiseQuaternionSlerp`` it holds one Python system that
+        evaluates both trajectories (w_d and w'_d from the slerp).
 
         .. pydrake_system::
 
@@ -136,99 +254,78 @@ def TaskTrajectorySource_(T):
             orientation: A ``PiecewiseQuaternionSlerp`` R_WD(t), or a constant
                 (``RotationMatrix``, ``Quaternion``, (w, x, y, z) or 3x3);
                 default the identity.
+
+        Raises:
+            ValueError: ``position`` is not a 3 x 1 trajectory or 3 finite
+                numbers, or ``orientation`` is not one of these forms.
         """
 
-        def _construct(self, position, orientation=None, converter=None):
-            LeafSystem_[T].__init__(self, converter)
-            if not isinstance(position, PiecewisePolynomial):
-                p = np.asarray(position, dtype=float)
-                if p.shape != (3,) or not np.all(np.isfinite(p)):
-                    raise ValueError(
-                        f"position must be a 3-row PiecewisePolynomial or 3 numbers, got {position!r}")
-                position = PiecewisePolynomial(p.reshape(3, 1))
-            if position.rows() != 3 or position.cols() != 1:
-                raise ValueError(
-                    f"position must have 3 rows and 1 column, got {position.rows()} x {position.cols()}")
-            self._position = position
-            self._velocity = position.derivative(1)
-            self._acceleration = position.derivative(2)
-            if orientation is None:
-                orientation = RotationMatrix()
-            if isinstance(orientation, PiecewiseQuaternionSlerp):
-                self._slerp = orientation
-                self._q_const = None
+        def __init__(self, position, orientation=None):
+            Diagram_[T].__init__(self)
+            self._motion = motion = _DesiredMotion(position, orientation)
+            builder = DiagramBuilder_[T]()
+            if motion.slerp is not None:
+                leaf = builder.AddNamedSystem("x_d(t), R_WD(t) slerp",
+                                              _SlerpTaskTrajectory_[T](motion.position, motion.slerp))
+                ports = {name: leaf.GetOutputPort(name) for name in _PORTS}
             else:
-                self._slerp = None
-                q = _rotation(orientation).ToQuaternion().wxyz()
-                self._q_const = q if q[0] >= 0.0 else -q
-            self._orientation = orientation
-            ticket = {self.time_ticket()}
-            self._pose_port = self.DeclareVectorOutputPort(
-                "X_WE_desired", POSE_SIZE, self._calc_pose, prerequisites_of_calc=ticket)
-            self._velocity_port = self.DeclareVectorOutputPort(
-                "V_WE_desired", 6, self._calc_velocity, prerequisites_of_calc=ticket)
-            self._acceleration_port = self.DeclareVectorOutputPort(
-                "A_WE_desired", 6, self._calc_acceleration, prerequisites_of_calc=ticket)
+                p = builder.AddNamedSystem("p_d(t), p'_d(t), p''_d(t)", _scalar(T, TrajectorySource(
+                    motion.position, output_derivative_order=2, zero_derivatives_beyond_limits=True)))
+                ports = {}
+                for k, (name, label) in enumerate(zip(_PORTS, _LABELS)):
+                    rows = POSE_SIZE if k == 0 else 6
+                    D = np.zeros((rows, 9))
+                    D[rows - 3:, 3 * k:3 * k + 3] = np.eye(3)
+                    y0 = np.zeros(rows)
+                    if k == 0:
+                        y0[:4] = motion.q_const
+                    block = builder.AddNamedSystem(label, _scalar(T, AffineSystem(
+                        np.zeros((0, 0)), np.zeros((0, 9)), np.zeros(0), np.zeros((rows, 0)), D, y0)))
+                    builder.Connect(p.get_output_port(), block.get_input_port())
+                    ports[name] = block.get_output_port()
+            for name in _PORTS:
+                builder.ExportOutput(ports[name], name)
+            builder.BuildInto(self)
+            self.set_name("task trajectory source")
 
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._position, other._orientation, converter=converter)
+        def ToAutoDiffXd(self):
+            """This source for AutoDiffXd (the same trajectories).
+
+            (Inside a larger Diagram, Drake's own conversion gives a plain
+            Diagram with the same ports and blocks.)
+            """
+            return TaskTrajectorySource_[AutoDiffXd](self._motion.position, self._motion.orientation)
 
         def get_output_port_X_WE_desired(self):
-            return self._pose_port
+            return self.GetOutputPort("X_WE_desired")
 
         def get_output_port_V_WE_desired(self):
-            return self._velocity_port
+            return self.GetOutputPort("V_WE_desired")
 
         def get_output_port_A_WE_desired(self):
-            return self._acceleration_port
+            return self.GetOutputPort("A_WE_desired")
 
         @property
         def position(self):
-            return self._position
-
-        def _time(self, context):
-            t = context.get_time()
-            return t if T is float else t.value()
-
-        def _moving(self, trajectory, t):
-            return trajectory.start_time() <= t <= trajectory.end_time()
+            """p_d(t), the position ``PiecewisePolynomial``."""
+            return self._motion.position
 
         def pose(self, t):
             """X_WE_desired at time t (float array)."""
-            if self._slerp is None:
-                q = self._q_const
-            else:
-                q = self._slerp.orientation(t).wxyz()
-            return np.concatenate([q, self._position.value(t).ravel()])
+            return self._motion.pose(t)
 
         def velocity(self, t):
             """V_WE_desired at time t."""
-            out = np.zeros(6)
-            if self._slerp is not None and self._moving(self._slerp, t):
-                out[:3] = self._slerp.angular_velocity(t).ravel()
-            if self._moving(self._position, t):
-                out[3:] = self._velocity.value(t).ravel()
-            return out
+            return self._motion.velocity(t)
 
         def acceleration(self, t):
             """A_WE_desired at time t."""
-            out = np.zeros(6)
-            if self._slerp is not None and self._moving(self._slerp, t):
-                out[:3] = self._slerp.angular_acceleration(t).ravel()
-            if self._moving(self._position, t):
-                out[3:] = self._acceleration.value(t).ravel()
-            return out
-
-        def _calc_pose(self, context, output):
-            output.SetFromVector(self.pose(self._time(context)))
-
-        def _calc_velocity(self, context, output):
-            output.SetFromVector(self.velocity(self._time(context)))
-
-        def _calc_acceleration(self, context, output):
-            output.SetFromVector(self.acceleration(self._time(context)))
+            return self._motion.acceleration(t)
 
     return Impl
 
+
+_PORTS = ("X_WE_desired", "V_WE_desired", "A_WE_desired")
+_LABELS = ("X_WE_desired = [q_WD; p_d]", "V_WE_desired = [0; p'_d]", "A_WE_desired = [0; p''_d]")
 
 TaskTrajectorySource = TaskTrajectorySource_[None]
