@@ -11,13 +11,15 @@
 With perfect estimates every joint's error obeys its own
 e'' + k'_v e' + k'_p e = 0 (7.68), decoupled from the others.
 :class:`ComputedTorqueController` is a small Diagram of the two parts, the
-servo and :class:`~drake_manip.decoupling.JointSpaceDecoupling` (Drake's C++
-``InverseDynamics`` of the control model), with an optional ``Saturation``
-at the actuators' effort limits; it exports the ports of Drake's
+servo (7.67) and the decoupling (7.64), with an optional ``Saturation`` at
+the actuators' effort limits; it exports the ports of Drake's
 ``InverseDynamicsController``, so either can take the other's place.  The
-servo is :class:`~drake_manip.servo.LinearUnitMassServo` (Drake's C++
-blocks) when k'_i = 0, and :class:`~drake_manip.servo.UnitMassServo` (the
-LeafSystem with the PID integral and anti-windup) otherwise.
+decoupling is Drake's C++ ``InverseDynamics`` of the control model (the
+blocks of :class:`~drake_manip.decoupling.JointSpaceDecoupling`); the servo
+is Drake's ``Multiplexer`` and ``MatrixGain`` when k'_i = 0 (the blocks of
+:class:`~drake_manip.servo.LinearUnitMassServo`) and a
+:class:`~drake_manip.servo.UnitMassServo` (the LeafSystem with the PID
+integral and anti-windup) otherwise.
 """
 
 from __future__ import annotations
@@ -26,10 +28,10 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, Saturation
 
-from ._checks import as_gain_vector
+from ._checks import as_gain_vector, check_sampling_period
 from .control_model import check_control_model
-from .decoupling import JointSpaceDecoupling
-from .servo import LinearUnitMassServo, UnitMassServo
+from .decoupling import _add_decoupling
+from .servo import UnitMassServo, _add_linear_servo, servo_gains
 
 __all__ = ["ComputedTorqueController", "actuator_effort_limits", "integral_authority_limit"]
 
@@ -106,15 +108,19 @@ class ComputedTorqueController(Diagram):
     kd = k'_v, ki = k'_i computes the same torque (its integral state is
     the negative of this servo's, int (q_d - q) dt).
 
-    Which servo is inside (:attr:`servo`) follows from ``ki``: with
-    k'_i = 0 (the default) the law is linear and the servo is a
-    :class:`~drake_manip.servo.LinearUnitMassServo`, Drake's C++
-    ``Multiplexer`` and ``MatrixGain``; with any k'_i > 0 it is a
-    :class:`~drake_manip.servo.UnitMassServo`, whose integral is continuous
-    state (clamped by ``integral_limit``).  Both compute the same tau' and
-    treat an unconnected ``desired_acceleration`` as zero.  The decoupling
-    is always Drake's C++ ``InverseDynamics``, so without an integral no
-    Python runs while the controller is simulated.
+    The blocks inside follow from ``ki``: with k'_i = 0 (the default) the
+    servo is linear, f' = K [x; x_d; q''_d], and is Drake's C++
+    ``Multiplexer`` and ``MatrixGain`` (as in
+    :class:`~drake_manip.servo.LinearUnitMassServo`), so no Python runs
+    while the controller is simulated; with any k'_i > 0 it is a
+    :class:`~drake_manip.servo.UnitMassServo`, whose integral is
+    continuous state (clamped by ``integral_limit``).  Both compute the same
+    tau' and treat an unconnected ``desired_acceleration`` as zero.  The
+    decoupling is Drake's C++ ``InverseDynamics`` of the control model (as
+    in :class:`~drake_manip.decoupling.JointSpaceDecoupling`).  The blocks
+    sit directly in this Diagram, not in nested Diagrams (each nested level
+    costs a few percent of a simulation step); :attr:`servo` and
+    :attr:`decoupling` name the blocks that compute (7.67) and (7.64).
 
     Args:
         control_model: Finalized MultibodyPlant of the estimates M^, v^, g^;
@@ -155,12 +161,16 @@ class ComputedTorqueController(Diagram):
             raise ValueError(
                 "control_model must have num_positions() == num_velocities() for a joint "
                 f"servo, got {nq} and {nv}")
+        self._control_model = control_model
+        self._period = check_sampling_period(sampling_period)
         builder = DiagramBuilder()
-        self._decoupling = JointSpaceDecoupling(control_model, sampling_period=sampling_period)
+        blocks = _add_decoupling(builder, float, control_model, self._period)
+        self._decoupling = blocks.inverse_dynamics
+        fully_actuated = blocks.actuation is not None
         if effort_limits is None:
             self._effort_limits = None
         else:
-            if not self._decoupling.fully_actuated:
+            if not fully_actuated:
                 raise ValueError(
                     "effort_limits need a fully actuated control_model (limits act on the "
                     f"actuation u); it has {control_model.num_actuators()} actuators for "
@@ -174,40 +184,45 @@ class ComputedTorqueController(Diagram):
                 limits = as_gain_vector("effort_limits", effort_limits,
                                         control_model.num_actuators(), positive=True)
             self._effort_limits = limits
-        probe_ki = (np.zeros(nv) if ki is None else as_gain_vector("ki", ki, nv))
+        self._gains = servo_gains(nv, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki)
+        has_integral = bool(np.any(self._gains[2] > 0))
         if (integral_limit is None and anti_windup and self._effort_limits is not None
-                and np.any(probe_ki > 0)):
-            bound = integral_authority_limit(control_model, self._effort_limits, probe_ki)
+                and has_integral):
+            bound = integral_authority_limit(control_model, self._effort_limits, self._gains[2])
             # Joints without an integral keep a finite (unused) bound for the servo.
             integral_limit = np.where(np.isfinite(bound), bound, 1.0)
-        if np.any(probe_ki > 0):
-            self._servo = UnitMassServo(nv, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
-                                        integral_limit=integral_limit)
-        else:
-            self._servo = LinearUnitMassServo(nv, omega=omega, zeta=zeta, kp=kp, kv=kv)
         self._integral_limit = (None if integral_limit is None
                                 else as_gain_vector("integral_limit", integral_limit, nv, positive=True))
-        self._period = self._decoupling.sampling_period
 
-        servo = builder.AddNamedSystem("servo tau' (7.67)", self._servo)
-        decoupling = builder.AddNamedSystem("decoupling M^ tau' + v^ + g^ (7.64)", self._decoupling)
-        builder.Connect(servo.get_output_port_commanded_acceleration(),
-                        decoupling.get_input_port_commanded_acceleration())
-        builder.ExportInput(servo.get_input_port_estimated_state(), "estimated_state")
-        builder.ConnectInput("estimated_state", decoupling.get_input_port_estimated_state())
-        builder.ExportInput(servo.get_input_port_desired_state(), "desired_state")
-        builder.ExportInput(servo.get_input_port_desired_acceleration(), "desired_acceleration")
+        if has_integral:
+            self._servo = builder.AddNamedSystem("servo tau' (7.67)", UnitMassServo(
+                nv, kp=self._gains[0], kv=self._gains[1], ki=self._gains[2],
+                integral_limit=self._integral_limit))
+            servo_inputs = (self._servo.get_input_port_estimated_state(),
+                            self._servo.get_input_port_desired_state(),
+                            self._servo.get_input_port_desired_acceleration())
+            command = self._servo.get_output_port_commanded_acceleration()
+        else:
+            linear = _add_linear_servo(builder, float, self._gains[0], self._gains[1])
+            servo_inputs = (linear.estimated_state, linear.desired_state,
+                            linear.desired_acceleration)
+            command = linear.commanded_acceleration
+            self._servo = command.get_system()
+        builder.Connect(command, blocks.commanded_acceleration)
+        builder.ExportInput(servo_inputs[0], "estimated_state")
+        builder.ConnectInput("estimated_state", blocks.estimated_state)
+        builder.ExportInput(servo_inputs[1], "desired_state")
+        builder.ExportInput(servo_inputs[2], "desired_acceleration")
 
         self._saturation = None
         if self._effort_limits is None:
-            builder.ExportOutput(decoupling.get_output_port_generalized_force(), "generalized_force")
-            if self._decoupling.fully_actuated:
-                builder.ExportOutput(decoupling.get_output_port_actuation(), "actuation")
+            builder.ExportOutput(blocks.generalized_force, "generalized_force")
+            if fully_actuated:
+                builder.ExportOutput(blocks.actuation, "actuation")
         else:
             self._saturation = builder.AddNamedSystem(
                 "effort limits", Saturation(-self._effort_limits, self._effort_limits))
-            builder.Connect(decoupling.get_output_port_actuation(),
-                            self._saturation.get_input_port())
+            builder.Connect(blocks.actuation, self._saturation.get_input_port())
             B = control_model.MakeActuationMatrix()
             if B.shape == (nv, nv) and np.array_equal(B, np.eye(nv)):
                 builder.ExportOutput(self._saturation.get_output_port(), "generalized_force")
@@ -245,13 +260,15 @@ class ComputedTorqueController(Diagram):
 
     @property
     def servo(self):
-        """The servo inside: a :class:`~drake_manip.servo.LinearUnitMassServo`
-        when k'_i = 0, else a :class:`~drake_manip.servo.UnitMassServo`."""
+        """The block computing tau' (7.67): the :class:`~drake_manip.servo.UnitMassServo`
+        when k'_i > 0, else Drake's ``MatrixGain`` K of the linear law
+        (fed by a ``Multiplexer`` of [x; x_d; q''_d])."""
         return self._servo
 
     @property
     def decoupling(self):
-        """The :class:`~drake_manip.decoupling.JointSpaceDecoupling` inside."""
+        """The block computing (7.64): Drake's C++ ``InverseDynamics`` of the control model
+        (``get_input_port_desired_acceleration()`` is this controller's tau')."""
         return self._decoupling
 
     @property
@@ -261,12 +278,13 @@ class ComputedTorqueController(Diagram):
 
     @property
     def control_model(self):
-        return self._decoupling.control_model
+        """The MultibodyPlant whose estimates M^, v^, g^ the decoupling uses."""
+        return self._control_model
 
     @property
     def gains(self):
         """The unit-mass gains (k'_p, k'_v, k'_i) as float arrays."""
-        return self._servo.gains
+        return tuple(g.copy() for g in self._gains)
 
     @property
     def effort_limits(self):
@@ -284,5 +302,5 @@ class ComputedTorqueController(Diagram):
         return self._period
 
     def servo_context(self, root_context):
-        """The servo's Context inside ``root_context`` (e.g. to set its integral)."""
+        """The servo's Context inside ``root_context`` (e.g. to set its integral when k'_i > 0)."""
         return self._servo.GetMyMutableContextFromRoot(root_context)

@@ -24,6 +24,8 @@ of M^.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.cpp_template import TemplateClass
@@ -56,6 +58,59 @@ def _inverse_dynamics(T, control_model):
     return float_law.ToAutoDiffXd()
 
 
+class _DecouplingBlocks(NamedTuple):
+    """The ports of the decoupling's blocks in a DiagramBuilder (see :func:`_add_decoupling`)."""
+
+    estimated_state: object
+    commanded_acceleration: object
+    generalized_force: object
+    actuation: object  # None when the control model is not fully actuated
+    inverse_dynamics: object
+
+
+def _actuation_inverse(control_model):
+    """B^+ of a fully actuated control model, else None."""
+    if control_model.num_actuators() == 0:
+        return None
+    try:
+        return actuation_pseudoinverse(control_model)
+    except ValueError:
+        return None
+
+
+def _add_decoupling(builder, T, control_model, sampling_period):
+    """Adds the blocks of (7.64) to ``builder``: InverseDynamics [-> ZeroOrderHold] [-> B^+].
+
+    One implementation for :class:`JointSpaceDecoupling` and for controllers
+    that lay its blocks out in their own Diagram (one Diagram level less:
+    every nested Diagram adds a Context whose dependency trackers each state
+    change notifies, a few percent of a simulation step).
+
+    Returns:
+        The :class:`_DecouplingBlocks` ports; the two inputs are not yet
+        connected or exported.
+    """
+    nv = control_model.num_velocities()
+    Binv = _actuation_inverse(control_model)
+    law = builder.AddNamedSystem("decoupling M^ tau' + v^ + g^ (7.64)",
+                                 _inverse_dynamics(T, control_model))
+    tau = law.GetOutputPort("generalized_force")
+    if sampling_period is not None:
+        hold = builder.AddNamedSystem("zero-order hold tau", ZeroOrderHold_[T](sampling_period, nv))
+        builder.Connect(tau, hold.get_input_port())
+        tau = hold.get_output_port()
+    u = None
+    if Binv is not None:
+        if Binv.shape == (nv, nv) and np.array_equal(Binv, np.eye(nv)):
+            u = tau
+        else:
+            to_u = builder.AddNamedSystem("u = B^+ tau", MatrixGain_[T](Binv))
+            builder.Connect(tau, to_u.get_input_port())
+            u = to_u.get_output_port()
+    return _DecouplingBlocks(law.GetInputPort("estimated_state"),
+                            law.GetInputPort("desired_acceleration"), tau, u, law)
+
+
 @TemplateClass.define("JointSpaceDecoupling_", param_list=[(float,), (AutoDiffXd,)])
 def JointSpaceDecoupling_(param):
     T, = param
@@ -73,7 +128,8 @@ def JointSpaceDecoupling_(param):
         identity (the chapter's arms), else a ``MatrixGain`` B^+.
 
         The system is a small Diagram of Drake's C++ blocks, so a
-        simulation step costs no Python call; the control model's Context
+        simulation step costs no Python call (``ComputedTorqueController``
+        lays the same blocks out in its own Diagram); the control model's Context
         lives in ``InverseDynamics``' cache (each simulation context has its
         own).  A closed loop holding it converts to AutoDiffXd for
         ``Linearize`` (Drake's ``InverseDynamics`` scalar-converts, copying
@@ -116,35 +172,14 @@ def JointSpaceDecoupling_(param):
                     f"got {type(control_model).__name__}")
             self._period = check_sampling_period(sampling_period)
             self._control_model = control_model
-            nv = control_model.num_velocities()
-
-            self._Binv = None
-            if control_model.num_actuators() > 0:
-                try:
-                    self._Binv = actuation_pseudoinverse(control_model)
-                except ValueError:
-                    self._Binv = None
-
             builder = DiagramBuilder_[T]()
-            law = builder.AddNamedSystem("M^ tau' + v^ + g^ (7.64)",
-                                         _inverse_dynamics(T, control_model))
-            builder.ExportInput(law.GetInputPort("estimated_state"), "estimated_state")
-            builder.ExportInput(law.GetInputPort("desired_acceleration"),
-                                "commanded_acceleration")
-            tau = law.GetOutputPort("generalized_force")
-            if self._period is not None:
-                hold = builder.AddNamedSystem("zero-order hold",
-                                              ZeroOrderHold_[T](self._period, nv))
-                builder.Connect(tau, hold.get_input_port())
-                tau = hold.get_output_port()
-            builder.ExportOutput(tau, "generalized_force")
-            if self._Binv is not None:
-                if self._Binv.shape == (nv, nv) and np.array_equal(self._Binv, np.eye(nv)):
-                    builder.ExportOutput(tau, "actuation")
-                else:
-                    to_u = builder.AddNamedSystem("u = B^+ tau", MatrixGain_[T](self._Binv))
-                    builder.Connect(tau, to_u.get_input_port())
-                    builder.ExportOutput(to_u.get_output_port(), "actuation")
+            blocks = _add_decoupling(builder, T, control_model, self._period)
+            self._fully_actuated = blocks.actuation is not None
+            builder.ExportInput(blocks.estimated_state, "estimated_state")
+            builder.ExportInput(blocks.commanded_acceleration, "commanded_acceleration")
+            builder.ExportOutput(blocks.generalized_force, "generalized_force")
+            if self._fully_actuated:
+                builder.ExportOutput(blocks.actuation, "actuation")
             builder.BuildInto(self)
             self.set_name("joint-space decoupling")
 
@@ -172,7 +207,7 @@ def JointSpaceDecoupling_(param):
             Raises:
                 RuntimeError: The control model is not fully actuated.
             """
-            if self._Binv is None:
+            if not self._fully_actuated:
                 raise RuntimeError(
                     "this JointSpaceDecoupling's control model is not fully actuated, "
                     "so it has no actuation output (use generalized_force)")
@@ -191,7 +226,7 @@ def JointSpaceDecoupling_(param):
         @property
         def fully_actuated(self):
             """Whether the control model is fully actuated (then there is an ``actuation`` output)."""
-            return self._Binv is not None
+            return self._fully_actuated
 
     return Impl
 

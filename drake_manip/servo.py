@@ -29,6 +29,8 @@ Two systems compute it:
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.cpp_template import TemplateClass
@@ -267,6 +269,42 @@ def UnitMassServo_(T):
 UnitMassServo = UnitMassServo_[None]
 
 
+class _LinearServoBlocks(NamedTuple):
+    """The ports of the linear servo's blocks in a DiagramBuilder (see :func:`_add_linear_servo`)."""
+
+    estimated_state: object
+    desired_state: object
+    desired_acceleration: object
+    commanded_acceleration: object
+
+
+def _linear_servo_matrix(kp, kv):
+    """K of f' = K [x; xd; x_d; xd_d; xdd_d] = xdd_d - k'_v (xd - xd_d) - k'_p (x - x_d)."""
+    kp, kv = np.diag(kp), np.diag(kv)
+    return np.hstack([-kp, -kv, kp, kv, np.eye(len(kp))])
+
+
+def _add_linear_servo(builder, T, kp, kv):
+    """Adds PassThrough (xdd_d, zero when unconnected) -> Multiplexer -> MatrixGain K to ``builder``.
+
+    One implementation for :class:`LinearUnitMassServo` and for controllers
+    that lay its blocks out in their own Diagram (a nested Diagram costs a
+    few percent of a simulation step in dependency tracking).
+
+    Returns:
+        The :class:`_LinearServoBlocks` ports, not yet connected or exported.
+    """
+    n = len(kp)
+    feedforward = builder.AddNamedSystem("servo xdd_d (zero when unconnected)", PassThrough_[T](n))
+    inputs = builder.AddNamedSystem("servo [x; x_d; xdd_d]", Multiplexer_[T]([2 * n, 2 * n, n]))
+    gain = builder.AddNamedSystem("servo f' = xdd_d - k'_v e' - k'_p e (7.35)",
+                                  MatrixGain_[T](_linear_servo_matrix(kp, kv)))
+    builder.Connect(feedforward.get_output_port(), inputs.get_input_port(2))
+    builder.Connect(inputs.get_output_port(), gain.get_input_port())
+    return _LinearServoBlocks(inputs.get_input_port(0), inputs.get_input_port(1),
+                              feedforward.get_input_port(), gain.get_output_port())
+
+
 @TemplateClass.define("LinearUnitMassServo_", param_list=[(float,), (AutoDiffXd,)])
 def LinearUnitMassServo_(param):
     T, = param
@@ -320,17 +358,10 @@ def LinearUnitMassServo_(param):
             self._n = n
             self._kp, self._kv, self._ki = servo_gains(n, omega=omega, zeta=zeta, kp=kp, kv=kv)
             builder = DiagramBuilder_[T]()
-            feedforward = builder.AddNamedSystem(
-                "xdd_d (zero when unconnected)", PassThrough_[T](n))
-            inputs = builder.AddNamedSystem("[x; x_d; xdd_d]", Multiplexer_[T]([2 * n, 2 * n, n]))
-            gain = builder.AddNamedSystem("f' = xdd_d - k'_v e' - k'_p e (7.35)",
-                                          MatrixGain_[T](self.gain_matrix))
-            builder.Connect(feedforward.get_output_port(), inputs.get_input_port(2))
-            builder.Connect(inputs.get_output_port(), gain.get_input_port())
-            builder.ExportInput(inputs.get_input_port(0), "estimated_state")
-            builder.ExportInput(inputs.get_input_port(1), "desired_state")
-            builder.ExportInput(feedforward.get_input_port(), "desired_acceleration")
-            builder.ExportOutput(gain.get_output_port(), "commanded_acceleration")
+            blocks = _add_linear_servo(builder, T, self._kp, self._kv)
+            for name in ("estimated_state", "desired_state", "desired_acceleration"):
+                builder.ExportInput(getattr(blocks, name), name)
+            builder.ExportOutput(blocks.commanded_acceleration, "commanded_acceleration")
             builder.BuildInto(self)
             self.set_name("linear unit-mass servo")
 
@@ -359,8 +390,7 @@ def LinearUnitMassServo_(param):
         @property
         def gain_matrix(self):
             """K of f' = K [x; xd; x_d; xd_d; xdd_d], n x 5n."""
-            kp, kv = np.diag(self._kp), np.diag(self._kv)
-            return np.hstack([-kp, -kv, kp, kv, np.eye(self._n)])
+            return _linear_servo_matrix(self._kp, self._kv)
 
         @property
         def sampling_period(self):

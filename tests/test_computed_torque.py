@@ -13,9 +13,8 @@ import math
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.controllers import InverseDynamicsController
-from pydrake.systems.primitives import ConstantVectorSource
-from pydrake.systems.primitives import Linearize
+from pydrake.systems.controllers import InverseDynamics, InverseDynamicsController
+from pydrake.systems.primitives import ConstantVectorSource, Linearize, MatrixGain
 
 from drake_manip.computed_torque import (
     ComputedTorqueController,
@@ -23,7 +22,7 @@ from drake_manip.computed_torque import (
     integral_authority_limit,
 )
 from drake_manip.models import make_control_model, make_plant
-from drake_manip.servo import LinearUnitMassServo, UnitMassServo
+from drake_manip.servo import UnitMassServo
 from drake_manip.simulation import LoopBuilder
 from drake_manip.trajectories import DesiredTrajectorySource, quintic_segment, set_point
 
@@ -351,14 +350,29 @@ def test_effort_limits_need_a_fully_actuated_model():
         ct.get_output_port_actuation()
 
 
-def test_servo_is_the_linear_diagram_without_an_integral_and_the_leaf_system_with_one():
+def test_servo_is_drakes_matrix_gain_without_an_integral_and_the_leaf_system_with_one():
     plant, _ = make_plant("two_link_arm")
+    x, xd, a = np.array([0.1, 0.2, 0.3, -0.4]), np.array([0.5, 0.0, 0.1, 0.2]), np.array([1.0, -1.0])
     for kwargs in (dict(), dict(ki=0.0), dict(ki=[0.0, 0.0]), dict(sampling_period=1e-3)):
         ct = ComputedTorqueController(plant, omega=OMEGA, zeta=ZETA, **kwargs)
-        assert isinstance(ct.servo, LinearUnitMassServo)
+        assert isinstance(ct.servo, MatrixGain)
+        assert isinstance(ct.decoupling, InverseDynamics)
         assert ct.num_continuous_states() == 0
         np.testing.assert_allclose(ct.gains[0], KP)
         np.testing.assert_array_equal(ct.gains[2], [0.0, 0.0])
+        # The blocks named by servo and decoupling compute tau' (7.67) and tau (7.64).
+        context = ct.CreateDefaultContext()
+        ct.get_input_port_estimated_state().FixValue(context, x)
+        ct.get_input_port_desired_state().FixValue(context, xd)
+        ct.get_input_port_desired_acceleration().FixValue(context, a)
+        tau_prime = a - KV * (x[2:] - xd[2:]) - KP * (x[:2] - xd[:2])
+        np.testing.assert_allclose(
+            ct.servo.get_output_port().Eval(ct.servo.GetMyContextFromRoot(context)), tau_prime,
+            atol=1e-12)
+        law_context = ct.decoupling.GetMyContextFromRoot(context)
+        np.testing.assert_allclose(
+            ct.decoupling.get_input_port_desired_acceleration().Eval(law_context), tau_prime,
+            atol=1e-12)
     ct = ComputedTorqueController(plant, omega=OMEGA, zeta=ZETA, ki=[0.0, 2.0])
     assert isinstance(ct.servo, UnitMassServo)
     assert ct.num_continuous_states() == 2
