@@ -33,8 +33,8 @@ from ..plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
 
-__all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_servo", "pid_gains",
-           "run_fig7_13", "run_fig7_14"]
+__all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_servo", "diagram_fig7_13",
+           "diagram_fig7_14", "pid_gains", "run_fig7_13", "run_fig7_14"]
 
 MASS = 2.0  # kg
 DAMPING = 0.5  # N s/m (compensated by the model-based portion in Fig 7.13)
@@ -71,6 +71,53 @@ def build_pid(omega: float, zeta: float, step_time: float, *, f_dist: float = F_
         kp=kp1, kv=kv1, ki=ki1, desired=GOAL, disturbance=(Step(step_time, f_dist),))
 
 
+def _design(omega, zeta):
+    """The options omega [rad/s] and zeta, checked, or the figures' 8 rad/s and 1."""
+    return omega_option(omega, 8.0), zeta_option(zeta, 1.0)
+
+
+def _step_time_7_13(duration: float) -> float:
+    """When the disturbance steps in, Fig 7.13: min(1 s, duration / 3)."""
+    return min(1.0, duration / 3)
+
+
+def _step_time_7_14(duration: float) -> float:
+    """When the disturbance steps in, Fig 7.14: min(0.5 s, duration / 4)."""
+    return min(0.5, duration / 4)
+
+
+def diagram_fig7_13(omega=None, zeta=None):
+    """The Diagram :func:`run_fig7_13` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run_fig7_13`.
+
+    Returns:
+        The Diagram of the loop designed for omega, its step at the default duration's time.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    omega, zeta = _design(omega, zeta)
+    return build_servo(omega, zeta, _step_time_7_13(FIGURE_7_13.default_duration)).diagram
+
+
+def diagram_fig7_14(omega=None, zeta=None):
+    """The Diagram :func:`run_fig7_14` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run_fig7_14`.
+
+    Returns:
+        The Diagram of the PID loop, its step at the default duration's time.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    omega, zeta = _design(omega, zeta)
+    return build_pid(omega, zeta, _step_time_7_14(FIGURE_7_14.default_duration)).diagram
+
+
 def _step_response(analysis, t, t0, rest):
     """Response of x'' + k'_v x' + k'_p x = k'_p rest from rest at 0 starting at t0 (zero before)."""
     return np.where(t >= t0, analysis.response(np.maximum(t - t0, 0.0), 0.0, 0.0, x_eq=rest), 0.0)
@@ -91,9 +138,8 @@ def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration or omega, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE_7_13.default_duration)
-    omega = omega_option(omega, 8.0)
-    zeta = zeta_option(zeta, 1.0)
-    step_time = min(1.0, duration / 3)
+    omega, zeta = _design(omega, zeta)
+    step_time = _step_time_7_13(duration)
     results, errors, predicted, rest = {}, {}, {}, {}
     comparisons = []
     loop = None
@@ -155,9 +201,8 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration or omega, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE_7_14.default_duration)
-    omega = omega_option(omega, 8.0)
-    zeta = zeta_option(zeta, 1.0)
-    step_time = min(0.5, duration / 4)
+    omega, zeta = _design(omega, zeta)
+    step_time = _step_time_7_14(duration)
     pd, pid = build_pd(omega, zeta, step_time), build_pid(omega, zeta, step_time)
     kp = pd.info["kp"]
     kp1, kv1, ki1 = pid_gains(omega, zeta)
@@ -225,9 +270,9 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE_7_13 = register(Figure(
     name="fig7_13", number="7.13", title="Disturbance rejection: steady-state error f_dist / k_p",
     section="7.4", equations=("7.38", "7.39", "7.40", "7.41"),
-    run=run_fig7_13, options=("omega", "zeta"), default_duration=4.0))
+    run=run_fig7_13, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_13))
 
 FIGURE_7_14 = register(Figure(
     name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID",
     section="7.4.2", equations=("7.41", "7.42", "7.43", "7.44", "7.45"),
-    run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0))
+    run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_14))

@@ -60,8 +60,8 @@ from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, integrate_rk4, zeta_option
 
 __all__ = ["DESIGN_BAND", "FIGURE_DELAY", "FIGURE_RESONANCE", "FIGURE_SAMPLING", "SAMPLING_DIVERGENCE_LIMIT",
-           "flexible_joint_closed_loop", "held_command_response", "run_delay", "run_resonance",
-           "run_sampling"]
+           "diagram_delay", "diagram_resonance", "diagram_sampling", "flexible_joint_closed_loop",
+           "held_command_response", "run_delay", "run_resonance", "run_sampling"]
 
 DESIGN_BAND = 0.1
 """Deviation from the design's response (fraction of the step) taken as "behaving as designed"."""
@@ -73,6 +73,7 @@ DELAY_RATIOS = (0.5, 1.0, 1.5, 3.0)  # omega / (omega_delay / 3)
 RESONANCE_RATIOS = (0.5, 1.0, 2.0)  # omega / (omega_res / 2); 2.0 is omega = omega_res
 DELAY = 0.05  # s
 DELAY_STEPS = 20
+LOGS_PER_PERIOD = 20  # samples of the sampled servo's log per sampling period
 # The chapter's loops are linear: no actuator saturation (MultibodyPlant clamps u to the effort limit).
 UNLIMITED = dict(effort_limit=1e12)
 
@@ -223,6 +224,102 @@ def _plot_limit(fig, runs, design, sweep, *, limit_label, variable, title, ylabe
 
 
 # ----------------------------------------------------------------------------------------------
+# The loops
+# ----------------------------------------------------------------------------------------------
+def _zeta(zeta) -> float:
+    """The damping-ratio option, checked, or the runs' 1."""
+    return zeta_option(zeta, 1.0)
+
+
+def _sampling_period(period) -> float:
+    """The sampling-period option T [s], checked, or 0.02 s."""
+    return 0.02 if period is None else check_positive("period", period)
+
+
+def _sampled_loop(omega: float, zeta: float, period: float):
+    """The unit-mass goal servo sampled every ``period`` (its log: :data:`LOGS_PER_PERIOD` a period)."""
+    return build_one_dof_loop(name=f"sampled servo T = {period:g} s, omega = {omega:.3g} rad/s",
+                              controller="servo", omega=omega, zeta=zeta, desired=GOAL,
+                              sampling_period=period, log_period=period / LOGS_PER_PERIOD,
+                              plant_params=UNLIMITED)
+
+
+def _delayed_loop(omega: float, zeta: float):
+    """The unit-mass goal servo, its force delayed by :data:`DELAY` in :data:`DELAY_STEPS` samples."""
+    return build_one_dof_loop(name=f"servo with a {DELAY:g} s delay, omega = {omega:.3g} rad/s",
+                              controller="servo", omega=omega, zeta=zeta, desired=GOAL,
+                              delay=DELAY, delay_steps=DELAY_STEPS, plant_params=UNLIMITED)
+
+
+def _flexible_loop(omega: float, zeta: float):
+    """The ``flexible_joint`` model under a servo designed on the rigid inertia I_m + I_L."""
+    return build_one_dof_loop(name=f"flexible joint, rigid design omega = {omega:.3g} rad/s",
+                              model="flexible_joint", controller="servo", omega=omega, zeta=zeta,
+                              desired=GOAL, plant_params=UNLIMITED)
+
+
+def _resonance_limit(params: FlexibleJointParams):
+    """The flexible joint's resonances and the limit they set [rad/s].
+
+    Returns:
+        ``(omega_res, omega_free, omega_max)``: the lowest resonance sqrt(k / I_L), the free
+        two-inertia mode and the admissible omega_res / 2.
+    """
+    omega_res = flexible_joint_resonance(params, clamped_motor=True)
+    omega_max, _ = max_admissible_omega(resonant_frequency=omega_res)
+    return omega_res, flexible_joint_resonance(params), omega_max
+
+
+def diagram_sampling(zeta=None, period=None):
+    """The Diagram :func:`run_sampling` returns, built without simulating it.
+
+    Args:
+        zeta, period: As :func:`run_sampling`.
+
+    Returns:
+        The Diagram of the sampled servo at the first ratio of :data:`SAMPLING_RATIOS`.
+
+    Raises:
+        ValueError: A non-positive period, a negative zeta.
+    """
+    zeta, T = _zeta(zeta), _sampling_period(period)
+    omega_max, _ = max_admissible_omega(sampling_period=T)
+    return _sampled_loop(SAMPLING_RATIOS[0] * omega_max, zeta, T).diagram
+
+
+def diagram_delay(zeta=None):
+    """The Diagram :func:`run_delay` returns, built without simulating it.
+
+    Args:
+        zeta: As :func:`run_delay`.
+
+    Returns:
+        The Diagram of the delayed servo at the first ratio of :data:`DELAY_RATIOS`.
+
+    Raises:
+        ValueError: A negative zeta.
+    """
+    omega_max, _ = max_admissible_omega(delay=DELAY)
+    return _delayed_loop(DELAY_RATIOS[0] * omega_max, _zeta(zeta)).diagram
+
+
+def diagram_resonance(zeta=None):
+    """The Diagram :func:`run_resonance` returns, built without simulating it.
+
+    Args:
+        zeta: As :func:`run_resonance`.
+
+    Returns:
+        The Diagram of the flexible joint at the last ratio of :data:`RESONANCE_RATIOS`.
+
+    Raises:
+        ValueError: A negative zeta.
+    """
+    _, _, omega_max = _resonance_limit(FlexibleJointParams())
+    return _flexible_loop(max(RESONANCE_RATIOS) * omega_max, _zeta(zeta)).diagram
+
+
+# ----------------------------------------------------------------------------------------------
 # limit_sampling
 # ----------------------------------------------------------------------------------------------
 def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
@@ -245,17 +342,13 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
         ValueError: A non-positive duration or period, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE_SAMPLING.default_duration)
-    zeta = zeta_option(zeta, 1.0)
-    T = 0.02 if period is None else check_positive("period", period)
+    zeta, T = _zeta(zeta), _sampling_period(period)
     omega_max, _ = max_admissible_omega(sampling_period=T)  # omega_s / 5 = 1 / (5 T)
-    log_period = T / 20
     runs, results, comparisons, loop0 = {}, {}, [], None
     for r in SAMPLING_RATIOS:
         omega = r * omega_max
         kp1, kv1 = unit_mass_gains(omega, zeta)
-        loop = build_one_dof_loop(name=f"sampled servo T = {T:g} s, omega = {omega:.3g} rad/s",
-                                  controller="servo", omega=omega, zeta=zeta, desired=GOAL,
-                                  sampling_period=T, log_period=log_period, plant_params=UNLIMITED)
+        loop = _sampled_loop(omega, zeta, T)
         loop0 = loop0 or loop
         result, err = _simulate(loop, duration, positions=[0.0],
                                 divergence_limit=SAMPLING_DIVERGENCE_LIMIT * abs(GOAL), **PRECISE)
@@ -275,8 +368,7 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
         else:
             # The samples x_k of a two-state loop obey x_{k+1} = a1 x_k + a2 x_{k-1} (about x_d):
             # identify (a1, a2) from the logged samples; its roots are the sampled loop's poles.
-            stride = int(round(T / log_period))
-            e = s["x"][::stride] - GOAL
+            e = s["x"][::LOGS_PER_PERIOD] - GOAL
             e = e[np.abs(e) < 1e5][-12:]  # the last samples logged, the transient gone
             lhs = np.column_stack([e[1:-1], e[:-2]])
             a1, a2 = np.linalg.lstsq(lhs, e[2:], rcond=None)[0]
@@ -334,16 +426,14 @@ def run_delay(duration=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE_DELAY.default_duration)
-    zeta = zeta_option(zeta, 1.0)
+    zeta = _zeta(zeta)
     omega_max, _ = max_admissible_omega(delay=DELAY)  # omega_delay / 3 = 1 / (3 delay)
     h = DELAY / DELAY_STEPS
     runs, results, comparisons, loop0 = {}, {}, [], None
     for r in DELAY_RATIOS:
         omega = r * omega_max
         kp1, kv1 = unit_mass_gains(omega, zeta)
-        loop = build_one_dof_loop(name=f"servo with a {DELAY:g} s delay, omega = {omega:.3g} rad/s",
-                                  controller="servo", omega=omega, zeta=zeta, desired=GOAL,
-                                  delay=DELAY, delay_steps=DELAY_STEPS, plant_params=UNLIMITED)
+        loop = _delayed_loop(omega, zeta)
         loop0 = loop0 or loop
         result, err = _simulate(loop, duration, positions=[0.0], **PRECISE)
         s = result["state"]
@@ -407,20 +497,16 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE_RESONANCE.default_duration)
-    zeta = zeta_option(zeta, 1.0)
+    zeta = _zeta(zeta)
     params = FlexibleJointParams()
-    omega_res = flexible_joint_resonance(params, clamped_motor=True)  # the lowest: sqrt(k / I_L)
-    omega_free = flexible_joint_resonance(params)
-    omega_max, _ = max_admissible_omega(resonant_frequency=omega_res)  # omega_res / 2
+    omega_res, omega_free, omega_max = _resonance_limit(params)  # sqrt(k / I_L), free, omega_res / 2
     inertia = params.motor_inertia + params.link_inertia
     runs, results, comparisons, loops = {}, {}, [], {}
     ringing = {}
     for r in RESONANCE_RATIOS:
         omega = r * omega_max
         kp1, kv1 = unit_mass_gains(omega, zeta)
-        loop = build_one_dof_loop(name=f"flexible joint, rigid design omega = {omega:.3g} rad/s",
-                                  model="flexible_joint", controller="servo", omega=omega, zeta=zeta,
-                                  desired=GOAL, plant_params=UNLIMITED)
+        loop = _flexible_loop(omega, zeta)
         loops[r] = loop
         result, err = _simulate(loop, duration, positions=[0.0, 0.0], **PRECISE)
         link = result["link"]
@@ -493,13 +579,15 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
 FIGURE_SAMPLING = register(Figure(
     name="limit_sampling", number="7.4.1", title="Gain limit: a sampled servo, omega against omega_s / 5",
     section="7.4.1", equations=("7.22",), run=run_sampling, options=("zeta", "period"),
-    default_duration=2.0))
+    default_duration=2.0, diagram=diagram_sampling))
 
 FIGURE_DELAY = register(Figure(
     name="limit_delay", number="7.4.1", title="Gain limit: a time delay, omega against omega_delay / 3",
-    section="7.4.1", equations=("7.22",), run=run_delay, options=("zeta",), default_duration=4.0))
+    section="7.4.1", equations=("7.22",), run=run_delay, options=("zeta",), default_duration=4.0,
+    diagram=diagram_delay))
 
 FIGURE_RESONANCE = register(Figure(
     name="limit_resonance", number="7.4.1",
     title="Gain limit: a flexible joint, omega against omega_res / 2",
-    section="7.4.1", equations=("7.22",), run=run_resonance, options=("zeta",), default_duration=6.0))
+    section="7.4.1", equations=("7.22",), run=run_resonance, options=("zeta",), default_duration=6.0,
+    diagram=diagram_resonance))

@@ -38,7 +38,7 @@ from ..simulation import LoopBuilder
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, omega_option, zeta_option
 
-__all__ = ["FIGURE", "GEAR_RATIO", "build", "run"]
+__all__ = ["FIGURE", "GEAR_RATIO", "build", "diagram", "run"]
 
 LINK_INERTIA = 1.0  # I_L: the carriage's mass [kg]
 ROTOR_INERTIA = 2e-6  # I_m [kg m^2]
@@ -75,6 +75,37 @@ def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 
     return loop.build(plant, kp=kp, kv=kv, effective_inertia=i_eff, effective_damping=b_eff)
 
 
+def _design(omega, zeta):
+    """The options omega [rad/s] and zeta, checked, or the figure's 8 rad/s and 0.5."""
+    return omega_option(omega, 8.0), zeta_option(zeta, 0.5)
+
+
+def _effective_inertia() -> float:
+    """I_L + eta^2 I_m [kg] (7.50)."""
+    return LINK_INERTIA + GEAR_RATIO**2 * ROTOR_INERTIA
+
+
+def _effective_design(omega: float, zeta: float):
+    """The loop with gains from the effective inertia (7.51, 7.52)."""
+    i_eff = _effective_inertia()
+    return build(i_eff * omega**2, i_eff * 2 * zeta * omega, name="Fig 7.15 gains from I_L + eta^2 I_m")
+
+
+def diagram(omega=None, zeta=None):
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run`.
+
+    Returns:
+        The Diagram of the loop with gains from I_L + eta^2 I_m (7.51, 7.52).
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return _effective_design(*_design(omega, zeta)).diagram
+
+
 def _measured_omega_zeta(t, x, xdot, rest):
     zeros = crossing_times(t, x, rest)
     _, peaks = extrema(t, x, xdot)
@@ -99,12 +130,10 @@ def _designed_overshoot(zeta: float) -> float:
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Runs the three designs of Fig 7.15 and compares them with (7.50-7.52)."""
     duration = duration_or_default(duration, FIGURE.default_duration)
-    omega = omega_option(omega, 8.0)
-    zeta = zeta_option(zeta, 0.5)
-    i_eff = LINK_INERTIA + GEAR_RATIO**2 * ROTOR_INERTIA  # (7.50)
+    omega, zeta = _design(omega, zeta)
+    i_eff = _effective_inertia()  # (7.50)
     designs = {
-        "effective": build(i_eff * omega**2, i_eff * 2 * zeta * omega,
-                           name="Fig 7.15 gains from I_L + eta^2 I_m"),  # (7.51, 7.52)
+        "effective": _effective_design(omega, zeta),  # (7.51, 7.52)
         "link_only": build(LINK_INERTIA * omega**2, LINK_INERTIA * 2 * zeta * omega,
                            name="Fig 7.15 gains from I_L alone"),
         "motor_damping": build(i_eff * omega**2, i_eff * 2 * zeta * omega,
@@ -184,4 +213,4 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_15", number="7.15", title="Gear reduction: gains with the reflected motor inertia",
     section="7.5", equations=("7.46", "7.47", "7.48", "7.49", "7.50", "7.51", "7.52"),
-    run=run, options=("omega", "zeta"), default_duration=5.0))
+    run=run, options=("omega", "zeta"), default_duration=5.0, diagram=diagram))

@@ -34,14 +34,15 @@ from ..two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default, integrate_rk4, omega_option, zeta_option
 
-__all__ = ["FIGURE_7_17", "FIGURE_7_18", "coupled_poles", "design_poles", "rest_point",
-           "run_7_17", "run_7_18"]
+__all__ = ["FIGURE_7_17", "FIGURE_7_18", "coupled_poles", "design_poles", "diagram_7_17",
+           "diagram_7_18", "rest_point", "run_7_17", "run_7_18"]
 
 PRECISE = dict(integrator="runge_kutta5", accuracy=1e-10)
 Q_START = np.array([0.0, 1.0])
 Q_GOAL = np.array([1.2, -0.4])
 RP_START = np.array([0.0, 0.75])
 RP_GOAL = np.array([1.0, 0.95])
+T_MOVE_7_18 = 1.5  # duration of Fig 7.18's quintic [s]
 
 
 def design_poles(omega, zeta, n=2) -> np.ndarray:
@@ -96,15 +97,39 @@ def _rp_mass_diagonal(params, d2):
                      params.m2])
 
 
-def run_7_17(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Independent PD: stability, rest under gravity, coupled poles (Fig 7.17, 7.6.1)."""
-    duration = duration_or_default(duration, FIGURE_7_17.default_duration)
-    omega = omega_option(omega, 4.0)
-    zeta = zeta_option(zeta, 0.7)
-    flat = build_independent_pd_loop(
+def _two_link_loop_7_17(omega, zeta):
+    """Fig 7.17 on the horizontal two-link arm (no gravity): the figure's Diagram."""
+    return build_independent_pd_loop(
         plant_params=dict(plane="horizontal"), omega=omega, zeta=zeta,
         nominal_positions=Q_START, desired=Q_GOAL, coupling=False,
         name="Fig 7.17 independent joint PD, two-link arm")
+
+
+def _design_7_17(omega, zeta):
+    """The options omega [rad/s] and zeta of Fig 7.17, checked, or 4 rad/s and 0.7."""
+    return omega_option(omega, 4.0), zeta_option(zeta, 0.7)
+
+
+def diagram_7_17(omega=None, zeta=None):
+    """The Diagram :func:`run_7_17` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run_7_17`.
+
+    Returns:
+        The Diagram of independent joint PD on the horizontal two-link arm.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return _two_link_loop_7_17(*_design_7_17(omega, zeta)).diagram
+
+
+def run_7_17(duration=None, omega=None, zeta=None) -> FigureRun:
+    """Independent PD: stability, rest under gravity, coupled poles (Fig 7.17, 7.6.1)."""
+    duration = duration_or_default(duration, FIGURE_7_17.default_duration)
+    omega, zeta = _design_7_17(omega, zeta)
+    flat = _two_link_loop_7_17(omega, zeta)
     upright = build_independent_pd_loop(
         omega=omega, zeta=zeta, nominal_positions=Q_START, desired=Q_GOAL, coupling=False,
         energy=True, name="Fig 7.17 independent joint PD under gravity")
@@ -194,15 +219,38 @@ def _closed_form_coupling(q, w, a, params):
     return inertial, velocity, -t.g
 
 
+def _tracking_loop_7_18(omega, zeta):
+    """Fig 7.18: the arm under gravity tracking a quintic from Q_START to Q_GOAL, coupling logged."""
+    trajectory = quintic_segment(0.0, T_MOVE_7_18, Q_START, Q_GOAL)
+    return build_independent_pd_loop(omega=omega, zeta=zeta, nominal_positions=Q_START,
+                                     desired=trajectory, name="Fig 7.18 coupled n-DOF control")
+
+
+def _design_7_18(omega, zeta):
+    """The options omega [rad/s] and zeta of Fig 7.18, checked, or 6 rad/s and 1."""
+    return omega_option(omega, 6.0), zeta_option(zeta, 1.0)
+
+
+def diagram_7_18(omega=None, zeta=None):
+    """The Diagram :func:`run_7_18` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run_7_18`.
+
+    Returns:
+        The Diagram of the tracking loop whose coupling torques the figure shows.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return _tracking_loop_7_18(*_design_7_18(omega, zeta)).diagram
+
+
 def run_7_18(duration=None, omega=None, zeta=None) -> FigureRun:
     """The coupling torques each joint's PD sees while the arm tracks under gravity (Fig 7.18)."""
     duration = duration_or_default(duration, FIGURE_7_18.default_duration)
-    omega = omega_option(omega, 6.0)
-    zeta = zeta_option(zeta, 1.0)
-    t_move = 1.5
-    trajectory = quintic_segment(0.0, t_move, Q_START, Q_GOAL)
-    loop = build_independent_pd_loop(omega=omega, zeta=zeta, nominal_positions=Q_START,
-                                     desired=trajectory, name="Fig 7.18 coupled n-DOF control")
+    omega, zeta = _design_7_18(omega, zeta)
+    loop = _tracking_loop_7_18(omega, zeta)
     result = loop.simulate(duration, positions=Q_START, **PRECISE)
     s, acc = result["state"], result["acceleration"]
     params, m0 = loop.info["params"], loop.info["nominal_inertias"]
@@ -258,16 +306,16 @@ def run_7_18(duration=None, omega=None, zeta=None) -> FigureRun:
 
     return FigureRun(diagram=loop.diagram, results=dict(tracking=result), comparisons=comparisons,
                      plot=plot, notes=dict(omega=omega, zeta=zeta, q_start=Q_START, q_goal=Q_GOAL,
-                                           t_move=t_move, kp=kp, kv=kv, nominal_inertias=m0,
+                                           t_move=T_MOVE_7_18, kp=kp, kv=kv, nominal_inertias=m0,
                                            **PRECISE))
 
 
 FIGURE_7_17 = register(Figure(
     name="fig7_17", number="7.17", title="Independent joint PD on multi-link arms",
     section="7.6", equations=("7.56", "7.57", "7.58", "7.59", "7.60", "7.61", "7.62"),
-    run=run_7_17, options=("omega", "zeta"), default_duration=8.0))
+    run=run_7_17, options=("omega", "zeta"), default_duration=8.0, diagram=diagram_7_17))
 
 FIGURE_7_18 = register(Figure(
     name="fig7_18", number="7.18", title="Coupling torques as disturbances on each joint's PD",
     section="7.6", equations=("7.53", "7.54", "7.55", "7.56", "7.57"),
-    run=run_7_18, options=("omega", "zeta"), default_duration=3.0))
+    run=run_7_18, options=("omega", "zeta"), default_duration=3.0, diagram=diagram_7_18))

@@ -40,7 +40,7 @@ from ..two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default, integrate_rk4, omega_option, zeta_option
 
-__all__ = ["FIGURE", "predict_7_65", "run"]
+__all__ = ["FIGURE", "diagram", "predict_7_65", "run"]
 
 PRECISE = dict(integrator="runge_kutta5", accuracy=1e-10)
 DAMPING = (0.4, 0.25)
@@ -83,16 +83,50 @@ def _error(result):
     return result["state"].values[:, :2] - result["desired"].values[:, :2]
 
 
+def _design(omega, zeta):
+    """The options omega [rad/s] and zeta, checked, or the figure's 6 rad/s and 0.7."""
+    return omega_option(omega, 6.0), zeta_option(zeta, 0.7)
+
+
+def _gains(omega, zeta):
+    """k'_p = omega^2, k'_v = 2 zeta omega on each joint (7.27, 7.28)."""
+    return np.full(2, omega**2), np.full(2, 2 * zeta * omega)
+
+
+def _trajectory():
+    """q_d(t): the quintic from Q_START to Q_GOAL in T_MOVE."""
+    return quintic_segment(0.0, T_MOVE, Q_START, Q_GOAL)
+
+
+def _perfect_loop(kp, kv, trajectory):
+    """Computed torque with a perfect model: the figure's Diagram."""
+    return build_computed_torque_loop(plant_params=dict(damping=DAMPING), kp=kp, kv=kv,
+                                      desired=trajectory, name="Fig 7.19 computed torque")
+
+
+def diagram(omega=None, zeta=None):
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run`.
+
+    Returns:
+        The Diagram of computed torque with a perfect model.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return _perfect_loop(*_gains(*_design(omega, zeta)), _trajectory()).diagram
+
+
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Computed torque with a perfect and a wrong model, against (7.65-7.68) and Drake's controller."""
     duration = duration_or_default(duration, FIGURE.default_duration)
-    omega = omega_option(omega, 6.0)
-    zeta = zeta_option(zeta, 0.7)
-    kp, kv = np.full(2, omega**2), np.full(2, 2 * zeta * omega)
-    trajectory = quintic_segment(0.0, T_MOVE, Q_START, Q_GOAL)
+    omega, zeta = _design(omega, zeta)
+    kp, kv = _gains(omega, zeta)
+    trajectory = _trajectory()
     plant_params = dict(damping=DAMPING)
-    perfect = build_computed_torque_loop(plant_params=plant_params, kp=kp, kv=kv,
-                                         desired=trajectory, name="Fig 7.19 computed torque")
+    perfect = _perfect_loop(kp, kv, trajectory)
     wrong = build_computed_torque_loop(plant_params=plant_params, kp=kp, kv=kv,
                                        mass_scale=MASS_SCALE, include_damping=False,
                                        desired=trajectory,
@@ -177,4 +211,4 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_19", number="7.19", title="Joint-space dynamic control (computed torque)",
     section="7.6", equations=("7.63", "7.64", "7.65", "7.66", "7.67", "7.68"),
-    run=run, options=("omega", "zeta"), default_duration=3.0))
+    run=run, options=("omega", "zeta"), default_duration=3.0, diagram=diagram))

@@ -25,7 +25,7 @@ from ..plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
 
-__all__ = ["FIGURE", "FRICTION", "build", "run"]
+__all__ = ["FIGURE", "FRICTION", "build", "diagram", "run"]
 
 MASS = 2.0  # kg
 FRICTION = FrictionModel(viscous=0.8, coulomb=1.5, smoothing_velocity=1e-2)
@@ -43,6 +43,26 @@ def build(omega: float, zeta: float, *, compensate_friction: bool = True):
         friction_estimate=FRICTION if compensate_friction else None, desired=GOAL)
 
 
+def _design(omega, zeta):
+    """The options omega [rad/s] and zeta, checked, or the figure's 4 rad/s and 0.7."""
+    return omega_option(omega, 4.0), zeta_option(zeta, 0.7)
+
+
+def diagram(omega=None, zeta=None):
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run`.
+
+    Returns:
+        The Diagram of the friction-compensated loop.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return build(*_design(omega, zeta)).diagram
+
+
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Simulates the compensated and uncompensated loops; compares with their predictions.
 
@@ -58,8 +78,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration or omega, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
-    omega = omega_option(omega, 4.0)
-    zeta = zeta_option(zeta, 0.7)
+    omega, zeta = _design(omega, zeta)
     kp1, kv1 = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
     loop = build(omega, zeta)
     bare = build(omega, zeta, compensate_friction=False)
@@ -115,4 +134,4 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_11", number="7.11", title="Nonlinear control of a mass with friction: f = m^ f' + b^(x')",
     section="7.3.1", equations=("7.29", "7.30", "7.31", "7.32", "7.33", "7.34"),
-    run=run, options=("omega", "zeta"), default_duration=4.0))
+    run=run, options=("omega", "zeta"), default_duration=4.0, diagram=diagram))

@@ -42,7 +42,7 @@ from ..two_link import two_link_position
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default, omega_option, zeta_option
 
-__all__ = ["FIGURE", "build_two_link", "build_seven_dof", "design_poles", "run",
+__all__ = ["FIGURE", "build_two_link", "build_seven_dof", "design_poles", "diagram", "run",
            "singular_pass"]
 
 PLANE_TASK = OperationalTask(axes=("x", "z"))
@@ -136,6 +136,29 @@ def build_seven_dof(duration, posture_swing, *, with_replay=False):
     return loop.build(plant), replay
 
 
+def _design(omega, zeta):
+    """The two-link task's per-axis (omega, zeta) from the options, checked.
+
+    x at omega (default 8 rad/s), z at :data:`OMEGA_RATIO` times it; zeta (default 0.5) on both.
+    """
+    return omega_option(omega, 8.0) * OMEGA_RATIO, zeta_option(zeta, 0.5) * np.ones(2)
+
+
+def diagram(omega=None, zeta=None):
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run`.
+
+    Returns:
+        The Diagram of Fig 7.21 on the vertical two-link arm.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return build_two_link(*_design(omega, zeta)).diagram
+
+
 def singular_pass(r0=0.01):
     """The horizontal two-link arm driven out to x = 2 m (stretched, q2 = 0) and back."""
     loop = LoopBuilder("two-link arm through its stretched singularity")
@@ -184,8 +207,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         The :class:`~drake_manip.figures.FigureRun`.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
-    omega = omega_option(omega, 8.0) * OMEGA_RATIO
-    zeta = zeta_option(zeta, 0.5) * np.ones(2)
+    omega, zeta = _design(omega, zeta)
     kp, kv = omega**2, 2 * zeta * omega
     loop = build_two_link(omega, zeta)
     path, p0 = loop.info["path"], loop.info["p0"]
@@ -312,4 +334,4 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_21", number="7.21", title="Operational space dynamic control",
     section="7.7", equations=("7.75", "7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
-    run=run, options=("omega", "zeta"), default_duration=2.0))
+    run=run, options=("omega", "zeta"), default_duration=2.0, diagram=diagram))

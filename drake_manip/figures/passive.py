@@ -29,7 +29,7 @@ from ..plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default
 
-__all__ = ["EXAMPLE", "FIGURE", "KINDS", "build", "run"]
+__all__ = ["EXAMPLE", "FIGURE", "KINDS", "build", "diagram", "run"]
 
 EXAMPLE = dict(m=2.0, b=4.8, k=8.0)
 """The text's example (section 7.2.2)."""
@@ -60,6 +60,15 @@ def build(b: float, *, m: float = EXAMPLE["m"], k: float = EXAMPLE["k"]):
     """
     return build_one_dof_loop(name=f"mass-spring-damper m={m:g} b={b:g} k={k:g}", controller=None,
                               plant_params=dict(mass=m, damping=b, stiffness=k))
+
+
+def diagram():
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Returns:
+        The Diagram of the text's example, m = 2, b = 4.8, k = 8.
+    """
+    return build(EXAMPLE["b"], m=EXAMPLE["m"], k=EXAMPLE["k"]).diagram
 
 
 def run(duration=None) -> FigureRun:
@@ -145,4 +154,4 @@ FIGURE = register(Figure(
     name="fig7_05", number="7.5-7.8",
     title="Passive mass-spring and mass-spring-damper responses (m = 2, b = 4.8, k = 8)",
     section="7.2", equations=("7.4", "7.5", "7.7", "7.9", "7.11", "7.12", "7.14"),
-    run=run, options=(), default_duration=10.0))
+    run=run, options=(), default_duration=10.0, diagram=diagram))

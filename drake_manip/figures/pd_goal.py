@@ -32,7 +32,7 @@ from ..plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, omega_option, zeta_option
 
-__all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "run"]
+__all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "diagram", "run"]
 
 MASS = 2.0  # kg
 GOAL = 1.0  # m
@@ -63,6 +63,26 @@ def design_poles(omega: float, zeta: float) -> np.ndarray:
     return np.sort_complex(np.array([-zeta * omega + omega * root, -zeta * omega - omega * root]))
 
 
+def _design(omega, zeta):
+    """The options omega [rad/s] and zeta, checked, or the figure's 4 rad/s and 0.5."""
+    return omega_option(omega, 4.0), zeta_option(zeta, 0.5)
+
+
+def diagram(omega=None, zeta=None):
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run`.
+
+    Returns:
+        The Diagram of the PD goal loop.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return build(*_design(omega, zeta)).diagram
+
+
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Simulates the PD goal response and the spring-only response; compares with (7.16, 7.22).
 
@@ -78,8 +98,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration or omega, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
-    omega = omega_option(omega, 4.0)
-    zeta = zeta_option(zeta, 0.5)
+    omega, zeta = _design(omega, zeta)
     loop = build(omega, zeta)
     spring = build(omega, zeta, spring_only=True)
     kp, kv = loop.info["kp"], loop.info["kv"]
@@ -147,4 +166,4 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_09", number="7.9", title="Simple goal control with PD (passive behaviour)",
     section="7.3", equations=("7.15", "7.16", "7.20", "7.21", "7.22", "7.23", "7.24", "7.25", "7.26"),
-    run=run, options=("omega", "zeta"), default_duration=6.0))
+    run=run, options=("omega", "zeta"), default_duration=6.0, diagram=diagram))

@@ -34,7 +34,7 @@ from ..two_link import two_link_jacobian, two_link_position, two_link_terms
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default
 
-__all__ = ["FIGURE", "build_two_link", "build_seven_dof", "rest_point", "run"]
+__all__ = ["FIGURE", "build_two_link", "build_seven_dof", "diagram", "rest_point", "run"]
 
 KP, KV = 60.0, 8.0  # N/m, N s/m
 GOAL = np.array([0.6, 1.2])  # (x, z) of the vertical two-link arm [m]
@@ -87,6 +87,15 @@ def build_seven_dof(*, with_replay=True):
     loop.log("V_goal", jt.get_output_port_goal_potential(), ["V_goal"])
     replay = Replay(loop.builder, scene_graph) if with_replay else None
     return loop.build(plant), replay
+
+
+def diagram():
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Returns:
+        The Diagram of Fig 7.2 on the two-link arm, gravity compensated.
+    """
+    return build_two_link(gravity_compensation=True).diagram
 
 
 def rest_point(q_guess, *, kp=KP, goal=GOAL, iterations=50):
@@ -217,4 +226,4 @@ def run(duration=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_02", number="7.2", title="End-effector potential field through the Jacobian transpose",
     section="7.7", equations=("7.69", "7.70", "7.71", "7.72", "7.73", "7.74"),
-    run=run, options=(), default_duration=6.0))
+    run=run, options=(), default_duration=6.0, diagram=diagram))

@@ -46,9 +46,9 @@ from ..two_link import two_link_jacobian, two_link_position
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import duration_or_default, omega_option, zeta_option
 
-__all__ = ["FIGURE_7_3", "FIGURE_7_4", "METHODS", "build_task_loop", "dls_gain_bound",
-           "path_error", "run_7_3", "run_7_4", "simulate_task_loop", "singular_commands",
-           "singular_line", "straight_line"]
+__all__ = ["FIGURE_7_3", "FIGURE_7_4", "METHODS", "build_task_loop", "diagram_7_3", "diagram_7_4",
+           "dls_gain_bound", "path_error", "run_7_3", "run_7_4", "simulate_task_loop",
+           "singular_commands", "singular_line", "straight_line"]
 
 METHODS = ("inverse_kinematics", "resolved_rate", "drake_diff_ik")
 """Task transformations :func:`build_task_loop` builds."""
@@ -189,14 +189,55 @@ def _draw_arm(ax, q, params, label):
             linewidth=1.0, markersize=3, label=label)
 
 
+def _design(omega, zeta):
+    """The joint servo's options omega [rad/s] and zeta, checked, or 20 rad/s and 1."""
+    return omega_option(omega, 20.0), zeta_option(zeta, 1.0)
+
+
+def _line():
+    """The figures' straight line: ``(params, p0, p1, path)``, p0 and p1 in the arm's plane."""
+    params = make_plant("two_link_arm")[1].params
+    p0, p1 = _start_and_end(params)
+    return params, p0, p1, straight_line(_world(p0), _world(p1), T_MOVE)
+
+
+def diagram_7_3(omega=None, zeta=None):
+    """The Diagram :func:`run_7_3` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run_7_3`.
+
+    Returns:
+        The Diagram of control with inverse kinematics along the straight line.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    omega, zeta = _design(omega, zeta)
+    return build_task_loop("inverse_kinematics", _line()[3], omega=omega, zeta=zeta).diagram
+
+
+def diagram_7_4(omega=None, zeta=None):
+    """The Diagram :func:`run_7_4` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run_7_4`.
+
+    Returns:
+        The Diagram of resolved motion rate control along the straight line.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    omega, zeta = _design(omega, zeta)
+    return build_task_loop("resolved_rate", _line()[3], omega=omega, zeta=zeta).diagram
+
+
 def run_7_3(duration=None, omega=None, zeta=None) -> FigureRun:
     """Control with inverse kinematics (Fig 7.3): a straight end-effector line."""
     duration = duration_or_default(duration, FIGURE_7_3.default_duration)
-    omega = omega_option(omega, 20.0)
-    zeta = zeta_option(zeta, 1.0)
-    params = make_plant("two_link_arm")[1].params
-    p0, p1 = _start_and_end(params)
-    path = straight_line(_world(p0), _world(p1), T_MOVE)
+    omega, zeta = _design(omega, zeta)
+    params, p0, p1, path = _line()
     loop = build_task_loop("inverse_kinematics", path, omega=omega, zeta=zeta)
     result, context = simulate_task_loop(loop, duration)
     commanded = _plane(result, params, "desired")
@@ -310,11 +351,8 @@ def singular_commands(result, params, *, damping, threshold):
 def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
     """Resolved motion rate control (Fig 7.4) against inverse kinematics and Drake's differential IK."""
     duration = duration_or_default(duration, FIGURE_7_4.default_duration)
-    omega = omega_option(omega, 20.0)
-    zeta = zeta_option(zeta, 1.0)
-    params = make_plant("two_link_arm")[1].params
-    p0, p1 = _start_and_end(params)
-    path = straight_line(_world(p0), _world(p1), T_MOVE)
+    omega, zeta = _design(omega, zeta)
+    params, p0, p1, path = _line()
     results, errors = {}, {}
     loops = {}
     for method in METHODS:
@@ -376,9 +414,9 @@ def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE_7_3 = register(Figure(
     name="fig7_03", number="7.3", title="Control with inverse kinematics",
     section="7.1", equations=(), run=run_7_3, options=("omega", "zeta"),
-    default_duration=3.0))
+    default_duration=3.0, diagram=diagram_7_3))
 
 FIGURE_7_4 = register(Figure(
     name="fig7_04", number="7.4", title="Resolved motion rate control (linearized kinematics)",
     section="7.1", equations=("7.1", "7.2"), run=run_7_4, options=("omega", "zeta"),
-    default_duration=3.0))
+    default_duration=3.0, diagram=diagram_7_4))

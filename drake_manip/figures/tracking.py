@@ -30,7 +30,7 @@ from ..trajectories import quintic_segment
 from . import Comparison, Figure, FigureRun, register
 from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
 
-__all__ = ["FIGURE", "build", "quintic_acceleration", "run"]
+__all__ = ["FIGURE", "build", "diagram", "quintic_acceleration", "run"]
 
 MASS = 2.0  # kg
 DAMPING = 0.5  # N s/m, the joint's viscous friction
@@ -61,6 +61,26 @@ def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bo
         feedforward=feedforward)
 
 
+def _design(omega, zeta):
+    """The options omega [rad/s] and zeta, checked, or the figure's 6 rad/s and 1."""
+    return omega_option(omega, 6.0), zeta_option(zeta, 1.0)
+
+
+def diagram(omega=None, zeta=None):
+    """The Diagram :func:`run` returns, built without simulating it.
+
+    Args:
+        omega, zeta: As :func:`run`.
+
+    Returns:
+        The Diagram of tracking with a perfect model.
+
+    Raises:
+        ValueError: A non-positive omega, a negative zeta.
+    """
+    return build(*_design(omega, zeta)).diagram
+
+
 def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Simulates tracking from zero and non-zero initial error, without feed-forward, with m^ = 1.2 m.
 
@@ -76,8 +96,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         ValueError: A non-positive duration or omega, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
-    omega = omega_option(omega, 6.0)
-    zeta = zeta_option(zeta, 1.0)
+    omega, zeta = _design(omega, zeta)
     kp1, kv1 = unit_mass_gains(omega, zeta)
     runs = {
         "tracking": (build(omega, zeta), 0.0),
@@ -150,4 +169,4 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_12", number="7.12", title="Trajectory tracking with acceleration feed-forward",
     section="7.3.2", equations=("7.35", "7.36", "7.37", "7.65"),
-    run=run, options=("omega", "zeta"), default_duration=4.0))
+    run=run, options=("omega", "zeta"), default_duration=4.0, diagram=diagram))
