@@ -3,7 +3,7 @@
 
 :func:`figure_diagram` returns the Diagram of a
 :class:`~drake_manip.figures.Figure` without simulating it for its full
-duration: through the figure's ``build(**options)`` when it has one, else from
+duration: through the figure's ``diagram(**options)`` when it has one, else from
 a run of :data:`PREVIEW_DURATION` seconds.  :func:`export_figure_diagram`
 writes it as DOT, SVG or PNG with :mod:`drake_manip.graphviz`, and
 :func:`leaf_system_names` lists the blocks a picture of it must show.

@@ -89,3 +89,10 @@ def test_scripts_are_thin(script, name):
     text = (ROOT / "diagrams" / script).read_text()
     assert f'get_figure("{name}")' in text and "run_figure" in text
     assert len(text.splitlines()) < 45
+
+
+def test_a_run_too_short_to_slide_is_refused_by_name():
+    from drake_manip.figures.hybrid_force import run
+
+    with pytest.raises(ValueError, match=r"duration must be at least 1.3 s for fig7_28: .* from t = 1.2 s"):
+        run(duration=0.5)  # slide at 0.9 s + settle 6 / (zeta omega) = 0.3 s, plus 0.1 s of sliding

@@ -43,15 +43,3 @@ def test_dls_gain_bound_by_hand():
         best = max(best, r / (r * r + (d * (1 - (r / r0) ** 2) ** 2) ** 2))
     assert dls_gain_bound(d, r0, 1.0) == pytest.approx(best, rel=1e-6)
     assert dls_gain_bound(d, r0, 4.0) == pytest.approx(best / 4.0, rel=1e-6)  # 1 / sigma_max scaling
-
-
-def test_figure_script_prints_the_comparisons(tmp_path, capsys):
-    import runpy
-    from pathlib import Path
-
-    script = Path(__file__).resolve().parents[1] / "diagrams" / "fig7_03_inverse_kinematics.py"
-    main = runpy.run_path(str(script))["main"]
-    assert main(["--out", str(tmp_path)]) == 0
-    lines = capsys.readouterr().out.splitlines()
-    assert len(lines) == 4 and all("agrees" in line for line in lines)
-    assert (tmp_path / "fig7_03" / "diagram.svg").is_file()

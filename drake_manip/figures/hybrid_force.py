@@ -60,6 +60,7 @@ INTEGRAL_LIMIT = 0.5 * DESIRED_FORCE / KI  # N s: the integral adds at most F_d 
 OMEGA, ZETA = 20.0, 1.0  # motion servo
 Z_START, SPEED = 0.35, -0.25  # m, m/s along the wall
 T_PRESS, T_ACCEL, T_CRUISE = 0.5, 0.4, 2.0  # s
+MEASURED_SLIDE = 0.1  # s: the shortest stretch of steady sliding a run must contain
 GAP = 0.002  # m between tool and wall at t = 0
 HYBRID_TASK = HybridTask.surface(normal=[1.0, 0.0, 0.0], tangents=[[0.0, 0.0, 1.0]])
 """Rows (z, x): z motion controlled, x (into the wall) force controlled."""
@@ -188,12 +189,22 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 
     Returns:
         The :class:`~drake_manip.figures.FigureRun`.
+
+    Raises:
+        ValueError: A duration too short to contain steady sliding, a
+            non-positive omega, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega = omega_option(omega, OMEGA)
     zeta = zeta_option(zeta, ZETA)
     _, window = slide()
     settle = 6.0 / (zeta * omega)  # the servo's transient from the start of the cruise
+    measured_from = window[0] + settle
+    if duration < measured_from + MEASURED_SLIDE:
+        raise ValueError(
+            f"duration must be at least {measured_from + MEASURED_SLIDE:.3g} s for {FIGURE.name}: "
+            f"the force is measured while the tool slides, from t = {measured_from:.3g} s, "
+            f"got {duration:g} s")
     results, comparisons, series = {}, [], {}
     q0 = start_configuration()
     for key, ki in (("proportional", 0.0), ("integral", KI)):
