@@ -235,7 +235,10 @@ def _bdsim_lines(sec):
               f"times over {sec['duration']:g} s (closed-form e'' + k_v e' + k_p e = 0; a Drake RK5 run at "
               f"accuracy 1e-12 differs from it by {sec['reference_check']:.1e} rad). Each simulator and "
               "method runs at the loosest tolerance of a ladder (1e-2 ... 1e-11; bdsim rtol = atol) that "
-              "meets the limit; the fastest passing setting of each is compared.", "",
+              "meets the limit, and Drake's RK5 also without error control at the fewest equal steps per "
+              "sample interval (1, 2, 3, 4, 5, 6, 8, ...; a Drake run stops at every sample time, scipy "
+              "interpolates its dense output there) that meets it; the fastest passing setting of each "
+              "is compared.", "",
               "| simulator | setting | median wall [ms] | spread | max error [rad] | derivative evaluations "
               "| wall per evaluation [us] |", "|---|---|---|---|---|---|---|"]
     for key, c in sec["candidates"].items():

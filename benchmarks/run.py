@@ -49,6 +49,7 @@ class Config:
         bdsim_repetitions: Timed repetitions there.
         accuracy_limit: Largest allowed error against the reference, rad.
         ladder: Tolerances tried for equal accuracy, loosest first.
+        fixed_steps: Fixed steps per sample interval tried for equal accuracy, fewest first.
         profile_duration: Simulated time of each profile, s.
         profile_top: Functions listed per profile.
         write_profiles: Write the profile texts to ``profiles/``.
@@ -64,6 +65,7 @@ class Config:
     bdsim_repetitions: int = 5
     accuracy_limit: float = 1e-6
     ladder: tuple = accuracy.LADDER
+    fixed_steps: tuple = accuracy.FIXED_STEPS
     profile_duration: float = 3.0
     profile_top: int = 10
     write_profiles: bool = True
@@ -73,8 +75,8 @@ CONFIGS = {
     "full": Config(),
     "quick": Config(name="quick", duration=0.02, repetitions=2, warmup=0, lever_duration=0.02,
                     scaling_duration=0.02, bdsim_duration=0.2, bdsim_repetitions=2,
-                    accuracy_limit=1e-3, ladder=(1e-2, 1e-4, 1e-6), profile_duration=0.02,
-                    profile_top=5, write_profiles=False),
+                    accuracy_limit=1e-3, ladder=(1e-2, 1e-4, 1e-6), fixed_steps=(1, 4),
+                    profile_duration=0.02, profile_top=5, write_profiles=False),
 }
 
 SECTIONS = ("controllers", "operational_space", "bdsim", "scaling", "levers", "profile")

@@ -15,8 +15,8 @@ from . import accuracy, timing
 from .levers import LEVERS, lever_factory
 from .tasks import ArmSpec, TrackingTask, arm_with_dofs, build_loop, two_link_arm
 from .variants import (OSC_CIRCLE, OSC_TWO_LINK_POSTURE, cpp_computed_torque,
-                       drake_inverse_dynamics, ours_computed_torque, ours_operational_space,
-                       python_servo_cpp_inverse_dynamics)
+                       drake_inverse_dynamics, nested_parts_computed_torque, ours_computed_torque,
+                       ours_operational_space, python_servo_cpp_inverse_dynamics)
 
 __all__ = ["DRAKE", "OPEN", "OURS_CT", "OURS_OSC", "REST", "arms", "bdsim_section", "controllers_section",
            "levers_section", "operational_space_section", "scaling_section"]
@@ -29,6 +29,7 @@ OURS_CT_SAMPLED = "ours: ComputedTorqueController, sampled at 1 kHz"
 PY_CT = "Python computed torque, one LeafSystem (benchmarks.levers)"
 CPP_CT = "Drake primitives: MatrixGain servo + C++ InverseDynamics"
 PY_SERVO_CPP_ID = "ours: UnitMassServo + C++ InverseDynamics"
+NESTED_CT = "ours: LinearUnitMassServo + JointSpaceDecoupling (nested Diagrams)"
 OURS_OSC = "ours: OperationalSpaceController"
 OSC_TRACKING_LIMIT = 0.05
 """Largest final task error (m, rad) for an operational-space run to count as tracking.
@@ -39,6 +40,8 @@ orientation at 1 kHz, 1e-3 rad at 10 kHz), so this only rejects a run that lost 
 
 DRAKE_SCHEMES = ("runge_kutta3", "bogacki_shampine3", "runge_kutta5")
 """Drake's error-controlled explicit integrators tried at equal accuracy."""
+DRAKE_FIXED_STEP_SCHEMES = ("runge_kutta5",)
+"""Drake's integrators also tried without error control (fixed step) at equal accuracy."""
 BDSIM_SOLVERS = ("RK45", "DOP853", "LSODA")
 """scipy solve_ivp methods tried for bdsim at equal accuracy."""
 
@@ -113,6 +116,7 @@ def controllers_section(cfg) -> dict:
                 factories[OURS_CT_SAMPLED] = (ct_sampled, ct_reason)
             factories[PY_CT] = (lever_factory(), None)
             factories[PY_SERVO_CPP_ID] = (python_servo_cpp_inverse_dynamics, None)
+            factories[NESTED_CT] = (nested_parts_computed_torque, None)
             factories[CPP_CT] = (cpp_computed_torque, None)
             loops, missing = _variant_table(factories, task, time_step)
             samples, finals = _measure(loops, cfg.duration, cfg, seed=dofs)
@@ -322,14 +326,28 @@ def bdsim_section(cfg) -> dict:
     for name, loop in loops.items():
         settings[name] = accuracy.drake_settings(loop, times, limit=cfg.accuracy_limit,
                                                  ladder=cfg.ladder, schemes=DRAKE_SCHEMES)
+        settings[name].update(accuracy.drake_fixed_step_settings(
+            loop, times, limit=cfg.accuracy_limit, schemes=DRAKE_FIXED_STEP_SCHEMES,
+            steps=cfg.fixed_steps))
     result["settings"] = settings
     from pydrake.systems.analysis import SimulatorConfig
 
     runs, errors, evaluations = {}, {}, {}
+    interval = float(times[1] - times[0])
 
-    def drake_run(loop, scheme, tol, key):
-        config = SimulatorConfig(integration_scheme=scheme, accuracy=tol)
+    def drake_config(method, found):
+        if method.endswith(" fixed step"):
+            scheme = method[: -len(" fixed step")]
+            return SimulatorConfig(**accuracy.fixed_step_config(scheme, interval, found["tolerance"]))
+        return SimulatorConfig(integration_scheme=method, accuracy=found["tolerance"])
 
+    def setting_label(method, found):
+        if method.endswith(" fixed step"):
+            return (f"{method[: -len(' fixed step')]}, fixed step {found['step']:.4g} s "
+                    f"({found['tolerance']} per sample interval)")
+        return f"{method} at {found['tolerance']:g}"
+
+    def drake_run(loop, config, key):
         def run():
             wall, cpu, q = loop.sampled_run(times, config)
             errors.setdefault(key, []).append(accuracy.max_error(q, task, times))
@@ -350,10 +368,13 @@ def bdsim_section(cfg) -> dict:
         for method, found in per_method.items():
             if found["tolerance"] is None:
                 continue
-            key = f"{simulator} | {method} at {found['tolerance']:g}"
+            if simulator == "bdsim":
+                key = f"{simulator} | {method} at {found['tolerance']:g}"
+                runs[key] = bdsim_run(method, found["tolerance"], key)
+            else:
+                key = f"{simulator} | {setting_label(method, found)}"
+                runs[key] = drake_run(loops[simulator], drake_config(method, found), key)
             owner[key] = simulator
-            runs[key] = (bdsim_run(method, found["tolerance"], key) if simulator == "bdsim"
-                         else drake_run(loops[simulator], method, found["tolerance"], key))
     samples = timing.interleaved(runs, repetitions=cfg.bdsim_repetitions, warmup=cfg.warmup,
                                  seed=300)
     candidates = {}

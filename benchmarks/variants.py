@@ -17,8 +17,9 @@ from pydrake.systems.primitives import (ConstantVectorSource, MatrixGain, Multip
 
 from .tasks import ArmSpec, drake_inverse_dynamics, make_arm_plant
 
-__all__ = ["OSC_CIRCLE", "cpp_computed_torque", "drake_inverse_dynamics", "ours_computed_torque",
-           "OSC_TWO_LINK_POSTURE", "ours_operational_space", "python_servo_cpp_inverse_dynamics"]
+__all__ = ["OSC_CIRCLE", "cpp_computed_torque", "drake_inverse_dynamics", "nested_parts_computed_torque",
+           "ours_computed_torque", "OSC_TWO_LINK_POSTURE", "ours_operational_space",
+           "python_servo_cpp_inverse_dynamics"]
 
 OSC_CIRCLE = {"radius": 0.1, "period": 2.0}
 """The operational-space task: the end effector circles (radius m, period s) from its start."""
@@ -84,6 +85,29 @@ def cpp_computed_torque(control_plant, task):
 def python_servo_cpp_inverse_dynamics(control_plant, task):
     """drake_manip's ``UnitMassServo`` (Python) feeding Drake's C++ ``InverseDynamics``."""
     return _decoupled_diagram(control_plant, task, "python")
+
+
+def nested_parts_computed_torque(control_plant, task):
+    """drake_manip's parts as nested Diagrams: ``LinearUnitMassServo`` -> ``JointSpaceDecoupling``.
+
+    The same Drake blocks as ``ComputedTorqueController`` (which lays them out in its own
+    Diagram), one Diagram level deeper: measures what a nested Diagram costs.
+    """
+    from drake_manip.decoupling import JointSpaceDecoupling
+    from drake_manip.servo import LinearUnitMassServo
+
+    builder = DiagramBuilder()
+    servo = builder.AddNamedSystem("servo", LinearUnitMassServo(
+        control_plant.num_velocities(), kp=task.kp, kv=task.kv))
+    decoupling = builder.AddNamedSystem("decoupling", JointSpaceDecoupling(control_plant))
+    builder.ExportInput(servo.get_input_port_estimated_state(), "estimated_state")
+    builder.ConnectInput("estimated_state", decoupling.get_input_port_estimated_state())
+    builder.ExportInput(servo.get_input_port_desired_state(), "desired_state")
+    builder.ExportInput(servo.get_input_port_desired_acceleration(), "desired_acceleration")
+    builder.Connect(servo.get_output_port_commanded_acceleration(),
+                    decoupling.get_input_port_commanded_acceleration())
+    builder.ExportOutput(decoupling.get_output_port_generalized_force(), "generalized_force")
+    return builder.Build()
 
 
 def _index_map(plant, instance):

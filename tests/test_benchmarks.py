@@ -9,12 +9,14 @@ import json
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import SimulatorConfig
 
 from benchmarks import accuracy, report, run, sections, timing
 from benchmarks.levers import LEVERS, LeverComputedTorque, lever_factory
 from benchmarks.tasks import (TrackingTask, build_loop, desired_from_drake, drake_inverse_dynamics,
                               make_arm_plant, two_link_arm)
-from benchmarks.variants import cpp_computed_torque, python_servo_cpp_inverse_dynamics
+from benchmarks.variants import (cpp_computed_torque, nested_parts_computed_torque,
+                                 python_servo_cpp_inverse_dynamics)
 
 DEV_SECTIONS = ("controllers", "operational_space", "scaling", "levers", "profile")
 
@@ -157,7 +159,7 @@ def _torque(system, plant_context_values, task):
     return system.GetOutputPort("generalized_force").Eval(context)
 
 
-@pytest.mark.parametrize("variant", list(LEVERS) + ["cpp", "python servo"])
+@pytest.mark.parametrize("variant", list(LEVERS) + ["cpp", "python servo", "nested parts"])
 def test_benchmark_controllers_compute_drakes_torque(task, variant):
     plant = make_arm_plant(task.arm)
     drake = drake_inverse_dynamics(plant, task)
@@ -165,6 +167,8 @@ def test_benchmark_controllers_compute_drakes_torque(task, variant):
         system = cpp_computed_torque(plant, task)
     elif variant == "python servo":
         system = python_servo_cpp_inverse_dynamics(plant, task)
+    elif variant == "nested parts":
+        system = nested_parts_computed_torque(plant, task)
     else:
         system = lever_factory(**LEVERS[variant])(plant, task)
     rng = np.random.default_rng(3)
@@ -214,6 +218,20 @@ def test_loosest_passing_tolerance():
     assert found["tolerance"] == 1e-6 and found["error"] == pytest.approx(1e-5)
     assert [t for t, _ in found["tried"]] == [1e-3, 1e-5, 1e-6]
     assert accuracy.loosest_passing(lambda tol: 1.0, limit=1e-5, ladder=(1e-3,))["tolerance"] is None
+
+
+def test_fixed_step_config_takes_exactly_the_steps_per_sample_interval(task):
+    """Drake's RK5 without error control: k equal steps per interval, no rounding-error step."""
+    loop = build_loop(task, drake_inverse_dynamics, time_step=0.0, name="drake")
+    times = accuracy.sample_times(0.5, 6)
+    for k in (3, 4):
+        config = SimulatorConfig(**accuracy.fixed_step_config("runge_kutta5", 0.1, k))
+        loop.sampled_run(times, config)
+        assert loop.last_stats["steps"] == 5 * k
+    found = accuracy.drake_fixed_step_settings(loop, times, limit=1e-4, steps=(1, 4, 8))
+    entry = found["runge_kutta5 fixed step"]
+    assert entry["tolerance"] in (1, 4, 8) and entry["step"] == pytest.approx(0.1 / entry["tolerance"])
+    assert entry["error"] <= 1e-4
 
 
 # --- bad arguments ----------------------------------------------------------------------------
