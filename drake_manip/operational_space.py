@@ -390,14 +390,16 @@ class _Law:
         diag = Lambda_inv.diagonal().tolist()
         L2 = d2 = None
         if self.blocks is not None:  # axis-aligned rotational and translational rows
-            L2 = self._rotation_scale_squared(diag)
+            s_rot, s_trans = sum(self.pick_rot(diag)), sum(self.pick_trans(diag))
+            if s_rot > 0.0 and s_trans > 0.0:
+                L2 = (s_trans * self.n_rot) / (s_rot * self.n_trans)
         elif self.mixed:
             d2 = self._scaling(np.array(diag)) ** 2
         if min(diag) > 0.0:
             inverse = _linalg.inv(Lambda_inv)
             inv_diag = inverse.diagonal().tolist()
-            if L2 is not None:
-                trace = L2 * sum(self.pick_rot(diag)) + sum(self.pick_trans(diag))
+            if L2 is not None:  # tr(D A D) = L^2 s_rot + s_trans
+                trace = L2 * s_rot + s_trans
                 inv_trace = sum(self.pick_rot(inv_diag)) / L2 + sum(self.pick_trans(inv_diag))
             elif d2 is not None:
                 trace = float(d2 @ np.array(diag))

@@ -66,6 +66,28 @@ def _rotation_vector_floats(w: float, x: float, y: float, z: float) -> tuple:
     return (k * x, k * y, k * z)
 
 
+def _quaternion_floats(R) -> tuple:
+    """(w, x, y, z) of a rotation matrix given as three rows of Python floats (either sign).
+
+    The largest of 1 + tr R and 1 + 2 R_ii - tr R picks the component
+    computed by a square root (Shepperd's method), so no division is by a
+    small number.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R[0][:3], R[1][:3], R[2][:3]
+    tr = r00 + r11 + r22
+    if tr >= r00 and tr >= r11 and tr >= r22:
+        s = 2.0 * math.sqrt(1.0 + tr)
+        return (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
+    if r00 >= r11 and r00 >= r22:
+        s = 2.0 * math.sqrt(1.0 + 2.0 * r00 - tr)
+        return ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
+    if r11 >= r22:
+        s = 2.0 * math.sqrt(1.0 + 2.0 * r11 - tr)
+        return ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
+    s = 2.0 * math.sqrt(1.0 + 2.0 * r22 - tr)
+    return ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
+
+
 def _relative_rotation_vector_floats(q_WE, q_WD) -> tuple:
     """:func:`relative_rotation_vector` on sequences of Python floats, as a tuple of three floats."""
     w1, x1, y1, z1 = q_WE

@@ -51,7 +51,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ._checks import check_sampling_period
 from .control_model import ControlModel, check_control_model
-from .orientation import _relative_rotation_vector_floats, relative_rotation_vector
+from .orientation import _quaternion_floats, _relative_rotation_vector_floats, relative_rotation_vector
 from .servo import servo_gains
 
 __all__ = [
@@ -260,6 +260,7 @@ class TaskFrame:
         self.world = plant.world_frame()
         self.point = np.asarray(task.point)
         self.has_point = bool(np.any(self.point != 0.0))
+        self.point_floats = tuple(self.point.tolist())
         S = task.selection
         self.S = S
         m = task.num_axes
@@ -324,10 +325,16 @@ class TaskFrame:
             raise RuntimeError(
                 "X_WE_desired must start with a nonzero quaternion (qw, qx, qy, qz), "
                 f"got {[wd, xd, yd, zd]}")
-        e = list(_relative_rotation_vector_floats(X.rotation().ToQuaternion().wxyz().tolist(),
+        R = X.GetAsMatrix34().tolist()  # [R_WE | p_WE], one call
+        e = list(_relative_rotation_vector_floats(_quaternion_floats(R),
                                                   (wd / n, xd / n, yd / n, zd / n)))
-        p = (X.multiply(self.point) if self.has_point else X.translation()).tolist()
-        e += (p[0] - px, p[1] - py, p[2] - pz)
+        if self.has_point:
+            a, b, c = self.point_floats
+            e += (R[0][3] + R[0][0] * a + R[0][1] * b + R[0][2] * c - px,
+                  R[1][3] + R[1][0] * a + R[1][1] * b + R[1][2] * c - py,
+                  R[2][3] + R[2][0] * a + R[2][1] * b + R[2][2] * c - pz)
+        else:
+            e += (R[0][3] - px, R[1][3] - py, R[2][3] - pz)
         return e
 
     def errors(self, X, J6, v, x_desired, V_desired=None):
@@ -335,6 +342,8 @@ class TaskFrame:
         V6 = J6 @ v
         if V_desired is not None:
             V6 -= V_desired
+        if self.full:
+            return self.spatial_error(X, x_desired), V6
         return self.select(self.spatial_error(X, x_desired)), self.select(V6)
 
 
