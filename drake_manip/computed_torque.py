@@ -141,11 +141,12 @@ class ComputedTorqueController(Diagram):
             ``integral_limit`` is not given (default True; False lets the
             integral grow while the actuators saturate, for comparison).
         sampling_period: None for a continuous law; else the period [s] at
-            which tau is computed and held.  The decoupling is the sampled
-            block: at each sample it evaluates the servo's tau' of the current
-            state, so the sampled law has no extra delay; the servo itself
-            stays continuous (a PID integral is continuous state, as in
-            Drake's ``InverseDynamicsController``).
+            which tau is computed and held.  A ``ZeroOrderHold`` after the
+            decoupling is the sampled block: at each sample it takes (7.64)
+            of the servo's tau' of the current state, so the sampled law has
+            no extra delay; the servo itself stays continuous (a PID
+            integral is continuous state, as in Drake's
+            ``InverseDynamicsController``).
 
     Raises:
         ValueError: A bad gain, model, limit or period (the message names it).
@@ -203,7 +204,8 @@ class ComputedTorqueController(Diagram):
                             self._servo.get_input_port_desired_acceleration())
             command = self._servo.get_output_port_commanded_acceleration()
         else:
-            linear = _add_linear_servo(builder, float, self._gains[0], self._gains[1])
+            linear = _add_linear_servo(builder, float, self._gains[0], self._gains[1],
+                                       law="tau' = q''_d - k'_v e' - k'_p e (7.67)")
             servo_inputs = (linear.estimated_state, linear.desired_state,
                             linear.desired_acceleration)
             command = linear.commanded_acceleration

@@ -284,12 +284,18 @@ def _linear_servo_matrix(kp, kv):
     return np.hstack([-kp, -kv, kp, kv, np.eye(len(kp))])
 
 
-def _add_linear_servo(builder, T, kp, kv):
+def _add_linear_servo(builder, T, kp, kv, law="f' = xdd_d - k'_v e' - k'_p e (7.35)"):
     """Adds PassThrough (xdd_d, zero when unconnected) -> Multiplexer -> MatrixGain K to ``builder``.
 
     One implementation for :class:`LinearUnitMassServo` and for controllers
     that lay its blocks out in their own Diagram (a nested Diagram costs a
     few percent of a simulation step in dependency tracking).
+
+    Args:
+        builder: A DiagramBuilder_[T].
+        T: The scalar type.
+        kp, kv: The unit-mass gains per axis.
+        law: The law as the MatrixGain's name shows it.
 
     Returns:
         The :class:`_LinearServoBlocks` ports, not yet connected or exported.
@@ -297,8 +303,7 @@ def _add_linear_servo(builder, T, kp, kv):
     n = len(kp)
     feedforward = builder.AddNamedSystem("servo xdd_d (zero when unconnected)", PassThrough_[T](n))
     inputs = builder.AddNamedSystem("servo [x; x_d; xdd_d]", Multiplexer_[T]([2 * n, 2 * n, n]))
-    gain = builder.AddNamedSystem("servo f' = xdd_d - k'_v e' - k'_p e (7.35)",
-                                  MatrixGain_[T](_linear_servo_matrix(kp, kv)))
+    gain = builder.AddNamedSystem(f"servo {law}", MatrixGain_[T](_linear_servo_matrix(kp, kv)))
     builder.Connect(feedforward.get_output_port(), inputs.get_input_port(2))
     builder.Connect(inputs.get_output_port(), gain.get_input_port())
     return _LinearServoBlocks(inputs.get_input_port(0), inputs.get_input_port(1),
