@@ -23,11 +23,10 @@ task: J M^-1 N^T = 0.  Expanded, both terms together are
 .. math::  \\tau = \\hat M a_0 + \\hat h + J^T \\hat\\Lambda (F' - \\dot J \\dot q - J a_0),
            \\qquad \\hat h = \\hat v + \\hat g,
 
-which is what the systems compute: one solve with M for M^-1 J^T and one
-symmetric m x m eigendecomposition for Lambda (F' - ...), never an explicit
-inverse.  h^ comes from the control model's inverse dynamics at zero
-acceleration (Coriolis and centrifugal terms, gravity, joint damping and
-springs).
+which is what the systems compute: M^ a_0 + h^ in one pass of the control
+model's inverse dynamics at the acceleration a_0 (Coriolis and centrifugal
+terms, gravity, joint damping and springs with it), M^ itself only for one
+solve M^-1 J^T, and Lambda (F' - ...) from the m x m inverse of J M^-1 J^T.
 
 Near a singularity J M^-1 J^T loses rank.  Rotational and translational task
 axes carry different units, so it is first made unit-free,
@@ -46,6 +45,19 @@ scaled Lambda's eigenvalues by 1 / (r_0^2 sigma_max^2) at it.  Torques are
 then saturated at the control model's actuator effort limits.  (On
 AutoDiffXd, delta^2 and D are computed from the values: their derivatives
 are dropped, which is exact wherever delta^2 = 0.)
+
+The controllers do not decompose the matrix at every step to find r.  With
+A = D J M^-1 J^T D, tr(A) >= sigma_max^2 and tr(A^-1) >= 1 / sigma_min^2, so
+
+    r^2 >= 1 / (tr(A) tr(A^-1)),
+
+and whenever r_0^2 tr(A) tr(A^-1) <= 1 the damping is exactly zero and
+Lambda = (J M^-1 J^T)^-1, the inverse the bound was computed from.  The
+bound is at most a factor m^2 below r^2 (each trace is at most m times its
+largest eigenvalue), so only where r < m r_0 (at worst) is the symmetric
+eigendecomposition formed, which then gives delta^2 by the formula above:
+the same regularization as :func:`operational_space_terms`, at the cost of
+one m x m inverse per step.
 
 A subset of the task axes can be force controlled (``force_axes``): there F'
 is replaced by a commanded task force F_d, F = Lambda Omega F' + Omega_bar F_d
@@ -383,9 +395,11 @@ class _Law:
         A = D J M^-1 J^T D: tr(A) >= lambda_max and tr(A^-1) >= 1 / lambda_min,
         so the bound proves sigma_min / sigma_max >= r_0, and then
         Lambda r = (J M^-1 J^T)^-1 r needs one inverse and no
-        eigendecomposition.  Only where the bound cannot prove it (closer than
-        a factor m to the threshold) is the symmetric eigendecomposition
-        formed that gives delta^2 exactly.
+        eigendecomposition.  Only where the bound cannot prove it (r < m r_0
+        at worst) is the symmetric eigendecomposition formed that gives
+        delta^2 exactly (module docstring).  A zero diagonal entry (a task
+        axis the arm cannot move at all) goes to the eigendecomposition
+        directly.
         """
         diag = Lambda_inv.diagonal().tolist()
         L2 = d2 = None

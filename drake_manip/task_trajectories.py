@@ -13,7 +13,9 @@ Drake ``PiecewiseQuaternionSlerp``) and emits the ports of
 - ``A_WE_desired`` [alpha; a].
 
 Before its start and after its end a trajectory holds its end value with
-zero velocity and acceleration.  Builders: :func:`straight_line` (a quintic
+zero velocity and acceleration.  With a constant orientation the source is
+made of Drake's C++ blocks (``TrajectorySource``, ``AffineSystem``), so it
+adds no Python call to a simulation step.  Builders: :func:`straight_line` (a quintic
 between two points, at rest at both ends) and :func:`circle` (a circle
 entered from rest with a smooth speed ramp).
 """
@@ -22,9 +24,9 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
+from pydrake.common.cpp_template import TemplateClass
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
-from pydrake.common.cpp_template import TemplateClass
 from pydrake.systems.framework import DiagramBuilder_, Diagram_, LeafSystem_
 from pydrake.systems.primitives import AffineSystem, TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize, TrajectorySource
@@ -373,6 +374,73 @@ def test_torques_stay_bounded_through_a_singularity():
     assert np.max(np.abs(tau)) < 1.5 * np.max(np.abs(tau[away]))
     assert np.max(np.abs(result["task_error"].values[:, :2])) < 1e-4
     assert np.max(np.abs(runs[1e-9]["tau"].values)) > 100.0 * np.max(np.abs(tau))
+
+
+def _regularized_inverse(A, r0, d=None):
+    """(J M^-1 J^T + delta^2 D^-2)^-1 and delta^2 by the module docstring's eigenvalue formula (numpy)."""
+    d = np.ones(len(A)) if d is None else d
+    lam = np.linalg.eigvalsh(A * np.outer(d, d))
+    r2 = max(lam[0], 0.0) / lam[-1]
+    delta2 = 0.0 if r2 >= r0**2 else r0**2 * lam[-1] * (1 - r2 / r0**2) ** 2
+    return np.linalg.inv(A + delta2 * np.diag(1 / d**2)), delta2, math.sqrt(r2)
+
+
+def test_regularized_law_equals_the_eigenvalue_formula_on_both_sides_of_the_threshold():
+    # The controllers prove delta^2 = 0 from tr(A) tr(A^-1) and decompose only near the
+    # singularity: along a path into the stretched two-link arm (r from 0.5 to 1e-5) the torque
+    # is h + J^T Lambda (F' - J' q') with Lambda from the eigenvalue formula, in every band
+    # (r >= m r_0, r_0 <= r < m r_0 where the bound cannot prove it, r < r_0).
+    model, _ = make_plant("two_link_arm")
+    r0 = 0.05
+    dec = OperationalSpaceDecoupling(model, PLANE, torque_limits=None, singularity_threshold=r0)
+    context = dec.CreateDefaultContext()
+    f_prime = np.array([0.7, -1.3])
+    bands = set()
+    for q2 in np.geomspace(1.0, 1e-5, 40):
+        q, w = np.array([0.4, q2]), np.array([0.3, -0.2])
+        dec.get_input_port_estimated_state().FixValue(context, np.concatenate([q, w]))
+        dec.get_input_port_commanded_acceleration().FixValue(context, f_prime)
+        M, v, g = dynamics(q, w)
+        J = jacobian(q)
+        Lambda, delta2, r = _regularized_inverse(J @ np.linalg.solve(M, J.T), r0)
+        bands.add(0 if r < r0 else 1 if r < 2 * r0 else 2)
+        expected = v + g + J.T @ (Lambda @ (f_prime - jacobian_dot(q, w) @ w))
+        np.testing.assert_allclose(dec.get_output_port_generalized_force().Eval(context), expected,
+                                   rtol=1e-8, atol=1e-8 * np.max(np.abs(expected)))
+    assert bands == {0, 1, 2}
+    # The 7-DOF pose task (rotational axes scaled by L, 7.79's units) into its upright singularity.
+    model, _ = make_plant("iiwa14")
+    task = OperationalTask.pose()
+    dec = OperationalSpaceDecoupling(model, task, torque_limits=None, posture_omega=None)
+    context = dec.CreateDefaultContext()
+    c = model.CreateDefaultContext()
+    damping = np.zeros(7)  # joint damping b^ q', part of h^
+    for index in model.GetJointIndices():
+        joint = model.get_joint(index)
+        if joint.num_velocities() == 1:
+            damping[joint.velocity_start()] = joint.default_damping_vector()[0]
+    f_prime = np.linspace(-1.0, 1.5, 6)
+    rs = []
+    for s in np.geomspace(1.0, 1e-6, 30):
+        x = np.concatenate([s * np.array([0.3, 0.6, -0.4, -1.0, 0.5, 0.8, 0.2]), np.full(7, 0.1)])
+        dec.get_input_port_estimated_state().FixValue(context, x)
+        dec.get_input_port_commanded_acceleration().FixValue(context, f_prime)
+        model.SetPositionsAndVelocities(c, x)
+        M = model.CalcMassMatrix(c)
+        frame = model.GetFrameByName("end_effector")
+        W = model.world_frame()
+        J = model.CalcJacobianSpatialVelocity(c, JacobianWrtVariable.kV, frame, [0, 0, 0], W, W)
+        Jdot_v = model.CalcBiasSpatialAcceleration(c, JacobianWrtVariable.kV, frame, [0, 0, 0],
+                                                   W, W).get_coeffs()
+        h = model.CalcBiasTerm(c) - model.CalcGravityGeneralizedForces(c) + damping * x[7:]
+        A = J @ np.linalg.solve(M, J.T)
+        L = math.sqrt(np.mean(np.diag(A)[3:]) / np.mean(np.diag(A)[:3]))
+        Lambda, _, r = _regularized_inverse(A, 0.01, np.array([L, L, L, 1, 1, 1]))
+        rs.append(r)
+        expected = h + J.T @ (Lambda @ (f_prime - Jdot_v))
+        np.testing.assert_allclose(dec.get_output_port_generalized_force().Eval(context), expected,
+                                   rtol=1e-8, atol=1e-8 * np.max(np.abs(expected)))
+    assert min(rs) < 0.01 < 0.06 < max(rs)
 
 
 def test_seven_dof_at_its_singular_upright_configuration():

@@ -159,6 +159,38 @@ def test_trajectory_source_ports():
         TaskTrajectorySource([0.0, 1.0])
 
 
+def test_constant_orientation_source_is_drakes_cpp_blocks():
+    # p_d, p'_d, p''_d of the circle's spline, held (zero rates) before and after its span, with the
+    # constant quaternion on its w >= 0 hemisphere; no Python system inside.
+    path = circle([0.5, 0.0, 0.6], 0.1, period=1.0, duration=2.0, t0=0.5, ramp_time=0.5)
+    R = RotationMatrix.MakeXRotation(3.0)
+    source = TaskTrajectorySource(path, R)
+    leaves = source.GetSystems()
+    assert leaves and all(type(s).__module__.startswith("pydrake") for s in leaves)
+    q = R.ToQuaternion().wxyz()
+    q = q if q[0] >= 0 else -q
+    context = source.CreateDefaultContext()
+    for t in np.linspace(0.0, 3.0, 31):
+        context.SetTime(t)
+        inside = 0.5 <= t <= 2.5
+        rate = path.derivative(1).value(t).ravel() if inside else np.zeros(3)
+        accel = path.derivative(2).value(t).ravel() if inside else np.zeros(3)
+        np.testing.assert_allclose(source.get_output_port_X_WE_desired().Eval(context),
+                                   np.concatenate([q, path.value(t).ravel()]), atol=1e-15)
+        np.testing.assert_allclose(source.get_output_port_V_WE_desired().Eval(context),
+                                   np.concatenate([np.zeros(3), rate]), atol=1e-15)
+        np.testing.assert_allclose(source.get_output_port_A_WE_desired().Eval(context),
+                                   np.concatenate([np.zeros(3), accel]), atol=1e-15)
+        np.testing.assert_allclose(source.pose(t), np.concatenate([q, path.value(t).ravel()]),
+                                   atol=1e-15)
+    ad = source.ToAutoDiffXd()
+    c = ad.CreateDefaultContext()
+    c.SetTime(1.2)
+    np.testing.assert_allclose([v.value() for v in ad.get_output_port_A_WE_desired().Eval(c)],
+                               np.concatenate([np.zeros(3), path.derivative(2).value(1.2).ravel()]),
+                               atol=1e-15)
+
+
 def test_zero_desired_quaternion_is_reported():
     from drake_manip.task_space import TaskFrame
 
