@@ -333,7 +333,8 @@ def LinearUnitMassServo_(param):
         as with :class:`UnitMassServo`, leaving it unconnected gives the
         goal-position law of 7.3.1.  Use :class:`UnitMassServo` for the PID
         law (7.43), anti-windup or a sampled servo.  Converts to AutoDiffXd
-        (every block is Drake's).
+        (every block is Drake's).  ``ComputedTorqueController`` uses these
+        blocks whenever k'_i = 0.
 
         .. pydrake_system::
 
