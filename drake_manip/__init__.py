@@ -26,7 +26,7 @@ from .models import add_model_to_builder, make_control_model, make_plant
 from .one_dof import build_one_dof_loop
 from .operational_space import OperationalSpaceController, OperationalSpaceDecoupling
 from .pd import PDController
-from .servo import UnitMassServo, servo_gains
+from .servo import LinearUnitMassServo, UnitMassServo, servo_gains
 from .simulation import ControlLoop, LoopBuilder, Signal, SimulationDiverged, SimulationResult
 from .task_space import OperationalTask, TaskKinematics, TaskSpaceServo
 from .task_trajectories import TaskTrajectorySource
@@ -59,6 +59,7 @@ __all__ = [
     "JointCoupling",
     "JointFriction",
     "JointSpaceDecoupling",
+    "LinearUnitMassServo",
     "LoopBuilder",
     "MassFrictionCompensation",
     "Noise",
