@@ -66,37 +66,44 @@ def _rotation_vector_floats(w: float, x: float, y: float, z: float) -> tuple:
     return (k * x, k * y, k * z)
 
 
-def _quaternion_floats(R) -> tuple:
-    """(w, x, y, z) of a rotation matrix given as three rows of Python floats (either sign).
+def _offset_rotation_vector_floats(R, q_WD) -> tuple:
+    """Rotation vector of R_WE R_WD^T on Python floats, as a tuple of three floats.
 
-    The largest of 1 + tr R and 1 + 2 R_ii - tr R picks the component
-    computed by a square root (Shepperd's method), so no division is by a
-    small number.
+    Args:
+        R: R_WE as three rows of Python floats (extra columns are ignored).
+        q_WD: The unit quaternion (w, x, y, z) of R_WD, Python floats.
+
+    The quaternion of R_WE comes from Shepperd's method (the largest of
+    1 + tr R and 1 + 2 R_ii - tr R gives the component computed by a square
+    root, so no division is by a small number), then the relative
+    quaternion q_WE q_WD^-1 is brought to w >= 0 and mapped to theta k as in
+    :func:`rotation_vector_from_quaternion`; one function, no numpy.
     """
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R[0][:3], R[1][:3], R[2][:3]
     tr = r00 + r11 + r22
     if tr >= r00 and tr >= r11 and tr >= r22:
         s = 2.0 * math.sqrt(1.0 + tr)
-        return (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
-    if r00 >= r11 and r00 >= r22:
+        w1, x1, y1, z1 = 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
+    elif r00 >= r11 and r00 >= r22:
         s = 2.0 * math.sqrt(1.0 + 2.0 * r00 - tr)
-        return ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
-    if r11 >= r22:
+        w1, x1, y1, z1 = (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
+    elif r11 >= r22:
         s = 2.0 * math.sqrt(1.0 + 2.0 * r11 - tr)
-        return ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
-    s = 2.0 * math.sqrt(1.0 + 2.0 * r22 - tr)
-    return ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
-
-
-def _relative_rotation_vector_floats(q_WE, q_WD) -> tuple:
-    """:func:`relative_rotation_vector` on sequences of Python floats, as a tuple of three floats."""
-    w1, x1, y1, z1 = q_WE
+        w1, x1, y1, z1 = (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
+    else:
+        s = 2.0 * math.sqrt(1.0 + 2.0 * r22 - tr)
+        w1, x1, y1, z1 = (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
     w2, x2, y2, z2 = q_WD
-    return _rotation_vector_floats(
-        w1 * w2 + x1 * x2 + y1 * y2 + z1 * z2,
-        w2 * x1 - w1 * x2 - (y1 * z2 - z1 * y2),
-        w2 * y1 - w1 * y2 - (z1 * x2 - x1 * z2),
-        w2 * z1 - w1 * z2 - (x1 * y2 - y1 * x2))
+    w = w1 * w2 + x1 * x2 + y1 * y2 + z1 * z2
+    x = w2 * x1 - w1 * x2 - (y1 * z2 - z1 * y2)
+    y = w2 * y1 - w1 * y2 - (z1 * x2 - x1 * z2)
+    z = w2 * z1 - w1 * z2 - (x1 * y2 - y1 * x2)
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    s2 = x * x + y * y + z * z
+    s = math.sqrt(s2)
+    k = 2.0 * math.atan2(s, w) / s if s > _SMALL else (2.0 / w) * (1.0 - s2 / (3.0 * w * w))
+    return (k * x, k * y, k * z)
 
 
 def rotation_vector_from_quaternion(w, xyz) -> np.ndarray:

@@ -51,7 +51,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from ._checks import check_sampling_period
 from .control_model import ControlModel, check_control_model
-from .orientation import _quaternion_floats, _relative_rotation_vector_floats, relative_rotation_vector
+from .orientation import _offset_rotation_vector_floats, relative_rotation_vector
 from .servo import servo_gains
 
 __all__ = [
@@ -326,8 +326,7 @@ class TaskFrame:
                 "X_WE_desired must start with a nonzero quaternion (qw, qx, qy, qz), "
                 f"got {[wd, xd, yd, zd]}")
         R = X.GetAsMatrix34().tolist()  # [R_WE | p_WE], one call
-        e = list(_relative_rotation_vector_floats(_quaternion_floats(R),
-                                                  (wd / n, xd / n, yd / n, zd / n)))
+        e = list(_offset_rotation_vector_floats(R, (wd / n, xd / n, yd / n, zd / n)))
         if self.has_point:
             a, b, c = self.point_floats
             e += (R[0][3] + R[0][0] * a + R[0][1] * b + R[0][2] * c - px,
