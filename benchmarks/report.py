@@ -263,7 +263,8 @@ def _osc_lines(osc):
     if "not_measured" in osc:
         return lines + [f"Not measured: {osc['not_measured']}", ""]
     lines += [f"{osc['arm']}, {osc['plant']} plant, {osc['duration']:g} s; task: {osc['task']}. "
-              f"The desired motion comes from drake_manip's `TaskTrajectorySource` (Python) and is "
+              f"The desired motion comes from drake_manip's `TaskTrajectorySource` (for the held "
+              f"orientation Drake's C++ `TrajectorySource` and `AffineSystem`s) and is "
               f"part of the loop's cost. Largest final task error {osc['final_task_error']:.1e} (rad, m) "
               f"({'tracks' if osc['tracks'] else 'DOES NOT track: no real-time factor reported'}).", "",
               "| | median wall [ms] | spread | real-time factor | overhead over open loop at rest |",
