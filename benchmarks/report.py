@@ -137,7 +137,7 @@ def _machine_lines(results):
         lines.insert(2, "- Load average (1 min) at the end of each section: "
                      + ", ".join(f"{x:.2f}" for x in m["load_during"]))
     if other_load(m):
-        lines.append("- **Measured with other load on the machine** (other developers' jobs: the "
+        lines.append("- **Measured with other load on the machine** (other processes: the "
                      "load average exceeded what this run alone puts on it); ratios are paired per "
                      "repetition to cancel it, absolute times and spreads are inflated.")
     lines.append("- Versions: " + ", ".join(f"{k} {val}" for k, val in v.items()))
