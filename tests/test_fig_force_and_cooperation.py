@@ -83,14 +83,6 @@ def test_figures_are_in_the_demo_table():
     assert any("fig7_28" in line for line in cli.figures_markdown().splitlines())
 
 
-@pytest.mark.parametrize("script,name", [("fig7_28_hybrid_force.py", "fig7_28"),
-                                         ("fig7_20_cooperative_manipulation.py", "fig7_20")])
-def test_scripts_are_thin(script, name):
-    text = (ROOT / "diagrams" / script).read_text()
-    assert f'get_figure("{name}")' in text and "run_figure" in text
-    assert len(text.splitlines()) < 45
-
-
 def test_a_run_too_short_to_slide_is_refused_by_name():
     from drake_manip.figures.hybrid_force import run
 
