@@ -12,7 +12,6 @@ the scripts must be thin wrappers around the library.
 import html
 import json
 import re
-from pathlib import Path
 
 import pytest
 
@@ -20,7 +19,6 @@ from drake_manip import cli
 from drake_manip.figures import all_figures, get_figure
 from drake_manip.figures.runner import run_figure
 
-ROOT = Path(__file__).resolve().parents[1]
 NAMES = ["fig7_28", "fig7_20"]
 
 
