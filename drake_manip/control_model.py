@@ -77,6 +77,8 @@ class ControlModel:
     Call :meth:`_declare_control_model` in the constructor with the
     ``estimated_state`` input port; then :meth:`_control_context` returns the
     control model's Context with positions and velocities set from that port.
+    A system whose law ``self._law(context)`` is a generalized force declares
+    its outputs, continuous or sampled, with :meth:`_declare_force_outputs`.
     """
 
     def _declare_control_model(self, control_model, estimated_state_port):
@@ -98,6 +100,46 @@ class ControlModel:
 
     def _control_context(self, context):
         return self._control_context_cache.Eval(context)
+
+    def _declare_force_outputs(self, num_velocities, sampling_period, actuation_inverse):
+        """Declares ``generalized_force`` tau = ``self._law(context)`` and ``actuation``.
+
+        ``actuation`` (u = B^+ tau) is declared only when ``actuation_inverse``
+        B^+ is given.  With ``sampling_period`` None both are direct-feedthrough
+        outputs of every input; with a period the law is evaluated at the
+        initialization and then every period, and the outputs hold it (state
+        output ports), as a sampled-data controller does.
+        """
+        self._Binv = actuation_inverse
+        if sampling_period is None:
+            tickets = {self.all_input_ports_ticket()}
+            self._tau_port = self.DeclareVectorOutputPort(
+                "generalized_force", num_velocities, self._calc_law_tau,
+                prerequisites_of_calc=tickets)
+            if actuation_inverse is not None:
+                self._u_port = self.DeclareVectorOutputPort(
+                    "actuation", actuation_inverse.shape[0], self._calc_law_u,
+                    prerequisites_of_calc=tickets)
+            return
+        self._held_tau = self.DeclareDiscreteState(num_velocities)
+        self.DeclarePeriodicDiscreteUpdateEvent(sampling_period, 0.0, self._sample_law)
+        self.DeclareInitializationDiscreteUpdateEvent(self._sample_law)
+        self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
+        if actuation_inverse is not None:
+            self._held_u = self.DeclareDiscreteState(actuation_inverse.shape[0])
+            self._u_port = self.DeclareStateOutputPort("actuation", self._held_u)
+
+    def _calc_law_tau(self, context, output):
+        output.SetFromVector(self._law(context))
+
+    def _calc_law_u(self, context, output):
+        output.SetFromVector(self._Binv @ self._law(context))
+
+    def _sample_law(self, context, discrete_state):
+        tau = self._law(context)
+        discrete_state.get_mutable_vector(self._held_tau).SetFromVector(tau)
+        if self._Binv is not None:
+            discrete_state.get_mutable_vector(self._held_u).SetFromVector(self._Binv @ tau)
 
     @property
     def control_model(self):

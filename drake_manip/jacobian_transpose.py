@@ -96,24 +96,10 @@ def JacobianTransposeController_(T):
             self._state = self.DeclareVectorInputPort("estimated_state", nx)
             self._goal = self.DeclareVectorInputPort("X_WE_desired", POSE_SIZE)
             self._declare_control_model(control_model, self._state)
-            self._Binv = (actuation_pseudoinverse(control_model)
-                          if control_model.num_actuators() else None)
+            self._declare_force_outputs(
+                nv, self._period,
+                actuation_pseudoinverse(control_model) if control_model.num_actuators() else None)
             tickets = {self.all_input_ports_ticket()}
-            if self._period is None:
-                self._tau_port = self.DeclareVectorOutputPort(
-                    "generalized_force", nv, self._calc_tau, prerequisites_of_calc=tickets)
-                if self._Binv is not None:
-                    self._u_port = self.DeclareVectorOutputPort(
-                        "actuation", self._Binv.shape[0], self._calc_u,
-                        prerequisites_of_calc=tickets)
-            else:
-                self._held_tau = self.DeclareDiscreteState(nv)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-                self.DeclareInitializationDiscreteUpdateEvent(self._update)
-                self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
-                if self._Binv is not None:
-                    self._held_u = self.DeclareDiscreteState(self._Binv.shape[0])
-                    self._u_port = self.DeclareStateOutputPort("actuation", self._held_u)
             self._potential_port = self.DeclareVectorOutputPort(
                 "goal_potential", 1, self._calc_potential, prerequisites_of_calc=tickets)
 
@@ -159,18 +145,6 @@ def JacobianTransposeController_(T):
             if self._gravity:
                 tau = tau - self._control_model.CalcGravityGeneralizedForces(c)
             return tau
-
-        def _calc_tau(self, context, output):
-            output.SetFromVector(self._law(context))
-
-        def _calc_u(self, context, output):
-            output.SetFromVector(self._Binv @ self._law(context))
-
-        def _update(self, context, discrete_state):
-            tau = self._law(context)
-            discrete_state.get_mutable_vector(self._held_tau).SetFromVector(tau)
-            if self._Binv is not None:
-                discrete_state.get_mutable_vector(self._held_u).SetFromVector(self._Binv @ tau)
 
         def _calc_potential(self, context, output):
             c = self._control_context(context)

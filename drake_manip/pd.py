@@ -90,29 +90,14 @@ def PDController_(T):
 
             self._estimated_state = self.DeclareVectorInputPort("estimated_state", 2 * n)
             self._desired_state = self.DeclareVectorInputPort("desired_state", 2 * n)
+            Binv = None
             if control_model is not None:
                 self._declare_control_model(control_model, self._estimated_state)
-                self._Binv = (actuation_pseudoinverse(control_model)
-                              if control_model.num_actuators() else None)
+                if control_model.num_actuators():
+                    Binv = actuation_pseudoinverse(control_model)
             else:
                 self._control_model = None
-                self._Binv = None
-
-            nu = None if self._Binv is None else self._Binv.shape[0]
-            if self._period is None:
-                tickets = {self.all_input_ports_ticket()}
-                self._tau_port = self.DeclareVectorOutputPort(
-                    "generalized_force", n, self._calc_tau, prerequisites_of_calc=tickets)
-                if nu is not None:
-                    self._u_port = self.DeclareVectorOutputPort(
-                        "actuation", nu, self._calc_u, prerequisites_of_calc=tickets)
-            else:
-                self._held_tau = self.DeclareDiscreteState(n)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-                self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
-                if nu is not None:
-                    self._held_u = self.DeclareDiscreteState(nu)
-                    self._u_port = self.DeclareStateOutputPort("actuation", self._held_u)
+            self._declare_force_outputs(n, self._period, Binv)
 
         def _construct_copy(self, other, converter=None):
             model = other._control_model
@@ -148,18 +133,6 @@ def PDController_(T):
                 model_context = self._control_context(context)
                 tau = tau - self._control_model.CalcGravityGeneralizedForces(model_context)
             return tau
-
-        def _calc_tau(self, context, output):
-            output.SetFromVector(self._law(context))
-
-        def _calc_u(self, context, output):
-            output.SetFromVector(self._Binv @ self._law(context))
-
-        def _update(self, context, discrete_state):
-            tau = self._law(context)
-            discrete_state.get_mutable_vector(self._held_tau).SetFromVector(tau)
-            if self._Binv is not None:
-                discrete_state.get_mutable_vector(self._held_u).SetFromVector(self._Binv @ tau)
 
     return Impl
 

@@ -278,3 +278,15 @@ def test_bad_arguments():
         PDController(1.0, 1.0, control_model=unfinalized)
     with pytest.raises(ValueError, match=r"num_positions\(\) == num_velocities\(\)"):
         PDController(1.0, 1.0, control_model=_floating_plant())
+
+
+def test_sampled_pd_holds_the_law_from_initialization():
+    """A sampled PD's first sample is taken at initialization: tau(0) = -kp (q0 - q_d) - kv v0."""
+    pd = PDController(3.0, 0.5, num_dofs=2, sampling_period=0.1)
+    context = pd.CreateDefaultContext()
+    pd.get_input_port_estimated_state().FixValue(context, [0.2, -0.1, 1.0, 2.0])
+    pd.get_input_port_desired_state().FixValue(context, [0.0, 0.0, 0.0, 0.0])
+    simulator = Simulator(pd, context)
+    simulator.Initialize()
+    expected = -3.0 * np.array([0.2, -0.1]) - 0.5 * np.array([1.0, 2.0])
+    np.testing.assert_allclose(pd.get_output_port_generalized_force().Eval(context), expected, atol=1e-15)
