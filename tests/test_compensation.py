@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_manip.compensation import MassFrictionCompensation
 from drake_manip.friction import FrictionModel, JointFriction
+from plants import add_prismatic_mass
 
 
 def _fixed(system, x, fprime):
@@ -79,10 +79,7 @@ def test_perfect_estimates_make_a_unit_mass():
     friction = FrictionModel(viscous=2.0, coulomb=1.5, smoothing_velocity=0.05)
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(0.0))
-    body = plant.AddRigidBody("mass", SpatialInertia(m, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
+    add_prismatic_mass(plant, m)
     real_friction = builder.AddSystem(JointFriction(friction, 1))
     comp = builder.AddSystem(MassFrictionCompensation(m, friction))
     command = builder.AddSystem(ConstantVectorSource([fprime]))

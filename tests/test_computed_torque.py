@@ -25,8 +25,8 @@ from drake_manip.models import make_control_model, make_plant
 from drake_manip.servo import UnitMassServo
 from drake_manip.simulation import LoopBuilder
 from drake_manip.trajectories import DesiredTrajectorySource, quintic_segment, set_point
+from plants import two_link_hand_terms
 
-G0 = 9.81
 DAMPING = (0.4, 0.25)
 
 
@@ -35,18 +35,6 @@ def closed_form_error(t, e0, de0, kp, kv):
     a = kv / 2.0
     wd = math.sqrt(kp - a * a)
     return np.exp(-a * t) * (e0 * np.cos(wd * t) + (de0 + a * e0) / wd * np.sin(wd * t))
-
-
-def hand_dynamics(q, w, m1, m2, l1=1.0, l2=1.0):
-    q1, q2 = q
-    c2, s2 = math.cos(q2), math.sin(q2)
-    M = np.array([[m1 * l1**2 + m2 * (l1**2 + l2**2 + 2 * l1 * l2 * c2), m2 * (l2**2 + l1 * l2 * c2)],
-                  [m2 * (l2**2 + l1 * l2 * c2), m2 * l2**2]])
-    h = m2 * l1 * l2 * s2
-    v = np.array([-2 * h * w[0] * w[1] - h * w[1] ** 2, h * w[0] ** 2])
-    g = G0 * np.array([(m1 + m2) * l1 * math.cos(q1) + m2 * l2 * math.cos(q1 + q2),
-                       m2 * l2 * math.cos(q1 + q2)])
-    return M, v, g
 
 
 def tracking_loop(controller, plant, trajectory, *, publish_period=None):
@@ -162,8 +150,8 @@ def test_wrong_control_model_follows_7_65():
         else:
             qd, wd, ad = q1, np.zeros(2), np.zeros(2)
         tau_prime = ad - KV * (w - wd) - KP * (q - qd)
-        M, v, g = hand_dynamics(q, w, 2.0, 1.0)
-        Mh, vh, gh = hand_dynamics(q, w, 2.4, 1.2)
+        M, v, g = two_link_hand_terms(q, w, 2.0, 1.0)
+        Mh, vh, gh = two_link_hand_terms(q, w, 2.4, 1.2)
         rhs = Mh @ tau_prime + (vh - v) + (gh - g) - b * w
         return np.concatenate([w, np.linalg.solve(M, rhs)])
 

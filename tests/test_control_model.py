@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import RevoluteJoint, SpatialInertia
 from pydrake.systems.framework import LeafSystem
 
 from drake_manip.control_model import ControlModel, actuation_pseudoinverse, check_control_model
 from drake_manip.models import make_plant
+from plants import add_two_revolute
 
 
 class _MassMatrixOutput(LeafSystem, ControlModel):
@@ -42,21 +42,6 @@ def _mass_matrix_closed_form(q2, m1=2.0, m2=1.0, l1=1.0, l2=1.0):
     m12 = m2 * (l2**2 + l1 * l2 * c2)
     m11 = (m1 + m2) * l1**2 + m2 * (l2**2 + 2 * l1 * l2 * c2)
     return np.array([[m11, m12], [m12, m22]])
-
-
-def _two_joint_plant(actuated=("j1", "j2")):
-    plant = MultibodyPlant(0.0)
-    inertia = SpatialInertia.SolidSphereWithMass(1.0, 0.1)
-    b1 = plant.AddRigidBody("b1", inertia)
-    b2 = plant.AddRigidBody("b2", inertia)
-    joints = {
-        "j1": plant.AddJoint(RevoluteJoint("j1", plant.world_frame(), b1.body_frame(), [0, 0, 1])),
-        "j2": plant.AddJoint(RevoluteJoint("j2", b1.body_frame(), b2.body_frame(), [0, 0, 1])),
-    }
-    for name in actuated:
-        plant.AddJointActuator(f"{name}_actuator", joints[name])
-    plant.Finalize()
-    return plant
 
 
 def test_mixin_sets_the_control_context_from_the_estimated_state():
@@ -87,15 +72,15 @@ def test_mixin_context_is_per_context_and_follows_the_input():
 
 
 def test_actuation_pseudoinverse_identity_and_permutation():
-    np.testing.assert_array_equal(actuation_pseudoinverse(_two_joint_plant()), np.eye(2))
-    reversed_plant = _two_joint_plant(actuated=("j2", "j1"))
+    np.testing.assert_array_equal(actuation_pseudoinverse(add_two_revolute(MultibodyPlant(0.0))), np.eye(2))
+    reversed_plant = add_two_revolute(MultibodyPlant(0.0), actuated=("j2", "j1"))
     B = reversed_plant.MakeActuationMatrix()
     np.testing.assert_allclose(actuation_pseudoinverse(reversed_plant), np.linalg.pinv(B), atol=1e-15)
     np.testing.assert_allclose(actuation_pseudoinverse(reversed_plant), [[0, 1], [1, 0]], atol=1e-15)
 
 
 def test_actuation_pseudoinverse_of_an_autodiff_plant_is_float():
-    plant_ad = _two_joint_plant(actuated=("j2", "j1")).ToAutoDiffXd()
+    plant_ad = add_two_revolute(MultibodyPlant(0.0), actuated=("j2", "j1")).ToAutoDiffXd()
     Binv = actuation_pseudoinverse(plant_ad)
     assert Binv.dtype == float
     np.testing.assert_allclose(Binv, [[0, 1], [1, 0]], atol=1e-15)
@@ -107,7 +92,7 @@ def test_actuation_pseudoinverse_of_an_autodiff_plant_is_float():
 @pytest.mark.parametrize("actuated, count", [(("j1",), 1), ((), 0)])
 def test_actuation_pseudoinverse_needs_full_actuation(actuated, count):
     with pytest.raises(ValueError, match=f"the plant has {count} actuators for 2 velocities"):
-        actuation_pseudoinverse(_two_joint_plant(actuated=actuated))
+        actuation_pseudoinverse(add_two_revolute(MultibodyPlant(0.0), actuated=actuated))
 
 
 def test_check_control_model():

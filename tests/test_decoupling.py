@@ -25,26 +25,10 @@ from drake_manip.decoupling import JointSpaceDecoupling, JointSpaceDecoupling_
 from drake_manip.models import TwoLinkParams, make_control_model, make_plant
 from drake_manip.servo import LinearUnitMassServo
 from drake_manip.two_link import two_link_terms
+from plants import two_link_hand_terms
 
-G0 = 9.81
 RNG = np.random.default_rng(753)
 STATES = [(RNG.uniform(-math.pi, math.pi, 2), RNG.uniform(-3, 3, 2)) for _ in range(6)]
-
-
-def hand_terms(q, w, m1, m2, l1, l2, vertical=True):
-    """(7.53) for point masses, derived by hand: M, [m112 q1'q2' + m122 q2'^2, -m112/2 q1'^2], g."""
-    q1, q2 = q
-    c2, s2 = math.cos(q2), math.sin(q2)
-    M = np.array([[m1 * l1**2 + m2 * (l1**2 + l2**2 + 2 * l1 * l2 * c2), m2 * (l2**2 + l1 * l2 * c2)],
-                  [m2 * (l2**2 + l1 * l2 * c2), m2 * l2**2]])
-    h = m2 * l1 * l2 * s2
-    v = np.array([-2 * h * w[0] * w[1] - h * w[1] ** 2, h * w[0] ** 2])
-    if vertical:
-        g = G0 * np.array([(m1 + m2) * l1 * math.cos(q1) + m2 * l2 * math.cos(q1 + q2),
-                           m2 * l2 * math.cos(q1 + q2)])
-    else:
-        g = np.zeros(2)
-    return M, v, g
 
 
 @pytest.mark.parametrize("plane", ["vertical", "horizontal"])
@@ -55,7 +39,7 @@ def test_plant_matches_closed_form_7_53(plane):
     for q, w in STATES:
         plant.SetPositions(context, q)
         plant.SetVelocities(context, w)
-        M, v, g = hand_terms(q, w, 1.7, 0.9, 0.8, 0.6, plane == "vertical")
+        M, v, g = two_link_hand_terms(q, w, 1.7, 0.9, 0.8, 0.6, plane == "vertical")
         np.testing.assert_allclose(plant.CalcMassMatrix(context), M, atol=1e-12)
         np.testing.assert_allclose(plant.CalcBiasTerm(context), v, atol=1e-12)
         np.testing.assert_allclose(-plant.CalcGravityGeneralizedForces(context), g, atol=1e-12)
@@ -83,7 +67,7 @@ def test_decoupling_is_M_tau_prime_plus_v_plus_g_plus_damping():
     for q, w in STATES:
         a = RNG.normal(size=2)
         context = _fixed(law, np.concatenate([q, w]), a)
-        M, v, g = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+        M, v, g = two_link_hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
         expected = M @ a + v + g + np.array(damping) * w
         np.testing.assert_allclose(law.get_output_port_generalized_force().Eval(context),
                                    expected, atol=1e-11)
@@ -97,7 +81,7 @@ def test_decoupling_includes_reflected_rotor_inertia():
     q, w = STATES[0]
     a = np.array([0.7, -1.3])
     context = _fixed(law, np.concatenate([q, w]), a)
-    M, v, g = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+    M, v, g = two_link_hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
     M = M + np.diag([50.0**2 * 2e-4, 80.0**2 * 1e-4])
     np.testing.assert_allclose(law.get_output_port_generalized_force().Eval(context),
                                M @ a + v + g, atol=1e-11)
@@ -110,7 +94,7 @@ def test_control_model_estimates_scale_with_mass_scale():
     q, w = STATES[1]
     a = np.array([-0.3, 2.0])
     context = _fixed(law, np.concatenate([q, w]), a)
-    M, v, g = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+    M, v, g = two_link_hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
     np.testing.assert_allclose(law.get_output_port_generalized_force().Eval(context),
                                1.2 * (M @ a + v + g), atol=1e-11)
 
@@ -125,7 +109,7 @@ def test_autodiff_gradient_is_the_mass_matrix():
     a = np.array([AutoDiffXd(0.5, [1.0, 0.0]), AutoDiffXd(-0.5, [0.0, 1.0])])
     law.get_input_port_commanded_acceleration().FixValue(context, a)
     tau = law.get_output_port_generalized_force().Eval(context)
-    M, _, _ = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+    M, _, _ = two_link_hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
     np.testing.assert_allclose(np.vstack([t.derivatives() for t in tau]), M, atol=1e-12)
     converted = JointSpaceDecoupling(plant).ToAutoDiffXd()
     assert converted.control_model.num_velocities() == 2
@@ -140,7 +124,7 @@ def test_sampled_decoupling_holds_the_sample():
     np.testing.assert_array_equal(law.get_output_port_generalized_force().Eval(context), [0, 0])
     simulator = Simulator(law, context)
     simulator.AdvanceTo(0.005)
-    M, v, g = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+    M, v, g = two_link_hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
     np.testing.assert_allclose(law.get_output_port_generalized_force().Eval(context),
                                M @ a + v + g, atol=1e-11)
     np.testing.assert_allclose(law.get_output_port_actuation().Eval(context), M @ a + v + g,
@@ -176,7 +160,7 @@ def test_cloned_contexts_keep_their_own_control_model_state():
     clone = context.Clone()
     np.testing.assert_array_equal(law.get_output_port_generalized_force().Eval(clone), before)
     law.get_input_port_estimated_state().FixValue(clone, np.concatenate([q2, w2]))
-    M, v, g = hand_terms(q2, w2, 2.0, 1.0, 1.0, 1.0)
+    M, v, g = two_link_hand_terms(q2, w2, 2.0, 1.0, 1.0, 1.0)
     np.testing.assert_allclose(law.get_output_port_generalized_force().Eval(clone),
                                M @ a + v + g + np.array(DAMPING_FOR_CLONE) * w2, atol=1e-11)
     np.testing.assert_array_equal(law.get_output_port_generalized_force().Eval(context), before)
@@ -201,7 +185,7 @@ def test_decoupling_equals_closed_form_and_one_pass_to_1e_12():
     for q, w in STATES:
         x, a = np.concatenate([q, w]), RNG.normal(size=2)
         tau = law.get_output_port_generalized_force().Eval(_fixed(law, x, a))
-        M, v, g = hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
+        M, v, g = two_link_hand_terms(q, w, 2.0, 1.0, 1.0, 1.0)
         np.testing.assert_allclose(tau, M @ a + v + g + np.array(damping) * w, rtol=0, atol=1e-12)
         np.testing.assert_allclose(tau, one_pass(plant, x, a), rtol=0, atol=1e-12)
 

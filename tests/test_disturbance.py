@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_manip.disturbance import Constant, DisturbanceSource, Noise, Sinusoid, Step
+from plants import add_prismatic_mass
 
 
 def _port_value(source, t):
@@ -98,10 +98,7 @@ def test_step_force_on_a_mass():
     m, force, t0, t = 2.0, 3.0, 0.4, 1.0
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(0.0))
-    body = plant.AddRigidBody("mass", SpatialInertia(m, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
+    add_prismatic_mass(plant, m)
     source = builder.AddSystem(DisturbanceSource(1, Step(t0, force)))
     zero = builder.AddSystem(ConstantVectorSource(np.zeros(1)))
     builder.Connect(source.get_output_port_generalized_force(),

@@ -12,13 +12,13 @@ import sys
 import numpy as np
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_manip import figures
 from drake_manip.figures import Comparison, Figure, FigureRun, all_figures, get_figure, register
 from drake_manip.figures.runner import run_figure
 from drake_manip.simulation import LoopBuilder, SimulationResult
+from plants import add_prismatic_mass
 
 
 def _no_run(duration=None, **options):
@@ -136,10 +136,7 @@ def _tiny_run(duration=None, omega=None):
     omega = 2.0 if omega is None else omega
     lb = LoopBuilder("tiny figure")
     plant = lb.add("plant", MultibodyPlant(0.0))
-    body = plant.AddRigidBody("mass", SpatialInertia(1.0, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
+    add_prismatic_mass(plant, 1.0)
     zero = lb.add("no force", ConstantVectorSource([0.0]))
     lb.connect(zero.get_output_port(), plant.get_actuation_input_port())
     lb.log("y", plant.get_state_output_port(), ["y", "ydot"])

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_manip.friction import FrictionModel, JointFriction
+from plants import add_prismatic_mass
 
 
 def test_viscous_only():
@@ -106,10 +106,7 @@ def test_viscous_friction_decays_velocity_exponentially():
     m, b, v0, t = 2.0, 3.0, 1.5, 0.8
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(0.0))
-    body = plant.AddRigidBody("mass", SpatialInertia(m, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
+    add_prismatic_mass(plant, m)
     friction = builder.AddSystem(JointFriction(FrictionModel(viscous=b), 1))
     zero = builder.AddSystem(ConstantVectorSource(np.zeros(1)))
     builder.Connect(plant.get_state_output_port(), friction.get_input_port_estimated_state())

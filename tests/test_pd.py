@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, RevoluteJoint, SpatialInertia, UnitInertia
+from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
@@ -20,6 +20,7 @@ from pydrake.systems.primitives import ConstantVectorSource, Linearize
 
 from drake_manip.models import make_plant
 from drake_manip.pd import PDController
+from plants import add_prismatic_mass
 
 G = 9.81
 RNG = np.random.default_rng(759)
@@ -28,10 +29,7 @@ RNG = np.random.default_rng(759)
 def _prismatic(mass=1.0):
     """A body of ``mass`` on a prismatic joint along x, one actuator (built here, no URDF)."""
     plant = MultibodyPlant(0.0)
-    body = plant.AddRigidBody("mass", SpatialInertia(mass, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
+    add_prismatic_mass(plant, mass)
     return plant
 
 

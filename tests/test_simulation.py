@@ -12,21 +12,18 @@ import math
 import numpy as np
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.systems.framework import LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 
 from drake_manip.pd import PDController
 from drake_manip.simulation import LoopBuilder, Signal, SimulationDiverged, SimulationResult
 from drake_manip.wiring import connect_actuation, connect_applied_forces
+from plants import add_prismatic_mass
 
 
 def _prismatic(mass=1.0):
     plant = MultibodyPlant(0.0)
-    body = plant.AddRigidBody("mass", SpatialInertia(mass, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
+    add_prismatic_mass(plant, mass)
     return plant
 
 

@@ -9,35 +9,16 @@ v' = F / m), which is what the wiring must deliver.
 import numpy as np
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import PrismaticJoint, RevoluteJoint, SpatialInertia, UnitInertia
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain
 
 from drake_manip.wiring import connect_actuation, connect_applied_forces
+from plants import add_prismatic_mass, add_two_revolute
 
 
 def _prismatic(builder, mass=2.0):
     plant = builder.AddNamedSystem("plant", MultibodyPlant(0.0))
-    body = plant.AddRigidBody("mass", SpatialInertia(mass, np.zeros(3), UnitInertia(0, 0, 0)))
-    joint = plant.AddJoint(PrismaticJoint("x", plant.world_frame(), body.body_frame(), [1, 0, 0]))
-    plant.AddJointActuator("x_actuator", joint)
-    plant.Finalize()
-    return plant
-
-
-def _two_revolute(builder, actuated=("j1", "j2")):
-    """Two joints about z (gravity does no work); actuators declared in the given order."""
-    plant = builder.AddNamedSystem("plant", MultibodyPlant(0.0))
-    inertia = SpatialInertia.SolidSphereWithMass(1.0, 0.1)
-    b1 = plant.AddRigidBody("b1", inertia)
-    b2 = plant.AddRigidBody("b2", inertia)
-    joints = {
-        "j1": plant.AddJoint(RevoluteJoint("j1", plant.world_frame(), b1.body_frame(), [0, 0, 1])),
-        "j2": plant.AddJoint(RevoluteJoint("j2", b1.body_frame(), b2.body_frame(), [0, 0, 1])),
-    }
-    for name in actuated:
-        plant.AddJointActuator(f"{name}_actuator", joints[name])
-    plant.Finalize()
+    add_prismatic_mass(plant, mass)
     return plant
 
 
@@ -88,7 +69,7 @@ def test_actuation_identity_is_connected_directly():
 
 def test_actuation_with_a_permuted_b_goes_through_b_pseudoinverse():
     builder = DiagramBuilder()
-    plant = _two_revolute(builder, actuated=("j2", "j1"))
+    plant = add_two_revolute(builder.AddNamedSystem("plant", MultibodyPlant(0.0)), actuated=("j2", "j1"))
     tau = np.array([0.7, -0.2])
     src = _source(builder, "controller", tau)
     gain = connect_actuation(builder, plant, src.get_output_port(), name="B+")
@@ -113,7 +94,7 @@ def test_bad_arguments():
         connect_applied_forces(builder, plant, [])
 
     under = DiagramBuilder()
-    underactuated = _two_revolute(under, actuated=("j1",))
+    underactuated = add_two_revolute(under.AddNamedSystem("plant", MultibodyPlant(0.0)), actuated=("j1",))
     src = _source(under, "controller", [1.0, 2.0])
     with pytest.raises(ValueError, match="the plant has 1 actuators for 2 velocities"):
         connect_actuation(under, underactuated, src.get_output_port())
