@@ -11,7 +11,7 @@ fed by the servo's acceleration, the ``FDYN`` block as the arm):
 The arm is a ``DHRobot`` of two revolute links with point masses at the link ends
 (standard DH: link i's frame sits at its distal end, so the centre of mass offset r
 is zero and the inertia tensor is zero), moving in the DH x-y plane with gravity
-along -y, which is the two-link arm of :mod:`drake_manip.models` (q = 0 horizontal,
+along -y, which is the two-link arm of :mod:`drake_manip.robots.models` (q = 0 horizontal,
 positive q raising the arm). :func:`physics_check` compares its M(q) and g(q) with
 Drake's and the desired trajectory with the Drake task's; the benchmark refuses to
 report a ratio when they disagree.
@@ -28,7 +28,7 @@ import time
 
 import numpy as np
 
-from drake_manip.models import TwoLinkParams, default_params
+from drake_manip.robots.models import TwoLinkParams, default_params
 
 from .tasks import TrackingTask, desired_from_drake, make_arm_plant
 

@@ -42,7 +42,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.tree import MultibodyForces
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from drake_manip.control_model import ControlModel
+from drake_manip.robots.control_model import ControlModel
 
 __all__ = ["LEVERS", "LeverComputedTorque", "lever_factory"]
 

@@ -36,8 +36,8 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Multiplexer, Sine
 
-from drake_manip.models import add_model, model_names
-from drake_manip.wiring import connect_actuation
+from drake_manip.robots.models import add_model, model_names
+from drake_manip.loops.wiring import connect_actuation
 
 __all__ = [
     "ArmSpec",
@@ -60,10 +60,10 @@ ControllerFactory = Callable[[MultibodyPlant, "TrackingTask"], object]
 
 @dataclass(frozen=True)
 class ArmSpec:
-    """Which robot: a model of :mod:`drake_manip.models`, possibly several copies in one plant.
+    """Which robot: a model of :mod:`drake_manip.robots.models`, possibly several copies in one plant.
 
     Args:
-        model: A name from :func:`drake_manip.models.model_names`.
+        model: A name from :func:`drake_manip.robots.models.model_names`.
         copies: How many copies of it the plant holds (2 for two 7-DOF arms).
     """
 

@@ -31,9 +31,9 @@ OSC_TWO_LINK_POSTURE = (0.5, 1.0)
 def ours_computed_torque(*, sampling_period=None):
     """drake_manip's ``ComputedTorqueController`` with the task's gains (no integral, no saturation)."""
     try:
-        from drake_manip.computed_torque import ComputedTorqueController
+        from drake_manip.control.computed_torque import ComputedTorqueController
     except ImportError as err:
-        return None, f"drake_manip.computed_torque is not importable ({err})"
+        return None, f"drake_manip.control.computed_torque is not importable ({err})"
 
     def factory(control_plant, task):
         return ComputedTorqueController(control_plant, kp=task.kp, kv=task.kv,
@@ -64,7 +64,7 @@ def _decoupled_diagram(control_plant, task, servo_kind):
         builder.ExportInput(mux.get_input_port(2), "desired_acceleration")
         command = gain.get_output_port()
     else:
-        from drake_manip.servo import UnitMassServo
+        from drake_manip.control.servo import UnitMassServo
 
         servo = builder.AddNamedSystem("servo", UnitMassServo(n, kp=task.kp, kv=task.kv))
         builder.ExportInput(servo.get_input_port_estimated_state(), "estimated_state")
@@ -93,8 +93,8 @@ def nested_parts_computed_torque(control_plant, task):
     The same Drake blocks as ``ComputedTorqueController`` (which lays them out in its own
     Diagram), one Diagram level deeper: measures what a nested Diagram costs.
     """
-    from drake_manip.decoupling import JointSpaceDecoupling
-    from drake_manip.servo import LinearUnitMassServo
+    from drake_manip.control.decoupling import JointSpaceDecoupling
+    from drake_manip.control.servo import LinearUnitMassServo
 
     builder = DiagramBuilder()
     servo = builder.AddNamedSystem("servo", LinearUnitMassServo(
@@ -180,11 +180,11 @@ def ours_operational_space(*, duration: float, sampling_period=None, axes: str =
             circle and held orientation from Drake's C++ ``TrajectorySource`` and primitives.
     """
     try:
-        from drake_manip.operational_space import OperationalSpaceController
-        from drake_manip.task_space import OperationalTask
-        from drake_manip.task_trajectories import TaskTrajectorySource, circle
+        from drake_manip.control.operational_space import OperationalSpaceController
+        from drake_manip.control.task_space import OperationalTask
+        from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle
     except ImportError as err:
-        return None, f"drake_manip.operational_space is not importable ({err})"
+        return None, f"drake_manip.control.operational_space is not importable ({err})"
 
     if source not in ("python", "cpp"):
         raise ValueError(f"source must be 'python' or 'cpp', got {source!r}")

@@ -114,7 +114,7 @@ def _options(args) -> dict:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from ._version import __version__
 
     parser = _Parser(prog=PROG, description="Khatib's Manipulator Control (CS223A chapter 7) "
                      "as executable Drake block diagrams.",
@@ -263,7 +263,7 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_diagram(args) -> int:
-    from .export import figure_picture
+    from .output.export import figure_picture
 
     figure = _figure(args.figure)
     data = figure_picture(figure, args.format, max_depth=args.depth, **_options(args))
@@ -325,7 +325,7 @@ def _table(rows) -> list[str]:
 def _cmd_demo(args) -> int:
     from . import figures
     from .figures.runner import run_figure
-    from .gallery import write_gallery
+    from .output.gallery import write_gallery
 
     figs = [_figure(n) for n in args.figures] if args.figures else figures.all_figures()
     out = _writable_dir(args.out)
@@ -373,7 +373,7 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
-    from .simulation import SimulationDiverged
+    from .loops.simulation import SimulationDiverged
 
     try:
         return _COMMANDS[args.command](args)

@@ -5,7 +5,7 @@
 7.28 plus the mass compensation alpha = m^ of 7.30, 7.31): with a perfect
 estimate the closed loop is e'' + 2 zeta omega e' + omega^2 e = 0 (7.36), whose
 closed-form response (7.14 and its critically damped and overdamped forms)
-from :func:`drake_manip.gains.analyze_second_order` is the prediction.  It is
+from :func:`drake_manip.design.gains.analyze_second_order` is the prediction.  It is
 never registered globally: tests put it into the registry with ``monkeypatch``.
 """
 
@@ -14,8 +14,8 @@ from __future__ import annotations
 from drake_manip import (DesiredTrajectorySource, LoopBuilder, MassFrictionCompensation,
                          UnitMassServo, connect_actuation, set_point)
 from drake_manip.figures import Comparison, Figure, FigureRun
-from drake_manip.gains import analyze_second_order
-from drake_manip.models import add_model_to_builder
+from drake_manip.design.gains import analyze_second_order
+from drake_manip.robots.models import add_model_to_builder
 
 MASS = 2.0  # kg
 GOAL = 0.1  # m

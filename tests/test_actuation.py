@@ -1,5 +1,5 @@
 # Tests of the gear-reduction actuator and of gains designed through it (7.46-7.52).
-"""Tests of :mod:`drake_manip.actuation` and figure fig7_15's loop.
+"""Tests of :mod:`drake_manip.robots.actuation` and figure fig7_15's loop.
 
 Expected values: the hand-derived M(q) of the two-link arm plus eta^2 I_m on
 its diagonal (7.50), tau_L = eta tau_m - eta^2 b_m theta'_L (7.47, 7.48),
@@ -12,14 +12,14 @@ import math
 import numpy as np
 import pytest
 
-from drake_manip.actuation import (
+from drake_manip.robots.actuation import (
     GearReduction,
     actuator_gear_ratios,
     actuator_rotor_inertias,
     reflected_inertias,
 )
 from drake_manip.figures import gear_reduction
-from drake_manip.models import make_plant
+from drake_manip.robots.models import make_plant
 
 
 def step_response(t, m, b, k, x_d):

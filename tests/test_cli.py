@@ -12,7 +12,7 @@ import pytest
 
 from drake_manip import SimulationDiverged, cli
 from drake_manip import figures as registry
-from drake_manip.simulation import SimulationResult
+from drake_manip.loops.simulation import SimulationResult
 from figure_fixtures import BLOCKS, pd_goal_figure, predicted_position
 
 

@@ -1,5 +1,5 @@
 # Tests of the model-based portion f = m^ f' + b^(v) (7.30-7.32).
-"""Tests of :mod:`drake_manip.compensation`.
+"""Tests of :mod:`drake_manip.control.compensation`.
 
 Expected values are the formula f = m^ f' + b_v v + f_c tanh(v / v_s) with
 numpy, and the chapter's claim that with perfect estimates the plant seen
@@ -16,8 +16,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_manip.compensation import MassFrictionCompensation
-from drake_manip.friction import FrictionModel, JointFriction
+from drake_manip.control.compensation import MassFrictionCompensation
+from drake_manip.robots.friction import FrictionModel, JointFriction
 from plants import add_prismatic_mass
 
 

@@ -1,5 +1,5 @@
 # Tests of the computed-torque controller (Fig 7.19): decoupled error dynamics, poles, model errors, Drake's controller.
-"""Tests of :mod:`drake_manip.computed_torque`.
+"""Tests of :mod:`drake_manip.control.computed_torque`.
 
 Expected values: the closed-form solution of each joint's
 e'' + k'_v e' + k'_p e = 0 (7.68), the designed poles
@@ -16,15 +16,15 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamics, InverseDynamicsController
 from pydrake.systems.primitives import ConstantVectorSource, Linearize, MatrixGain
 
-from drake_manip.computed_torque import (
+from drake_manip.control.computed_torque import (
     ComputedTorqueController,
     actuator_effort_limits,
     integral_authority_limit,
 )
-from drake_manip.models import make_control_model, make_plant
-from drake_manip.servo import UnitMassServo
-from drake_manip.simulation import LoopBuilder
-from drake_manip.trajectories import DesiredTrajectorySource, quintic_segment, set_point
+from drake_manip.robots.models import make_control_model, make_plant
+from drake_manip.control.servo import UnitMassServo
+from drake_manip.loops.simulation import LoopBuilder
+from drake_manip.loops.trajectories import DesiredTrajectorySource, quintic_segment, set_point
 from plants import two_link_hand_terms
 
 DAMPING = (0.4, 0.25)

@@ -1,5 +1,5 @@
 # Tests of the control-model mixin, its checks and the actuation pseudoinverse.
-"""Tests of :mod:`drake_manip.control_model`.
+"""Tests of :mod:`drake_manip.robots.control_model`.
 
 The mixin is exercised through a small LeafSystem that outputs M^(q) of its
 control model; the expected M(q) is the closed form of the two-link
@@ -14,8 +14,8 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import LeafSystem
 
-from drake_manip.control_model import ControlModel, actuation_pseudoinverse, check_control_model
-from drake_manip.models import make_plant
+from drake_manip.robots.control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from drake_manip.robots.models import make_plant
 from plants import add_two_revolute
 
 

@@ -1,5 +1,5 @@
 # Tests of cooperative manipulation: object dynamics, grasp matrix, the augmented object law and two arms moving a bar.
-"""Tests for :mod:`drake_manip.cooperative` and the two-arm scene of Fig 7.20.
+"""Tests for :mod:`drake_manip.control.cooperative` and the two-arm scene of Fig 7.20.
 
 Independent answers: Drake's inverse dynamics of a free body (the object's
 Newton-Euler terms); Drake's SpatialInertia of a box; the closed chain's
@@ -18,13 +18,13 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces, SpatialInertia, WeldJoint
 
-from drake_manip.cooperative import (CooperatingArm, CooperativeController, GraspedObject,
+from drake_manip.control.cooperative import (CooperatingArm, CooperativeController, GraspedObject,
                                      augmented_object_terms, distribute_wrench, grasp_matrix,
                                      grasping_positions, object_dynamics)
 from drake_manip.figures import cooperative_manipulation as fig
-from drake_manip.models import make_plant
-from drake_manip.scenes import add_arm, make_arm_control_model
-from drake_manip.task_space import pose_vector
+from drake_manip.robots.models import make_plant
+from drake_manip.robots.scenes import add_arm, make_arm_control_model
+from drake_manip.control.task_space import pose_vector
 
 RNG = np.random.default_rng(20)
 

@@ -1,5 +1,5 @@
 # Tests of independent-joint gains (7.56, 7.57) and the coupling torques of Fig 7.18 against (7.54, 7.55).
-"""Tests of :mod:`drake_manip.coupling`.
+"""Tests of :mod:`drake_manip.control.coupling`.
 
 Expected values: the scalar equations (7.54, 7.55) of the two-link arm with
 point masses, written out by hand here, and the RP arm's hand-derived mass
@@ -11,15 +11,15 @@ import math
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_manip.coupling import (
+from drake_manip.control.coupling import (
     COUPLING_TERMS,
     JointCoupling,
     independent_joint_gains,
     joint_inertias,
 )
-from drake_manip.models import make_plant
-from drake_manip.pd import PDController
-from drake_manip.simulation import LoopBuilder
+from drake_manip.robots.models import make_plant
+from drake_manip.control.pd import PDController
+from drake_manip.loops.simulation import LoopBuilder
 
 G0 = 9.81
 M1, M2, L1, L2 = 2.0, 1.0, 1.0, 1.0

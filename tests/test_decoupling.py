@@ -1,5 +1,5 @@
 # Tests of the joint-space decoupling (7.64) against the closed forms of the two-link arm (7.53).
-"""Tests of :mod:`drake_manip.decoupling` and :mod:`drake_manip.two_link`.
+"""Tests of :mod:`drake_manip.control.decoupling` and :mod:`drake_manip.design.two_link`.
 
 The expected values are the hand-derived point-mass dynamics of (7.53),
 written out again here (not imported), and Drake's own MultibodyPlant
@@ -21,10 +21,10 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize
 
-from drake_manip.decoupling import JointSpaceDecoupling, JointSpaceDecoupling_
-from drake_manip.models import TwoLinkParams, make_control_model, make_plant
-from drake_manip.servo import LinearUnitMassServo
-from drake_manip.two_link import two_link_terms
+from drake_manip.control.decoupling import JointSpaceDecoupling, JointSpaceDecoupling_
+from drake_manip.robots.models import TwoLinkParams, make_control_model, make_plant
+from drake_manip.control.servo import LinearUnitMassServo
+from drake_manip.design.two_link import two_link_terms
 from plants import two_link_hand_terms
 
 RNG = np.random.default_rng(753)

@@ -1,5 +1,5 @@
 # Tests of the disturbance sources f_dist(t) (7.38): values against numpy, noise statistics.
-"""Tests of :mod:`drake_manip.disturbance`."""
+"""Tests of :mod:`drake_manip.robots.disturbance`."""
 
 import math
 
@@ -11,7 +11,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_manip.disturbance import Constant, DisturbanceSource, Noise, Sinusoid, Step
+from drake_manip.robots.disturbance import Constant, DisturbanceSource, Noise, Sinusoid, Step
 from plants import add_prismatic_mass
 
 

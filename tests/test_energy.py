@@ -1,5 +1,5 @@
 # Tests of the energy monitor and of the chapter's PD stability argument (7.59-7.62).
-"""Tests of :mod:`drake_manip.energy`.
+"""Tests of :mod:`drake_manip.control.energy`.
 
 Expected values: the point-mass energies of the two-link arm written out by
 hand, the chapter's claim that K + V_gravity + V_d never increases under PD
@@ -16,10 +16,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_manip.energy import ENERGY_LABELS, EnergyMonitor
-from drake_manip.models import make_plant
-from drake_manip.pd import PDController
-from drake_manip.simulation import LoopBuilder
+from drake_manip.control.energy import ENERGY_LABELS, EnergyMonitor
+from drake_manip.robots.models import make_plant
+from drake_manip.control.pd import PDController
+from drake_manip.loops.simulation import LoopBuilder
 
 G0 = 9.81
 M1, M2, L1, L2 = 2.0, 1.0, 1.0, 1.0

@@ -5,11 +5,11 @@ import html
 import numpy as np
 import pytest
 
-from drake_manip.disturbance import Constant, Step
+from drake_manip.robots.disturbance import Constant, Step
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
-from drake_manip.friction import FrictionModel
-from drake_manip.one_dof import build_one_dof_loop
+from drake_manip.robots.friction import FrictionModel
+from drake_manip.loops.one_dof import build_one_dof_loop
 
 MASS, DAMPING, F_DIST, GOAL = 1.5, 0.4, -3.0, 0.2
 # Poles at -12 (zeta = 1): the transient (1 + 12 t) exp(-12 t) is below 1e-10 after 2.5 s.

@@ -10,10 +10,10 @@ from pydrake.systems.primitives import Linearize
 
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
-from drake_manip.gains import max_admissible_omega
-from drake_manip.measurements import crossing_times, damped_frequency
-from drake_manip.one_dof import build_one_dof_loop
-from drake_manip.simulation import SimulationDiverged
+from drake_manip.design.gains import max_admissible_omega
+from drake_manip.analysis.measurements import crossing_times, damped_frequency
+from drake_manip.loops.one_dof import build_one_dof_loop
+from drake_manip.loops.simulation import SimulationDiverged
 
 SETTINGS = dict(integrator="runge_kutta5", accuracy=1e-10)
 UNLIMITED = dict(effort_limit=1e12)  # the chapter's loops have no actuator saturation

@@ -8,8 +8,8 @@ import pytest
 
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
-from drake_manip.friction import FrictionModel
-from drake_manip.one_dof import build_one_dof_loop
+from drake_manip.robots.friction import FrictionModel
+from drake_manip.loops.one_dof import build_one_dof_loop
 
 TIGHT = dict(integrator="runge_kutta5", accuracy=1e-10)
 MASS, OMEGA, ZETA, GOAL = 3.0, 5.0, 0.6, 0.8

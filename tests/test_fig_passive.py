@@ -9,8 +9,8 @@ import pytest
 from drake_manip.figures import get_figure
 from drake_manip.figures.passive import build
 from drake_manip.figures.runner import run_figure
-from drake_manip.graphviz import diagram_dot, render_dot
-from drake_manip.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
+from drake_manip.output.graphviz import diagram_dot, render_dot
+from drake_manip.analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                                       extrema)
 
 M, B, K = 2.0, 4.8, 8.0  # the text's example

@@ -11,9 +11,9 @@ from pydrake.systems.primitives import Linearize
 from drake_manip.figures import get_figure
 from drake_manip.figures.pd_goal import build
 from drake_manip.figures.runner import run_figure
-from drake_manip.friction import FrictionModel
-from drake_manip.graphviz import diagram_dot, render_dot
-from drake_manip.one_dof import build_one_dof_loop
+from drake_manip.robots.friction import FrictionModel
+from drake_manip.output.graphviz import diagram_dot, render_dot
+from drake_manip.loops.one_dof import build_one_dof_loop
 
 TIGHT = dict(integrator="runge_kutta5", accuracy=1e-10)
 

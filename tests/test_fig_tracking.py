@@ -8,10 +8,10 @@ import pytest
 
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
-from drake_manip.friction import FrictionModel
-from drake_manip.models import make_control_model
-from drake_manip.one_dof import build_one_dof_loop
-from drake_manip.trajectories import quintic_segment
+from drake_manip.robots.friction import FrictionModel
+from drake_manip.robots.models import make_control_model
+from drake_manip.loops.one_dof import build_one_dof_loop
+from drake_manip.loops.trajectories import quintic_segment
 
 TIGHT = dict(integrator="runge_kutta5", accuracy=1e-10)
 MASS, DAMPING, OMEGA = 2.0, 0.5, 6.0

@@ -17,7 +17,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from drake_manip import figures
 from drake_manip.figures import Comparison, Figure, FigureRun, all_figures, get_figure, register
 from drake_manip.figures.runner import run_figure
-from drake_manip.simulation import LoopBuilder, SimulationResult
+from drake_manip.loops.simulation import LoopBuilder, SimulationResult
 from plants import add_prismatic_mass
 
 

@@ -8,9 +8,9 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain
 
 from drake_manip import figures as registry
 from drake_manip.figures import Figure
-from drake_manip.export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram,
+from drake_manip.output.export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram,
                                 leaf_system_names, subsystem_names)
-from drake_manip.graphviz import diagram_dot, render_dot
+from drake_manip.output.graphviz import diagram_dot, render_dot
 from figure_fixtures import BLOCKS, build_pd_goal, pd_goal_figure
 
 FIGURES = registry.all_figures()
@@ -46,7 +46,7 @@ def test_the_svg_of_every_figure_names_its_blocks(figure):
     assert not missing, f"{figure.name}: systems missing from the expanded SVG: {missing}"
 
 
-# --- drake_manip.export on test-only figures -------------------------------------------------
+# --- drake_manip.output.export on test-only figures -------------------------------------------------
 
 def _must_not_run(duration=None, **options):
     raise AssertionError("figure_diagram must not simulate a figure that has a diagram function")

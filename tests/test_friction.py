@@ -1,5 +1,5 @@
 # Tests of the friction model b(v) = b_v v + f_c tanh(v / v_s) and of JointFriction (7.29).
-"""Tests of :mod:`drake_manip.friction`; expected values are the formula written with math/numpy."""
+"""Tests of :mod:`drake_manip.robots.friction`; expected values are the formula written with math/numpy."""
 
 import math
 
@@ -11,7 +11,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_manip.friction import FrictionModel, JointFriction
+from drake_manip.robots.friction import FrictionModel, JointFriction
 from plants import add_prismatic_mass
 
 

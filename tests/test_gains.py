@@ -1,5 +1,5 @@
-# Tests for drake_manip.gains: expected values from chapter 7's math or independent numerics.
-"""Tests for ``drake_manip.gains``.
+# Tests for drake_manip.design.gains: expected values from chapter 7's math or independent numerics.
+"""Tests for ``drake_manip.design.gains``.
 
 Expected numbers come from the chapter (the worked example of 7.2.2, the gain formulas) or from
 computations independent of the module: an RK4 integration of m x'' + b x' + k x = 0, the matrix
@@ -16,8 +16,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from drake_manip import gains
-from drake_manip.gains import (
+from drake_manip.design import gains
+from drake_manip.design.gains import (
     GainLimit,
     GainLimitError,
     GainLimitWarning,

@@ -8,7 +8,7 @@ from urllib.parse import unquote
 import pytest
 
 from drake_manip.figures.runner import run_figure
-from drake_manip.gallery import gallery_html, load_summaries, write_gallery
+from drake_manip.output.gallery import gallery_html, load_summaries, write_gallery
 from figure_fixtures import pd_goal_figure
 
 

@@ -1,5 +1,5 @@
 # Tests of the Graphviz export: DOT text of named diagrams, SVG and PNG files through pygraphviz.
-"""Tests of :mod:`drake_manip.graphviz`."""
+"""Tests of :mod:`drake_manip.output.graphviz`."""
 
 import xml.etree.ElementTree as ET
 
@@ -8,7 +8,7 @@ import pytest
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Gain
 
-from drake_manip.graphviz import diagram_dot, render_dot, save_diagram
+from drake_manip.output.graphviz import diagram_dot, render_dot, save_diagram
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -108,7 +108,7 @@ def test_the_plant_is_split_into_its_outputs_and_its_inputs():
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from drake_manip.models import add_model
+    from drake_manip.robots.models import add_model
 
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, 0.0)

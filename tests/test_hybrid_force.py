@@ -1,11 +1,11 @@
 # Tests of hybrid position/force control: selection, force servo, sensors, and the arm pressing on a sliding wall.
-"""Tests for :mod:`drake_manip.hybrid_force`, :mod:`drake_manip.force_sensing` and the wall scene.
+"""Tests for :mod:`drake_manip.control.hybrid_force`, :mod:`drake_manip.robots.force_sensing` and the wall scene.
 
 Expected values come from the unified law written out by hand with
 numpy (Lambda = (J M^-1 J^T)^-1 of the two-link closed forms of 7.53), from
 statics (a 1-DOF arm pushing a wall with a known actuation), and from the
 steady-state analysis of the rigid contact in the module docstring of
-:mod:`drake_manip.hybrid_force` (7.40, 7.41 with the task inertia).
+:mod:`drake_manip.control.hybrid_force` (7.40, 7.41 with the task inertia).
 """
 
 import numpy as np
@@ -19,13 +19,13 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_manip.figures import hybrid_force as fig
-from drake_manip.force_sensing import ContactForceSensor, WristForceSensor
-from drake_manip.hybrid_force import (ForceServo, HybridForceMotionController, HybridTask,
+from drake_manip.robots.force_sensing import ContactForceSensor, WristForceSensor
+from drake_manip.control.hybrid_force import (ForceServo, HybridForceMotionController, HybridTask,
                                       contact_task_force, steady_normal_force,
                                       steady_tangential_error)
-from drake_manip.models import add_model, make_plant
-from drake_manip.scenes import ContactParams, add_tool, add_wall, make_wall_scene
-from drake_manip.two_link import two_link_terms
+from drake_manip.robots.models import add_model, make_plant
+from drake_manip.robots.scenes import ContactParams, add_tool, add_wall, make_wall_scene
+from drake_manip.design.two_link import two_link_terms
 
 WALL_TASK = HybridTask.surface(normal=[1.0, 0.0, 0.0], tangents=[[0.0, 0.0, 1.0]])
 

@@ -1,5 +1,5 @@
 # Tests of Jacobian-transpose potential-field control (Fig 7.2): torque law, energy decrease, poles.
-"""Tests of :mod:`drake_manip.jacobian_transpose`.
+"""Tests of :mod:`drake_manip.control.jacobian_transpose`.
 
 Expected values: the two-link arm's kinematics, energies and Jacobian in
 closed form (point masses, l1 = l2 = 1), the dissipation equation
@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from pydrake.systems.primitives import ConstantVectorSource, Linearize
 
-from drake_manip.jacobian_transpose import JacobianTransposeController
-from drake_manip.models import make_control_model, make_plant
-from drake_manip.simulation import LoopBuilder
-from drake_manip.task_space import OperationalTask
+from drake_manip.control.jacobian_transpose import JacobianTransposeController
+from drake_manip.robots.models import make_control_model, make_plant
+from drake_manip.loops.simulation import LoopBuilder
+from drake_manip.control.task_space import OperationalTask
 
 G0 = 9.81
 M1, M2 = 2.0, 1.0

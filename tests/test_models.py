@@ -1,5 +1,5 @@
-# Tests of drake_manip.models against hand-derived dynamics of the chapter's robots.
-"""Tests of :mod:`drake_manip.models`.
+# Tests of drake_manip.robots.models against hand-derived dynamics of the chapter's robots.
+"""Tests of :mod:`drake_manip.robots.models`.
 
 Every expected number comes from closed forms derived by hand (Lagrange's equations for point
 masses and rigid links), not from Drake.
@@ -16,8 +16,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JointIndex, MultibodyForces
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_manip import models
-from drake_manip.models import (
+from drake_manip.robots import models
+from drake_manip.robots.models import (
     END_EFFECTOR_FRAME,
     MODELS_DIR,
     FlexibleJointParams,

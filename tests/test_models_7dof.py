@@ -1,5 +1,5 @@
 # Tests of the 7-DOF iiwa14 model: published inertial data and limits, kinematics, actuators, parameters.
-"""Tests of the ``iiwa14`` model of :mod:`drake_manip.models`.
+"""Tests of the ``iiwa14`` model of :mod:`drake_manip.robots.models`.
 
 Expected values: the KUKA LBR iiwa 14 R820 data as published in Drake's
 ``iiwa14_no_collision.urdf`` (masses, centres of mass, inertias, limits),
@@ -15,8 +15,8 @@ import pytest
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
-from drake_manip import models
-from drake_manip.models import IIWA14_JOINTS, Iiwa14Params, make_control_model, make_plant
+from drake_manip.robots import models
+from drake_manip.robots.models import IIWA14_JOINTS, Iiwa14Params, make_control_model, make_plant
 
 # Link: (mass, centre of mass in the link frame, (ixx, iyy, izz)).
 PUBLISHED = {

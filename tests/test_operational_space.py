@@ -1,5 +1,5 @@
 # Tests of operational space control (Fig 7.21): task inertia, decoupling, poles, redundancy, singularities.
-"""Tests of :mod:`drake_manip.operational_space`.
+"""Tests of :mod:`drake_manip.control.operational_space`.
 
 Expected values come from the two-link arm in closed form (point masses
 m1 = 2, m2 = 1, l1 = l2 = 1: M, v, g of 7.53, the Jacobian and its
@@ -18,17 +18,17 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_manip.models import make_plant
-from drake_manip.operational_space import (
+from drake_manip.robots.models import make_plant
+from drake_manip.control.operational_space import (
     OperationalSpaceController,
     OperationalSpaceDecoupling,
     effort_limits,
     operational_space_terms,
     singularity_damping,
 )
-from drake_manip.simulation import LoopBuilder
-from drake_manip.task_space import OperationalTask, TaskKinematics, TaskSpaceServo
-from drake_manip.task_trajectories import TaskTrajectorySource, circle, straight_line
+from drake_manip.loops.simulation import LoopBuilder
+from drake_manip.control.task_space import OperationalTask, TaskKinematics, TaskSpaceServo
+from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle, straight_line
 
 G0 = 9.81
 M1, M2 = 2.0, 1.0

@@ -1,5 +1,5 @@
 # Tests of the orientation error: rotation vector of R_WE R_WD^T at and across 180 degrees, q and -q.
-"""Tests of :mod:`drake_manip.orientation`.
+"""Tests of :mod:`drake_manip.control.orientation`.
 
 Expected values: the rotation vector phi k of a rotation by phi about a unit
 axis k (|phi| < pi), the log map of SO(3) computed with numpy from the trace
@@ -15,13 +15,13 @@ from pydrake.autodiffutils import AutoDiffXd, InitializeAutoDiff
 from pydrake.common.eigen_geometry import AngleAxis, Quaternion
 from pydrake.math import RollPitchYaw, RotationMatrix
 
-from drake_manip.orientation import (
+from drake_manip.control.orientation import (
     orientation_error,
     quaternion_error,
     relative_rotation_vector,
     rotation_vector_from_quaternion,
 )
-from drake_manip.task_space import OperationalTask, TaskFrame, pose_error
+from drake_manip.control.task_space import OperationalTask, TaskFrame, pose_error
 
 RNG = np.random.default_rng(223)
 R_D = RotationMatrix(RollPitchYaw(0.3, -0.7, 1.9))
@@ -156,7 +156,7 @@ def test_autodiff_derivative_at_zero_error():
 
 
 def test_task_frame_errors_use_the_same_orientation_error():
-    from drake_manip.models import make_plant
+    from drake_manip.robots.models import make_plant
 
     plant, _ = make_plant("iiwa14")
     task = OperationalTask.pose()

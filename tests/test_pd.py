@@ -1,5 +1,5 @@
 # Tests of joint PD control (7.20, 7.59) against numpy, Drake's PidController and closed forms.
-"""Tests of :mod:`drake_manip.pd`.
+"""Tests of :mod:`drake_manip.control.pd`.
 
 Independent answers: the law written out with numpy, Drake's C++
 ``PidController`` (ki = 0), gravity from a separate MultibodyPlant and from the
@@ -18,8 +18,8 @@ from pydrake.systems.controllers import PidController
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Linearize
 
-from drake_manip.models import make_plant
-from drake_manip.pd import PDController
+from drake_manip.robots.models import make_plant
+from drake_manip.control.pd import PDController
 from plants import add_prismatic_mass
 
 G = 9.81

@@ -1,5 +1,5 @@
 # Tests of the unit-mass servo against the chapter's laws (7.27, 7.28, 7.35, 7.43).
-"""Tests of :mod:`drake_manip.servo`.
+"""Tests of :mod:`drake_manip.control.servo`.
 
 Expected values are the servo laws written out with numpy:
 f' = xdd_d - k'_v (v - v_d) - k'_p (q - q_d) - k'_i z, k'_p = omega^2,
@@ -15,7 +15,7 @@ from pydrake.systems.primitives import (ConstantVectorSource, Integrator, Linear
                                         TrajectorySource)
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_manip.servo import LinearUnitMassServo, LinearUnitMassServo_, UnitMassServo, servo_gains
+from drake_manip.control.servo import LinearUnitMassServo, LinearUnitMassServo_, UnitMassServo, servo_gains
 
 X = np.array([0.3, -1.2, 0.7, 0.4])  # [q; v] for two axes
 XD = np.array([0.1, 0.5, -0.2, 1.1])  # [q_d; v_d]

@@ -1,5 +1,5 @@
 # Tests of LoopBuilder, ControlLoop.simulate, SimulationResult files and divergence reports.
-"""Tests of :mod:`drake_manip.simulation`.
+"""Tests of :mod:`drake_manip.loops.simulation`.
 
 Expected responses are closed forms: the critically damped PD loop on a
 mass (7.22), x(t) = (x0 + (v0 + w x0) t) exp(-w t), and the positive-feedback
@@ -15,9 +15,9 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 
-from drake_manip.pd import PDController
-from drake_manip.simulation import LoopBuilder, Signal, SimulationDiverged, SimulationResult
-from drake_manip.wiring import connect_actuation, connect_applied_forces
+from drake_manip.control.pd import PDController
+from drake_manip.loops.simulation import LoopBuilder, Signal, SimulationDiverged, SimulationResult
+from drake_manip.loops.wiring import connect_actuation, connect_applied_forces
 from plants import add_prismatic_mass
 
 

@@ -1,5 +1,5 @@
 # Tests of task definitions, task kinematics, the task-space servo (7.85) and task trajectories.
-"""Tests of :mod:`drake_manip.task_space` and :mod:`drake_manip.task_trajectories`.
+"""Tests of :mod:`drake_manip.control.task_space` and :mod:`drake_manip.loops.task_trajectories`.
 
 Expected values: the two-link arm's forward kinematics and Jacobian in closed
 form, the servo law written out by hand, and the derivatives of the
@@ -13,8 +13,8 @@ import pytest
 from pydrake.math import RotationMatrix
 from pydrake.trajectories import PiecewiseQuaternionSlerp
 
-from drake_manip.models import make_plant
-from drake_manip.task_space import (
+from drake_manip.robots.models import make_plant
+from drake_manip.control.task_space import (
     AXIS_NAMES,
     OperationalTask,
     TaskKinematics,
@@ -22,7 +22,7 @@ from drake_manip.task_space import (
     pose_from_vector,
     pose_vector,
 )
-from drake_manip.task_trajectories import TaskTrajectorySource, circle, straight_line
+from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle, straight_line
 
 
 def test_task_axes_and_selection():
@@ -192,7 +192,7 @@ def test_constant_orientation_source_is_drakes_cpp_blocks():
 
 
 def test_zero_desired_quaternion_is_reported():
-    from drake_manip.task_space import TaskFrame
+    from drake_manip.control.task_space import TaskFrame
 
     plant, _ = make_plant("iiwa14")
     frame = TaskFrame(plant, OperationalTask.pose())

@@ -1,5 +1,5 @@
 # Tests of the task transformations of Fig 7.3 and 7.4 against the two-link arm's closed-form kinematics.
-"""Tests of :mod:`drake_manip.task_transformation`.
+"""Tests of :mod:`drake_manip.control.task_transformation`.
 
 Expected values: the closed-form f(q) = (l1 c1 + l2 c12, l1 s1 + l2 s12) and
 its Jacobian (det J = l1 l2 sin q2), written out here; the damped
@@ -21,8 +21,8 @@ from drake_manip.figures.task_space_commands import (
     singular_line,
     straight_line,
 )
-from drake_manip.models import END_EFFECTOR_FRAME, make_plant
-from drake_manip.task_transformation import (
+from drake_manip.robots.models import END_EFFECTOR_FRAME, make_plant
+from drake_manip.control.task_transformation import (
     InverseKinematicsTransformation,
     ResolvedMotionRateTransformation,
     ResolvedMotionRateTransformation_,

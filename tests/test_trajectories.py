@@ -1,5 +1,5 @@
 # Tests of desired trajectories (7.35): boundary conditions and closed forms of cubic and quintic segments.
-"""Tests of :mod:`drake_manip.trajectories`.
+"""Tests of :mod:`drake_manip.loops.trajectories`.
 
 Closed forms: the cubic Hermite basis, the rest-to-rest quintic
 x0 + (x1 - x0)(10 s^3 - 15 s^4 + 6 s^5), and the clamped spline through
@@ -11,7 +11,7 @@ import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_manip.trajectories import (DesiredTrajectorySource, cubic_segment, quintic_segment,
+from drake_manip.loops.trajectories import (DesiredTrajectorySource, cubic_segment, quintic_segment,
                                       set_point, via_points)
 
 

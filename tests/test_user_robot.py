@@ -1,5 +1,5 @@
 # Tests of loading a user's own arm: a vendor-style URDF (no transmissions, unresolvable meshes) and SDF.
-"""Tests of :mod:`drake_manip.user_robot`.
+"""Tests of :mod:`drake_manip.robots.user_robot`.
 
 Expected values: forward kinematics of the vendor-style arm by a numpy
 product of its Denavit-Hartenberg transforms, its gravity torques as the
@@ -17,9 +17,9 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_manip.operational_space import OperationalSpaceDecoupling, operational_space_terms
-from drake_manip.task_space import OperationalTask
-from drake_manip.user_robot import (
+from drake_manip.control.operational_space import OperationalSpaceDecoupling, operational_space_terms
+from drake_manip.control.task_space import OperationalTask
+from drake_manip.robots.user_robot import (
     add_user_robot,
     add_user_robot_to_builder,
     make_user_plant,

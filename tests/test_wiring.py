@@ -1,5 +1,5 @@
 # Tests of connect_actuation and connect_applied_forces: what reaches the plant, checked by its accelerations.
-"""Tests of :mod:`drake_manip.wiring`.
+"""Tests of :mod:`drake_manip.loops.wiring`.
 
 Each test builds a Diagram, then checks the plant's generalized acceleration
 against M^-1 (sum of forces) with M from the plant itself (a point mass:
@@ -12,7 +12,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain
 
-from drake_manip.wiring import connect_actuation, connect_applied_forces
+from drake_manip.loops.wiring import connect_actuation, connect_applied_forces
 from plants import add_prismatic_mass, add_two_revolute
 
 

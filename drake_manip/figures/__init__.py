@@ -69,7 +69,7 @@ class FigureRun:
 
     Args:
         diagram: The Diagram whose picture is the chapter's block diagram.
-        results: Named :class:`~drake_manip.simulation.SimulationResult` runs.
+        results: Named :class:`~drake_manip.loops.simulation.SimulationResult` runs.
         comparisons: Predictions against measurements.
         plot: Draws the response into a matplotlib Figure.
         notes: Free text for the summary (settings used).

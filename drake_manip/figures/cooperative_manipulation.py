@@ -4,7 +4,7 @@
 Two 7-DOF arms (``iiwa14``) stand side by side, 0.9 m apart, and hold a
 2 kg bar from above at its two ends: the bar is welded to the left flange
 and the right flange closes on it with a weld constraint (SAP, discrete
-plant, 1 ms).  :class:`~drake_manip.cooperative.CooperativeController`
+plant, 1 ms).  :class:`~drake_manip.control.cooperative.CooperativeController`
 controls the bar's pose directly: the arms' task inertias at the bar's
 frame are added to the bar's (Lambda_+ = Lambda_L + Lambda_left +
 Lambda_right), F_+ = Lambda_+ F' + mu_+ + p_+, and the bar's wrench is
@@ -32,16 +32,16 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.primitives import ConstantVectorSource
 
-from ..cooperative import CooperatingArm, CooperativeController, GraspedObject, grasping_positions
-from ..force_sensing import WristForceSensor
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..replay import REPLAY_FILE, Replay
-from ..scenes import make_arm_control_model, make_cooperative_scene
-from ..simulation import LoopBuilder
-from ..task_space import pose_error, pose_vector
-from ..task_trajectories import TaskTrajectorySource, straight_line
+from ..control.cooperative import CooperatingArm, CooperativeController, GraspedObject, grasping_positions
+from ..robots.force_sensing import WristForceSensor
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..output.replay import REPLAY_FILE, Replay
+from ..robots.scenes import make_arm_control_model, make_cooperative_scene
+from ..loops.simulation import LoopBuilder
+from ..control.task_space import pose_error, pose_vector
+from ..loops.task_trajectories import TaskTrajectorySource, straight_line
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default, omega_option
+from ._options import duration_or_default, omega_option
 
 __all__ = ["FIGURE", "ARM_NAMES", "build", "closed_form_error", "diagram", "grasp_violation", "run",
            "setup", "start_context"]
@@ -70,7 +70,7 @@ def _grasps():
 
 
 def setup():
-    """The arms (:class:`~drake_manip.cooperative.CooperatingArm`, control models placed at
+    """The arms (:class:`~drake_manip.control.cooperative.CooperatingArm`, control models placed at
     their bases, postures at the grasp) and their joint positions holding the bar at X_WO_START."""
     X_EO = _grasps()
     arms, positions = [], {}

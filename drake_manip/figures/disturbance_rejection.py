@@ -2,7 +2,7 @@
 """Disturbance rejection (section 7.4, Fig 7.13 and 7.14; integral control, 7.4.2).
 
 A constant force f_dist enters at the input of the mass, m x'' + b x' = f + f_dist
-(7.38), as a step (a :class:`~drake_manip.disturbance.Step` source into the
+(7.38), as a step (a :class:`~drake_manip.robots.disturbance.Step` source into the
 plant's applied force, kept apart from the actuation).
 
 Fig 7.13 (``fig7_13``): the goal servo with the model-based portion.  The
@@ -24,14 +24,14 @@ import numpy as np
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..disturbance import Step
-from ..friction import FrictionModel
-from ..gains import (analyze_second_order, disturbance_steady_state_error, pid_characteristic_roots,
+from ..robots.disturbance import Step
+from ..robots.friction import FrictionModel
+from ..design.gains import (analyze_second_order, disturbance_steady_state_error, pid_characteristic_roots,
                      unit_mass_gains)
-from ..one_dof import build_one_dof_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.one_dof import build_one_dof_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
 
 __all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_servo", "diagram_fig7_13",
            "diagram_fig7_14", "pid_gains", "run_fig7_13", "run_fig7_14"]

@@ -3,7 +3,7 @@
 
 The chapter's rules of thumb bound the closed-loop frequency omega:
 omega < omega_sampling / 5, omega < omega_delay / 3, omega < omega_resonant / 2,
-with the conventions of :func:`drake_manip.gains.max_admissible_omega`
+with the conventions of :func:`drake_manip.design.gains.max_admissible_omega`
 (omega_sampling = 1 / T, the sampling rate, like omega_delay = 1 / delay;
 omega_resonant in rad/s).
 Each run designs the unit-mass goal servo for several omega, below and beyond
@@ -18,7 +18,7 @@ step) of the design's is taken as behaving as designed.
   (:func:`held_command_response`).  Within the rule the response stays within
   :data:`DESIGN_BAND` of the design, at 2.5 times it strays beyond, and at
   5.5 times (past the stability boundary omega T = 1 of zeta = 1) the loop
-  diverges: the run stops with :class:`~drake_manip.simulation.SimulationDiverged`,
+  diverges: the run stops with :class:`~drake_manip.loops.simulation.SimulationDiverged`,
   the figure keeps what was logged and its sampled-loop pole, identified from
   the logged samples, is compared with the eigenvalue of the exact
   discretization.
@@ -50,14 +50,14 @@ import math
 import numpy as np
 
 from .._checks import check_positive
-from ..gains import analyze_second_order, max_admissible_omega, unit_mass_gains
-from ..measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
-from ..models import FlexibleJointParams, flexible_joint_resonance
-from ..one_dof import build_one_dof_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..simulation import SimulationDiverged
+from ..design.gains import analyze_second_order, max_admissible_omega, unit_mass_gains
+from ..analysis.measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
+from ..robots.models import FlexibleJointParams, flexible_joint_resonance
+from ..loops.one_dof import build_one_dof_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.simulation import SimulationDiverged
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default, integrate_rk4, zeta_option
+from ._options import PRECISE, duration_or_default, integrate_rk4, zeta_option
 
 __all__ = ["DESIGN_BAND", "FIGURE_DELAY", "FIGURE_RESONANCE", "FIGURE_SAMPLING", "SAMPLING_DIVERGENCE_LIMIT",
            "diagram_delay", "diagram_resonance", "diagram_sampling", "flexible_joint_closed_loop",
@@ -326,7 +326,7 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
     """The sampled servo at omega / (omega_s / 5) in :data:`SAMPLING_RATIOS`, omega_s = 1 / T.
 
     A run whose plant state passes :data:`SAMPLING_DIVERGENCE_LIMIT` stops with
-    :class:`~drake_manip.simulation.SimulationDiverged`; the figure keeps what was logged, notes
+    :class:`~drake_manip.loops.simulation.SimulationDiverged`; the figure keeps what was logged, notes
     when it stopped (``diverged`` in the notes) and compares the pole identified from the logged
     samples with the exact one.
 

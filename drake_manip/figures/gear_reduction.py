@@ -6,7 +6,7 @@ eta = 2 pi / lead [rad/m] (7.46, 7.47): the carriage (I_L = 1 kg, the
 ``prismatic_1dof`` model) feels the effective inertia I_L + eta^2 I_m and
 the effective damping b_L + eta^2 b_m (7.50); the plant's actuator carries
 the rotor inertia and gear ratio, so eta^2 I_m is in M(q), and the
-:class:`~drake_manip.actuation.GearReduction` block turns the motor torque
+:class:`~drake_manip.robots.actuation.GearReduction` block turns the motor torque
 into the link force.  A PD acts on the carriage position; its force command
 goes to the motor as tau_m = tau_L / eta.
 
@@ -28,15 +28,15 @@ import math
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource, Gain
 
-from ..actuation import GearReduction, reflected_inertias
-from ..gains import analyze_second_order
-from ..measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
-from ..models import make_plant
-from ..pd import PDController
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..simulation import LoopBuilder
+from ..robots.actuation import GearReduction, reflected_inertias
+from ..design.gains import analyze_second_order
+from ..analysis.measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
+from ..robots.models import make_plant
+from ..control.pd import PDController
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.simulation import LoopBuilder
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default, omega_option, zeta_option
+from ._options import PRECISE, duration_or_default, omega_option, zeta_option
 
 __all__ = ["FIGURE", "GEAR_RATIO", "build", "diagram", "run"]
 
@@ -51,7 +51,7 @@ def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 
     """The geared 1-DOF loop: goal -> PD (link side) -> 1/eta -> gear reduction -> carriage.
 
     Returns:
-        The :class:`~drake_manip.simulation.ControlLoop`; ``info`` holds the
+        The :class:`~drake_manip.loops.simulation.ControlLoop`; ``info`` holds the
         effective inertia and damping (7.50) and the gains.
     """
     plant, loaded = make_plant("prismatic_1dof", mass=LINK_INERTIA, rotor_inertia=ROTOR_INERTIA,

@@ -16,14 +16,14 @@ with F_m the wrist sensor's reading (the weld joint's reaction).  Two runs:
 
 - proportional force loop (k_i = 0): the friction's tangential force,
   coupled through the off-diagonal task inertia Lambda_nt, moves the steady
-  normal force to the value :func:`~drake_manip.hybrid_force.steady_normal_force`
+  normal force to the value :func:`~drake_manip.control.hybrid_force.steady_normal_force`
   predicts from Lambda(q) along the path (the tool's radius included);
 - with the integral term: the normal force stays within 2 % of F_d while
   sliding.
 
 In both, the tangential error is the steady error of a unit-mass servo under
 the friction force (7.40, 7.41), e_t = Lambda_tt^-1 F_c,t / k'_p
-(:func:`~drake_manip.hybrid_force.steady_tangential_error`); its largest value
+(:func:`~drake_manip.control.hybrid_force.steady_tangential_error`); its largest value
 over the slide is the bound the figure states.  The wrist sensor is checked
 against the plant's contact results (the massless tool passes the contact
 wrench to the wrist unchanged).
@@ -35,18 +35,18 @@ import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.trajectories import PiecewisePolynomial
 
-from ..force_sensing import ContactForceSensor, WristForceSensor
-from ..hybrid_force import (ForceServo, HybridTask, contact_task_force, steady_normal_force,
+from ..robots.force_sensing import ContactForceSensor, WristForceSensor
+from ..control.hybrid_force import (ForceServo, HybridTask, contact_task_force, steady_normal_force,
                             steady_tangential_error)
-from ..models import make_plant
-from ..operational_space import OperationalSpaceDecoupling, operational_space_terms
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..scenes import ContactParams, make_wall_scene
-from ..simulation import LoopBuilder
-from ..task_space import TaskKinematics, TaskSpaceServo
-from ..task_trajectories import TaskTrajectorySource
+from ..robots.models import make_plant
+from ..control.operational_space import OperationalSpaceDecoupling, operational_space_terms
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..robots.scenes import ContactParams, make_wall_scene
+from ..loops.simulation import LoopBuilder
+from ..control.task_space import TaskKinematics, TaskSpaceServo
+from ..loops.task_trajectories import TaskTrajectorySource
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default, omega_option, zeta_option
+from ._options import duration_or_default, omega_option, zeta_option
 
 __all__ = ["FIGURE", "HYBRID_TASK", "build", "diagram", "predictions", "run", "slide", "start_configuration"]
 
@@ -151,12 +151,12 @@ def predictions(model, q, *, desired_force=DESIRED_FORCE, kf=KF, kp=OMEGA**2, fr
     The contact's force on the robot per newton of normal force is
     -n - mu v_hat at the contact point p + r n (n = +x into the wall, v_hat
     the sliding direction), carried to the task by
-    :func:`~drake_manip.hybrid_force.contact_task_force`.
+    :func:`~drake_manip.control.hybrid_force.contact_task_force`.
 
     Returns:
         (F_m, e_t) arrays: F_d with the integral term, else
-        :func:`~drake_manip.hybrid_force.steady_normal_force`; and
-        :func:`~drake_manip.hybrid_force.steady_tangential_error`.
+        :func:`~drake_manip.control.hybrid_force.steady_normal_force`; and
+        :func:`~drake_manip.control.hybrid_force.steady_tangential_error`.
     """
     n = np.array([1.0, 0.0, 0.0])
     v = np.asarray(sliding_direction, dtype=float)

@@ -15,7 +15,7 @@ configuration (7.56, 7.57).  The chapter's predictions:
 
 Fig 7.18: the coupling seen as a disturbance on each joint's loop while the
 arm tracks a trajectory under gravity, logged by
-:class:`~drake_manip.coupling.JointCoupling` and compared with the terms of
+:class:`~drake_manip.control.coupling.JointCoupling` and compared with the terms of
 the scalar equations (7.54, 7.55) evaluated on the logged motion; each
 joint's own 1-DOF loop, driven by that disturbance, reproduces its motion.
 """
@@ -26,13 +26,13 @@ import numpy as np
 from pydrake.systems.primitives import Linearize
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 
-from ..gains import analyze_second_order
-from ..joint_loops import build_independent_pd_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..trajectories import quintic_segment
-from ..two_link import two_link_terms
+from ..design.gains import analyze_second_order
+from ..loops.joint_loops import build_independent_pd_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.trajectories import quintic_segment
+from ..design.two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import duration_or_default, integrate_rk4, omega_option, zeta_option
 
 __all__ = ["FIGURE_7_17", "FIGURE_7_18", "coupled_poles", "design_poles", "diagram_7_17",
            "diagram_7_18", "rest_point", "run_7_17", "run_7_18"]

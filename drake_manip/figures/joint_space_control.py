@@ -31,14 +31,14 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..gains import analyze_second_order
-from ..joint_loops import build_computed_torque_loop, build_independent_pd_loop
-from ..models import make_plant
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..trajectories import quintic_segment
-from ..two_link import two_link_terms
+from ..design.gains import analyze_second_order
+from ..loops.joint_loops import build_computed_torque_loop, build_independent_pd_loop
+from ..robots.models import make_plant
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.trajectories import quintic_segment
+from ..design.two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import duration_or_default, integrate_rk4, omega_option, zeta_option
 
 __all__ = ["FIGURE", "diagram", "predict_7_65", "run"]
 

@@ -2,7 +2,7 @@
 """Nonlinear systems (section 7.3.1, Fig 7.11).
 
 The mass with friction m x'' + b(x') = f (7.29), b viscous plus Coulomb (a
-:class:`~drake_manip.friction.JointFriction` block on the plant), is
+:class:`~drake_manip.robots.friction.JointFriction` block on the plant), is
 controlled by the model-based portion f = alpha f' + beta with alpha = m^
 (7.31), beta = b^(x') (7.32) and the unit-mass servo
 f' = -k'_v x' - k'_p (x - x_d) (7.34).  With perfect estimates the closed loop is
@@ -18,12 +18,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..friction import FrictionModel
-from ..gains import analyze_second_order, unit_mass_gains
-from ..one_dof import build_one_dof_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..robots.friction import FrictionModel
+from ..design.gains import analyze_second_order, unit_mass_gains
+from ..loops.one_dof import build_one_dof_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
 
 __all__ = ["FIGURE", "FRICTION", "build", "diagram", "run"]
 

@@ -14,7 +14,7 @@ vertical two-link arm (gravity on).  Measured against the chapter:
   the two points (to 1e-6);
 - ``Linearize`` of the closed loop has the designed task poles
   -zeta omega +- i omega sqrt(1 - zeta^2);
-- on the 7-DOF arm (:class:`~drake_manip.operational_space.OperationalSpaceController`,
+- on the 7-DOF arm (:class:`~drake_manip.control.operational_space.OperationalSpaceController`,
   position and orientation, null-space posture task) the end effector tracks a
   circle with its orientation held; a second run with a swinging posture
   target moves the elbow but leaves the task error unchanged (to 1e-6), and is
@@ -31,16 +31,16 @@ import numpy as np
 from pydrake.systems.primitives import Linearize, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from ..models import add_model_to_builder, make_plant
-from ..operational_space import OperationalSpaceController, OperationalSpaceDecoupling
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..replay import REPLAY_FILE, Replay
-from ..simulation import LoopBuilder
-from ..task_space import OperationalTask, TaskKinematics, TaskSpaceServo
-from ..task_trajectories import TaskTrajectorySource, circle, straight_line
-from ..two_link import two_link_position
+from ..robots.models import add_model_to_builder, make_plant
+from ..control.operational_space import OperationalSpaceController, OperationalSpaceDecoupling
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..output.replay import REPLAY_FILE, Replay
+from ..loops.simulation import LoopBuilder
+from ..control.task_space import OperationalTask, TaskKinematics, TaskSpaceServo
+from ..loops.task_trajectories import TaskTrajectorySource, circle, straight_line
+from ..design.two_link import two_link_position
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default, omega_option, zeta_option
+from ._options import duration_or_default, omega_option, zeta_option
 
 __all__ = ["FIGURE", "build_two_link", "build_seven_dof", "design_poles", "diagram", "run",
            "singular_pass"]

@@ -12,7 +12,7 @@ Measured on the text's example, from the logged response alone: the damped
 frequency omega_d from the zero crossings (pi / omega_d apart) and the damping
 ratio zeta from the logarithmic decrement of successive extrema; the text
 predicts omega_n = 2, zeta = 0.6, omega_d = 1.6.  Every run is compared with
-the closed form of :func:`drake_manip.gains.analyze_second_order`.
+the closed form of :func:`drake_manip.design.gains.analyze_second_order`.
 """
 
 from __future__ import annotations
@@ -21,13 +21,13 @@ import math
 
 import numpy as np
 
-from ..gains import analyze_second_order
-from ..measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
+from ..design.gains import analyze_second_order
+from ..analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                             extrema)
-from ..one_dof import build_one_dof_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.one_dof import build_one_dof_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default
+from ._options import PRECISE, duration_or_default
 
 __all__ = ["EXAMPLE", "FIGURE", "KINDS", "build", "diagram", "run"]
 
@@ -56,7 +56,7 @@ def build(b: float, *, m: float = EXAMPLE["m"], k: float = EXAMPLE["k"]):
         k: Spring stiffness [N/m].
 
     Returns:
-        The :class:`~drake_manip.simulation.ControlLoop`.
+        The :class:`~drake_manip.loops.simulation.ControlLoop`.
     """
     return build_one_dof_loop(name=f"mass-spring-damper m={m:g} b={b:g} k={k:g}", controller=None,
                               plant_params=dict(mass=m, damping=b, stiffness=k))

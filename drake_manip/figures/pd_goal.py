@@ -24,13 +24,13 @@ import numpy as np
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..gains import analyze_second_order
-from ..measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
+from ..design.gains import analyze_second_order
+from ..analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                             extrema)
-from ..one_dof import build_one_dof_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.one_dof import build_one_dof_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default, omega_option, zeta_option
+from ._options import PRECISE, duration_or_default, omega_option, zeta_option
 
 __all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "diagram", "run"]
 

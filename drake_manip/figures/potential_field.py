@@ -3,7 +3,7 @@
 
 The goal potential V_goal = 1/2 k_p |x - x_goal|^2 (7.69) and the damping
 -k_v x' act at the end effector; the joints apply the force through J^T
-(:class:`~drake_manip.jacobian_transpose.JacobianTransposeController`).  The
+(:class:`~drake_manip.control.jacobian_transpose.JacobianTransposeController`).  The
 chapter's claims, measured:
 
 - the energy never increases and falls by exactly the dissipated work,
@@ -24,15 +24,15 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
 
-from ..jacobian_transpose import JacobianTransposeController
-from ..models import add_model_to_builder, make_plant
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..replay import REPLAY_FILE, Replay
-from ..simulation import LoopBuilder
-from ..task_space import OperationalTask
-from ..two_link import two_link_jacobian, two_link_position, two_link_terms
+from ..control.jacobian_transpose import JacobianTransposeController
+from ..robots.models import add_model_to_builder, make_plant
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..output.replay import REPLAY_FILE, Replay
+from ..loops.simulation import LoopBuilder
+from ..control.task_space import OperationalTask
+from ..design.two_link import two_link_jacobian, two_link_position, two_link_terms
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default
+from ._options import duration_or_default
 
 __all__ = ["FIGURE", "build_two_link", "build_seven_dof", "diagram", "rest_point", "run"]
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..graphviz import diagram_dot, render_dot
+from ..output.graphviz import diagram_dot, render_dot
 from . import Figure, FigureRun
 
 __all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]

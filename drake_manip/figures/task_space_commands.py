@@ -7,10 +7,10 @@ joint commands q_d(t) for a joint servo (the computed-torque controller of
 Fig 7.19 with a perfect model) in three ways:
 
 - Fig 7.3, inverse kinematics: Drake's ``InverseKinematics`` solves
-  f(q_d) = x_d at 100 Hz (:class:`~drake_manip.task_transformation.InverseKinematicsTransformation`);
+  f(q_d) = x_d at 100 Hz (:class:`~drake_manip.control.task_transformation.InverseKinematicsTransformation`);
 - Fig 7.4, resolved motion rate control: q_d = q + J^-1(q) (x_d - f(q))
   (7.1, 7.2), damped near singularities
-  (:class:`~drake_manip.task_transformation.ResolvedMotionRateTransformation`);
+  (:class:`~drake_manip.control.task_transformation.ResolvedMotionRateTransformation`);
 - Drake's ``DifferentialInverseKinematicsIntegrator`` at 100 Hz, its joint
   positions differentiated by Drake's ``StateInterpolatorWithDiscreteDerivative``.
 
@@ -32,19 +32,19 @@ from pydrake.multibody.inverse_kinematics import (
 from pydrake.systems.primitives import Demultiplexer, StateInterpolatorWithDiscreteDerivative
 from pydrake.trajectories import PiecewisePolynomial
 
-from ..computed_torque import ComputedTorqueController
-from ..models import END_EFFECTOR_FRAME, make_plant
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..simulation import LoopBuilder
-from ..task_transformation import (
+from ..control.computed_torque import ComputedTorqueController
+from ..robots.models import END_EFFECTOR_FRAME, make_plant
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.simulation import LoopBuilder
+from ..control.task_transformation import (
     InverseKinematicsTransformation,
     PositionToPose,
     ResolvedMotionRateTransformation,
 )
-from ..trajectories import DesiredTrajectorySource, quintic_segment
-from ..two_link import two_link_jacobian, two_link_position
+from ..loops.trajectories import DesiredTrajectorySource, quintic_segment
+from ..design.two_link import two_link_jacobian, two_link_position
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import duration_or_default, omega_option, zeta_option
+from ._options import duration_or_default, omega_option, zeta_option
 
 __all__ = ["FIGURE_7_3", "FIGURE_7_4", "METHODS", "build_task_loop", "diagram_7_3", "diagram_7_4",
            "dls_gain_bound", "path_error", "run_7_3", "run_7_4", "simulate_task_loop",
@@ -299,7 +299,7 @@ def dls_gain_bound(damping: float, threshold: float, sigma_max: float) -> float:
 
     With r = sigma_min / sigma_max the gain of the damped inverse is
     max(r / (r^2 + lambda'^2), 1 / (1 + lambda'^2)) / sigma_max, lambda' = lambda / sigma_max
-    (:func:`~drake_manip.task_transformation.singularity_damping`); its supremum over r is
+    (:func:`~drake_manip.control.task_transformation.singularity_damping`); its supremum over r is
     found on a fine grid.
     """
     r = np.linspace(0.0, 1.0, 200001)

@@ -22,13 +22,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..friction import FrictionModel
-from ..gains import analyze_second_order, unit_mass_gains
-from ..one_dof import build_one_dof_loop
-from ..plotting import finish_axes, plot_prediction, plot_simulated
-from ..trajectories import quintic_segment
+from ..robots.friction import FrictionModel
+from ..design.gains import analyze_second_order, unit_mass_gains
+from ..loops.one_dof import build_one_dof_loop
+from ..output.plotting import finish_axes, plot_prediction, plot_simulated
+from ..loops.trajectories import quintic_segment
 from . import Comparison, Figure, FigureRun, register
-from ._one_dof import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
 
 __all__ = ["FIGURE", "build", "diagram", "quintic_acceleration", "run"]
 

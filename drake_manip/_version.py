@@ -1,0 +1,2 @@
+# The package version, in the lowest layer so that any module may read it.
+__version__ = "0.1.0"

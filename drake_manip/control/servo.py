@@ -1,0 +1,409 @@
+# The unit-mass servo: PD, trajectory tracking and PID on a commanded acceleration.
+"""The servo portion of the chapter's controllers.
+
+The chapter splits every controller into a *servo* designed for a unit mass
+and a *model-based portion* that makes the real system look like one.  This
+module holds the servo:
+
+.. math::
+
+    f' = \\ddot x_d - k'_v (\\dot x - \\dot x_d) - k'_p (x - x_d)
+         - k'_i \\int (x - x_d)\\,dt
+
+which is the PD goal law of section 7.3.1 (zero desired velocity and
+acceleration), the trajectory-tracking law (7.35) and the PID law (7.43).
+The gains are either given directly as unit-mass gains or designed from a
+closed-loop frequency and damping ratio, k'_p = omega^2 (7.27),
+k'_v = 2 zeta omega (7.28).
+
+Two systems compute it:
+
+- :class:`UnitMassServo`, a LeafSystem: every form of the law (PD, tracking,
+  PID with anti-windup, continuous or sampled);
+- :class:`LinearUnitMassServo`, a Diagram of Drake's C++ primitives for the
+  law without an integral, continuous: f' = [-K_p  -K_v  K_p  K_v  I]
+  [x; xd; x_d; xd_d; xdd_d] is linear, so a ``Multiplexer`` and a
+  ``MatrixGain`` compute it with no Python call per evaluation.  Same ports,
+  accessors and outputs as :class:`UnitMassServo` with k'_i = 0.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.common.cpp_template import TemplateClass
+from pydrake.systems.framework import BasicVector_, DiagramBuilder_, Diagram_, LeafSystem_
+from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from .._checks import as_gain_vector, check_positive, check_sampling_period, check_size
+
+__all__ = ["LinearUnitMassServo", "LinearUnitMassServo_", "UnitMassServo", "UnitMassServo_",
+           "servo_gains"]
+
+
+def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
+    """Resolves the servo's unit-mass gains from either form the user gives.
+
+    Either ``omega`` (with ``zeta``) or both ``kp`` and ``kv`` must be given,
+    not both.  ``omega`` designs k'_p = omega^2 (7.27), k'_v = 2 zeta omega
+    (7.28).  ``ki`` (k'_i of 7.43) defaults to zero.
+
+    Args:
+        num_dofs: Number of servoed axes.
+        omega: Desired closed-loop natural frequency [rad/s], scalar or per axis.
+        zeta: Desired damping ratio, scalar or per axis.
+        kp: Unit-mass stiffness k'_p [1/s^2], scalar or per axis.
+        kv: Unit-mass damping k'_v [1/s], scalar or per axis.
+        ki: Unit-mass integral gain k'_i [1/s^3], scalar or per axis.
+
+    Returns:
+        Tuple (kp, kv, ki) of float arrays of length ``num_dofs``.
+
+    Raises:
+        ValueError: Both or neither forms given, or a gain of the wrong
+            length or sign.
+    """
+    n = check_size("num_dofs", num_dofs)
+    if omega is not None:
+        if kp is not None or kv is not None:
+            raise ValueError("give either omega (and zeta) or kp and kv, not both")
+        w = as_gain_vector("omega", omega, n, positive=True)
+        z = as_gain_vector("zeta", zeta, n)
+        kp_, kv_ = w**2, 2.0 * z * w
+    else:
+        if kp is None or kv is None:
+            raise ValueError("give either omega (and zeta) or both kp and kv")
+        kp_ = as_gain_vector("kp", kp, n)
+        kv_ = as_gain_vector("kv", kv, n)
+    ki_ = np.zeros(n) if ki is None else as_gain_vector("ki", ki, n)
+    return kp_, kv_, ki_
+
+
+def _clamp(x, limit):
+    """Clamps each entry of ``x`` to [-limit, limit] (works for AutoDiffXd)."""
+    out = np.array(x, copy=True)
+    for i in range(len(out)):
+        if out[i] > limit[i]:
+            out[i] = out[i] * 0.0 + limit[i]
+        elif out[i] < -limit[i]:
+            out[i] = out[i] * 0.0 - limit[i]
+    return out
+
+
+@TemplateSystem.define("UnitMassServo_", T_list=[float, AutoDiffXd])
+def UnitMassServo_(T):
+    class Impl(LeafSystem_[T]):
+        """Unit-mass servo: PD, trajectory tracking and PID (7.35, 7.43).
+
+        Computes the commanded acceleration of a unit-mass system
+
+            f' = xdd_d - k'_v (xd - xd_d) - k'_p (x - x_d) - k'_i z,
+            z = integral of (x - x_d) dt,
+
+        per axis.  Without ``desired_acceleration`` connected the
+        feed-forward xdd_d is zero (the goal-position law of 7.3.1); with
+        k'_i = 0 no integral state is declared.
+
+        The integral z is Drake state: continuous (dz/dt = e) for a continuous
+        law, discrete (z[k+1] = z[k] + h e[k]) when sampled.  With
+        ``integral_limit`` the integral is clamped to [-limit, limit] and stops
+        integrating while the error pushes it outward (anti-windup).
+
+        With a ``sampling_period`` the law is a sampled-data controller: at
+        every sample it reads its inputs and the output holds f' until the
+        next sample (a zero-order hold), as a real robot's servo does.
+
+        .. pydrake_system::
+
+            name: UnitMassServo
+            input_ports:
+            - estimated_state
+            - desired_state
+            - desired_acceleration (optional)
+            output_ports:
+            - commanded_acceleration
+
+        Args:
+            num_dofs: Number of axes n; ``estimated_state`` and
+                ``desired_state`` are [x; xd] of size 2n.
+            omega: Desired closed-loop frequency [rad/s] (7.27, 7.28).
+            zeta: Desired damping ratio (default 1, critically damped).
+            kp: k'_p, instead of omega.
+            kv: k'_v, instead of omega.
+            ki: k'_i of the PID law (7.43); default zero (no integral).
+            integral_limit: Anti-windup bound on |z| per axis [unit*s].
+            sampling_period: None for a continuous law, else the period [s].
+        """
+
+        def _construct(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None,
+                       ki=None, integral_limit=None, sampling_period=None,
+                       converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            n = check_size("num_dofs", num_dofs)
+            self._n = n
+            self._kp, self._kv, self._ki = servo_gains(
+                n, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki)
+            self._integral_limit = (
+                None if integral_limit is None
+                else as_gain_vector("integral_limit", integral_limit, n, positive=True))
+            self._period = check_sampling_period(sampling_period)
+            self._has_integral = bool(np.any(self._ki != 0.0))
+            self._args = dict(num_dofs=n, kp=self._kp, kv=self._kv, ki=self._ki,
+                              integral_limit=self._integral_limit,
+                              sampling_period=self._period)
+
+            self._estimated_state = self.DeclareVectorInputPort("estimated_state", 2 * n)
+            self._desired_state = self.DeclareVectorInputPort("desired_state", 2 * n)
+            self._desired_acceleration = self.DeclareVectorInputPort(
+                "desired_acceleration", n)
+
+            if self._period is None:
+                inputs = {self.all_input_ports_ticket()}
+                if self._has_integral:
+                    self.DeclareContinuousState(n)
+                    inputs.add(self.xc_ticket())
+                self._output = self.DeclareVectorOutputPort(
+                    "commanded_acceleration", n, self._calc_output,
+                    prerequisites_of_calc=inputs)
+            else:
+                self._held = self.DeclareDiscreteState(n)
+                if self._has_integral:
+                    self._integral = self.DeclareDiscreteState(n)
+                self.DeclarePeriodicDiscreteUpdateEvent(
+                    self._period, 0.0, self._discrete_update)
+                self._output = self.DeclareStateOutputPort(
+                    "commanded_acceleration", self._held)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, converter=converter, **other._args)
+
+        # Accessors, named as Drake's controllers name theirs.
+        def get_input_port_estimated_state(self):
+            return self._estimated_state
+
+        def get_input_port_desired_state(self):
+            return self._desired_state
+
+        def get_input_port_desired_acceleration(self):
+            return self._desired_acceleration
+
+        def get_output_port_commanded_acceleration(self):
+            return self._output
+
+        @property
+        def gains(self):
+            """The unit-mass gains (k'_p, k'_v, k'_i) as float arrays."""
+            return self._kp.copy(), self._kv.copy(), self._ki.copy()
+
+        @property
+        def sampling_period(self):
+            """The sampling period [s], or None for a continuous law."""
+            return self._period
+
+        def _errors(self, context):
+            n = self._n
+            x = self._estimated_state.Eval(context)
+            xd = self._desired_state.Eval(context)
+            e = x[:n] - xd[:n]
+            edot = x[n:] - xd[n:]
+            return e, edot
+
+        def _feedforward(self, context):
+            if self._desired_acceleration.HasValue(context):
+                return self._desired_acceleration.Eval(context)
+            return np.zeros(self._n)
+
+        def _law(self, context, integral):
+            e, edot = self._errors(context)
+            f = self._feedforward(context) - self._kv * edot - self._kp * e
+            if integral is not None:
+                if self._integral_limit is not None:
+                    integral = _clamp(integral, self._integral_limit)
+                f = f - self._ki * integral
+            return f, e
+
+        def _integral_rate(self, integral, e):
+            rate = np.array(e, copy=True)
+            if self._integral_limit is not None:
+                for i in range(self._n):
+                    lim = self._integral_limit[i]
+                    if (integral[i] >= lim and e[i] > 0) or (integral[i] <= -lim and e[i] < 0):
+                        rate[i] = e[i] * 0.0
+            return rate
+
+        def _calc_output(self, context, output):
+            integral = None
+            if self._has_integral:
+                integral = context.get_continuous_state_vector().CopyToVector()
+            f, _ = self._law(context, integral)
+            output.SetFromVector(f)
+
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            # Only the continuous PID law has continuous state (the integral);
+            # Diagrams call this on every subsystem, stateful or not.
+            if self._period is not None or not self._has_integral:
+                return
+            integral = context.get_continuous_state_vector().CopyToVector()
+            e, _ = self._errors(context)
+            derivatives.get_mutable_vector().SetFromVector(
+                self._integral_rate(integral, e))
+
+        def _discrete_update(self, context, discrete_state):
+            integral = None
+            if self._has_integral:
+                integral = context.get_discrete_state(self._integral).CopyToVector()
+            f, e = self._law(context, integral)
+            discrete_state.get_mutable_vector(self._held).SetFromVector(f)
+            if self._has_integral:
+                new = integral + self._period * self._integral_rate(integral, e)
+                if self._integral_limit is not None:
+                    new = _clamp(new, self._integral_limit)
+                discrete_state.get_mutable_vector(self._integral).SetFromVector(new)
+
+    return Impl
+
+
+UnitMassServo = UnitMassServo_[None]
+
+
+class _LinearServoBlocks(NamedTuple):
+    """The ports of the linear servo's blocks in a DiagramBuilder (see :func:`_add_linear_servo`)."""
+
+    estimated_state: object
+    desired_state: object
+    desired_acceleration: object
+    commanded_acceleration: object
+
+
+def _linear_servo_matrix(kp, kv):
+    """K of f' = K [x; xd; x_d; xd_d; xdd_d] = xdd_d - k'_v (xd - xd_d) - k'_p (x - x_d)."""
+    kp, kv = np.diag(kp), np.diag(kv)
+    return np.hstack([-kp, -kv, kp, kv, np.eye(len(kp))])
+
+
+def _add_linear_servo(builder, T, kp, kv, law="f' = xdd_d - k'_v e' - k'_p e (7.35)"):
+    """Adds PassThrough (xdd_d, zero when unconnected) -> Multiplexer -> MatrixGain K to ``builder``.
+
+    One implementation for :class:`LinearUnitMassServo` and for controllers
+    that lay its blocks out in their own Diagram (a nested Diagram costs a
+    few percent of a simulation step in dependency tracking).
+
+    Args:
+        builder: A DiagramBuilder_[T].
+        T: The scalar type.
+        kp, kv: The unit-mass gains per axis.
+        law: The law as the MatrixGain's name shows it.
+
+    Returns:
+        The :class:`_LinearServoBlocks` ports, not yet connected or exported.
+    """
+    n = len(kp)
+    feedforward = builder.AddNamedSystem("servo xdd_d (zero when unconnected)", PassThrough_[T](n))
+    inputs = builder.AddNamedSystem("servo [x; x_d; xdd_d]", Multiplexer_[T]([2 * n, 2 * n, n]))
+    gain = builder.AddNamedSystem(f"servo {law}", MatrixGain_[T](_linear_servo_matrix(kp, kv)))
+    builder.Connect(feedforward.get_output_port(), inputs.get_input_port(2))
+    builder.Connect(inputs.get_output_port(), gain.get_input_port())
+    return _LinearServoBlocks(inputs.get_input_port(0), inputs.get_input_port(1),
+                              feedforward.get_input_port(), gain.get_output_port())
+
+
+@TemplateClass.define("LinearUnitMassServo_", param_list=[(float,), (AutoDiffXd,)])
+def LinearUnitMassServo_(param):
+    T, = param
+
+    class Impl(Diagram_[T]):
+        """Unit-mass tracking servo without an integral, from Drake's C++ blocks (7.35).
+
+        Computes, per axis,
+
+            f' = xdd_d - k'_v (xd - xd_d) - k'_p (x - x_d),
+
+        the law of :class:`UnitMassServo` with k'_i = 0, continuous.  The law
+        is linear in its inputs,
+
+            f' = K [x; xd; x_d; xd_d; xdd_d],
+            K = [-diag(k'_p)  -diag(k'_v)  diag(k'_p)  diag(k'_v)  I],
+
+        so it is a ``Multiplexer`` into a ``MatrixGain`` K: a simulation step
+        costs no Python call.  ``desired_acceleration`` passes through Drake's
+        ``PassThrough``, whose output is zero while its input is unconnected:
+        as with :class:`UnitMassServo`, leaving it unconnected gives the
+        goal-position law of 7.3.1.  Use :class:`UnitMassServo` for the PID
+        law (7.43), anti-windup or a sampled servo.  Converts to AutoDiffXd
+        (every block is Drake's).  ``ComputedTorqueController`` uses these
+        blocks whenever k'_i = 0.
+
+        .. pydrake_system::
+
+            name: LinearUnitMassServo
+            input_ports:
+            - estimated_state
+            - desired_state
+            - desired_acceleration (optional)
+            output_ports:
+            - commanded_acceleration
+
+        Args:
+            num_dofs: Number of axes n; ``estimated_state`` and
+                ``desired_state`` are [x; xd] of size 2n.
+            omega: Desired closed-loop frequency [rad/s] (7.27, 7.28).
+            zeta: Desired damping ratio (default 1, critically damped).
+            kp: k'_p, instead of omega.
+            kv: k'_v, instead of omega.
+
+        Raises:
+            ValueError: A bad size or gain (see :func:`servo_gains`).
+        """
+
+        def __init__(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None):
+            Diagram_[T].__init__(self)
+            n = check_size("num_dofs", num_dofs)
+            self._n = n
+            self._kp, self._kv, self._ki = servo_gains(n, omega=omega, zeta=zeta, kp=kp, kv=kv)
+            builder = DiagramBuilder_[T]()
+            blocks = _add_linear_servo(builder, T, self._kp, self._kv)
+            for name in ("estimated_state", "desired_state", "desired_acceleration"):
+                builder.ExportInput(getattr(blocks, name), name)
+            builder.ExportOutput(blocks.commanded_acceleration, "commanded_acceleration")
+            builder.BuildInto(self)
+            self.set_name("linear unit-mass servo")
+
+        def ToAutoDiffXd(self):
+            """This servo for AutoDiffXd (inside a larger Diagram, Drake's own
+            conversion gives a plain Diagram with the same ports and blocks)."""
+            return LinearUnitMassServo_[AutoDiffXd](self._n, kp=self._kp, kv=self._kv)
+
+        def get_input_port_estimated_state(self):
+            return self.GetInputPort("estimated_state")
+
+        def get_input_port_desired_state(self):
+            return self.GetInputPort("desired_state")
+
+        def get_input_port_desired_acceleration(self):
+            return self.GetInputPort("desired_acceleration")
+
+        def get_output_port_commanded_acceleration(self):
+            return self.GetOutputPort("commanded_acceleration")
+
+        @property
+        def gains(self):
+            """The unit-mass gains (k'_p, k'_v, k'_i) as float arrays (k'_i is zero)."""
+            return self._kp.copy(), self._kv.copy(), self._ki.copy()
+
+        @property
+        def gain_matrix(self):
+            """K of f' = K [x; xd; x_d; xd_d; xdd_d], n x 5n."""
+            return _linear_servo_matrix(self._kp, self._kv)
+
+        @property
+        def sampling_period(self):
+            """None: this servo is a continuous law."""
+            return None
+
+    return Impl
+
+
+LinearUnitMassServo = LinearUnitMassServo_[None]

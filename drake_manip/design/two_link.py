@@ -1,0 +1,132 @@
+# Closed-form kinematics and dynamics of the chapter's two-link arm with point masses (Fig 7.16, 7.53-7.55).
+"""The two-link arm of Fig 7.16 in closed form.
+
+The model ``two_link_arm`` (``drake_manip.robots.models``) has point masses m1 at
+the end of link 1 and m2 at the end of link 2, link lengths l1, l2, and q2
+measured from link 1.  Lagrange's equations give the chapter's (7.53):
+
+.. math::
+
+    \\begin{bmatrix} m_{11} & m_{12} \\\\ m_{21} & m_{22} \\end{bmatrix} \\ddot q
+    + \\begin{bmatrix} m_{112} \\\\ 0 \\end{bmatrix} \\dot q_1 \\dot q_2
+    + \\begin{bmatrix} 0 & m_{122} \\\\ -m_{112}/2 & 0 \\end{bmatrix}
+      \\begin{bmatrix} \\dot q_1^2 \\\\ \\dot q_2^2 \\end{bmatrix}
+    + \\begin{bmatrix} g_1 \\\\ g_2 \\end{bmatrix} = \\tau
+
+with
+
+- m11 = m1 l1^2 + m2 (l1^2 + l2^2 + 2 l1 l2 cos q2) (+ eta1^2 I_m1),
+  m12 = m21 = m2 (l2^2 + l1 l2 cos q2), m22 = m2 l2^2 (+ eta2^2 I_m2);
+- m112 = -2 m2 l1 l2 sin q2, m122 = -m2 l1 l2 sin q2;
+- in the vertical plane (q = 0 horizontal, positive q raising the arm)
+  g1 = (m1 + m2) g0 l1 cos q1 + m2 g0 l2 cos(q1 + q2), g2 = m2 g0 l2 cos(q1 + q2);
+  in the horizontal plane g = 0.
+
+These are the chapter's formulas, written independently of Drake, for the
+predictions the figures and tests compare Drake's MultibodyPlant against.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..robots.models import TwoLinkParams
+
+__all__ = ["STANDARD_GRAVITY", "TwoLinkTerms", "two_link_terms", "two_link_position",
+           "two_link_jacobian", "two_link_potential_energy"]
+
+STANDARD_GRAVITY = 9.81
+"""Drake's default gravity magnitude [m/s^2]."""
+
+
+@dataclass(frozen=True)
+class TwoLinkTerms:
+    """The terms of (7.53) at one state.
+
+    Attributes:
+        M: Mass matrix [[m11, m12], [m21, m22]] [kg m^2].
+        m112: Coefficient of q1' q2' in joint 1's equation [kg m^2].
+        m122: Coefficient of q2'^2 in joint 1's equation [kg m^2].
+        v: Coriolis and centrifugal torques [N m].
+        g: Gravity torques [N m].
+    """
+
+    M: np.ndarray
+    m112: float
+    m122: float
+    v: np.ndarray
+    g: np.ndarray
+
+
+def _params(params):
+    if params is None:
+        return TwoLinkParams()
+    if not isinstance(params, TwoLinkParams):
+        raise ValueError(f"params must be a TwoLinkParams, got {type(params).__name__}")
+    return params
+
+
+def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
+                   gravity: float = STANDARD_GRAVITY) -> TwoLinkTerms:
+    """M(q), the Coriolis/centrifugal vector and g(q) of (7.53), in closed form.
+
+    Args:
+        q: Joint angles (q1, q2) [rad].
+        qdot: Joint rates [rad/s].
+        params: The arm's parameters (default: the model's defaults);
+            rotor inertia and gear ratio add eta^2 I_m to m11 and m22 (7.50).
+        gravity: Magnitude of gravity [m/s^2] (used in the vertical plane).
+    """
+    p = _params(params)
+    q1, q2 = np.asarray(q, dtype=float)
+    w1, w2 = np.asarray(qdot, dtype=float)
+    m1, m2, l1, l2 = p.m1, p.m2, p.l1, p.l2
+    c2, s2 = np.cos(q2), np.sin(q2)
+    rotor = np.asarray(p.gear_ratio) ** 2 * np.asarray(p.rotor_inertia)
+    m11 = m1 * l1**2 + m2 * (l1**2 + l2**2 + 2 * l1 * l2 * c2) + rotor[0]
+    m12 = m2 * (l2**2 + l1 * l2 * c2)
+    m22 = m2 * l2**2 + rotor[1]
+    M = np.array([[m11, m12], [m12, m22]])
+    m112 = -2.0 * m2 * l1 * l2 * s2
+    m122 = -m2 * l1 * l2 * s2
+    v = np.array([m112 * w1 * w2 + m122 * w2**2, -0.5 * m112 * w1**2])
+    if p.plane == "vertical":
+        c1, c12 = np.cos(q1), np.cos(q1 + q2)
+        g = gravity * np.array([(m1 + m2) * l1 * c1 + m2 * l2 * c12, m2 * l2 * c12])
+    else:
+        g = np.zeros(2)
+    return TwoLinkTerms(M=M, m112=float(m112), m122=float(m122), v=v, g=g)
+
+
+def two_link_potential_energy(q, params: TwoLinkParams | None = None, *,
+                              gravity: float = STANDARD_GRAVITY) -> float:
+    """V_gravity(q) [J], zero with the arm horizontal (g(q) = dV/dq)."""
+    p = _params(params)
+    if p.plane != "vertical":
+        return 0.0
+    q1, q2 = np.asarray(q, dtype=float)
+    return float(gravity * (p.m1 * p.l1 * np.sin(q1)
+                            + p.m2 * (p.l1 * np.sin(q1) + p.l2 * np.sin(q1 + q2))))
+
+
+def two_link_position(q, params: TwoLinkParams | None = None) -> np.ndarray:
+    """End-effector position f(q) in the arm's plane, (l1 c1 + l2 c12, l1 s1 + l2 s12) [m].
+
+    In the vertical plane these are world (x, z); in the horizontal plane (x, y).
+    """
+    p = _params(params)
+    q1, q2 = np.asarray(q, dtype=float)
+    return np.array([p.l1 * np.cos(q1) + p.l2 * np.cos(q1 + q2),
+                     p.l1 * np.sin(q1) + p.l2 * np.sin(q1 + q2)])
+
+
+def two_link_jacobian(q, params: TwoLinkParams | None = None) -> np.ndarray:
+    """The 2x2 Jacobian of :func:`two_link_position`; det J = l1 l2 sin q2."""
+    p = _params(params)
+    q1, q2 = np.asarray(q, dtype=float)
+    s1, c1 = np.sin(q1), np.cos(q1)
+    s12, c12 = np.sin(q1 + q2), np.cos(q1 + q2)
+    return np.array([[-p.l1 * s1 - p.l2 * s12, -p.l2 * s12],
+                     [p.l1 * c1 + p.l2 * c12, p.l2 * c12]])

@@ -1,0 +1,291 @@
+# The chapter's 1-DOF closed loops (sections 7.2-7.4) as named Drake diagrams.
+"""One builder for every 1-DOF diagram of sections 7.2-7.4.
+
+:func:`build_one_dof_loop` wires the chapter's decomposition for a single
+axis::
+
+    desired trajectory -> servo f' -> model-based portion f = m^ f' + b^ -> [time delay]
+        -> plant (+ friction b(x, x') + disturbance f_dist) -> estimated state -> servo
+
+with a name on every system, so that the Graphviz picture reads like the
+chapter's figure.  The parts are optional:
+
+- ``controller=None``: the passive mass-spring-damper of 7.2 (Fig 7.5-7.8);
+- ``controller="pd"``: PD in physical units, f = -k_p (x - x_d) - k_v (x' - x'_d)
+  (7.20, Fig 7.9, 7.14);
+- ``controller="servo"``: the unit-mass servo
+  f' = x''_d - k'_v e' - k'_p e [- k'_i int e] (7.35, 7.43) and the model-based
+  portion f = alpha f' + beta, alpha = m^, beta = b^(x') (7.30-7.32)
+  (Fig 7.11-7.13);
+- ``friction``: a friction b(x') beyond the joint's viscous damping, applied
+  to the plant by a :class:`~drake_manip.robots.friction.JointFriction` block (7.29);
+- ``disturbance``: f_dist(t) into the plant's applied force (7.38, Fig 7.13);
+- ``sampling_period``: a sampled servo (or PD), its command held between
+  samples (7.4.1);
+- ``delay``: a delay of the force on its way to the actuator, Drake's
+  ``DiscreteTimeDelay`` (7.4.1).
+
+The model is ``prismatic_1dof`` (the controlled coordinate is the joint x) or
+``flexible_joint`` (the controlled coordinate is the motor angle, read by a
+"motor encoder"; the link angle is logged too), built with
+:func:`drake_manip.robots.models.make_plant`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+from pydrake.systems.primitives import DiscreteTimeDelay, MatrixGain
+from pydrake.trajectories import PiecewisePolynomial
+
+from .._checks import check_positive, check_sampling_period, check_size
+from ..control.compensation import MassFrictionCompensation
+from ..robots.disturbance import DisturbanceSource
+from ..robots.friction import FrictionModel, JointFriction
+from ..design.gains import physical_gains
+from ..robots.models import make_plant
+from ..control.pd import PDController
+from ..control.servo import UnitMassServo, servo_gains
+from .simulation import ControlLoop, LoopBuilder
+from .trajectories import DesiredTrajectorySource, set_point
+from .wiring import connect_actuation, connect_applied_forces
+
+__all__ = ["CONTROLLERS", "ONE_DOF_MODELS", "build_one_dof_loop", "controlled_inertia"]
+
+ONE_DOF_MODELS = ("prismatic_1dof", "flexible_joint")
+"""Models :func:`build_one_dof_loop` accepts."""
+
+CONTROLLERS = (None, "pd", "servo")
+"""Controller kinds: passive (None), physical PD, unit-mass servo with model-based portion."""
+
+_DEFAULT_LOG_PERIOD = 1e-3
+
+
+def controlled_inertia(loaded_model) -> float:
+    """The mass (or rigid inertia) the 1-DOF design sees.
+
+    For ``prismatic_1dof`` the moving mass m; for ``flexible_joint`` the total
+    rigid inertia I_m + I_L, what a design that ignores the spring uses.
+
+    Args:
+        loaded_model: A :class:`~drake_manip.robots.models.LoadedModel`.
+    """
+    p = loaded_model.params
+    if loaded_model.name == "prismatic_1dof":
+        return float(p.mass)
+    if loaded_model.name == "flexible_joint":
+        return float(p.motor_inertia + p.link_inertia)
+    raise ValueError(f"model must be one of {ONE_DOF_MODELS}, got {loaded_model.name!r}")
+
+
+def _desired_source(desired):
+    if isinstance(desired, PiecewisePolynomial):
+        if desired.rows() != 1 or desired.cols() != 1:
+            raise ValueError(
+                f"desired must be a 1 x 1 PiecewisePolynomial, got {desired.rows()} x {desired.cols()}")
+        return DesiredTrajectorySource(desired), "desired trajectory"
+    try:
+        x_d = float(desired)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"desired must be a number (a goal x_d) or a PiecewisePolynomial, got {desired!r}") from None
+    if not math.isfinite(x_d):
+        raise ValueError(f"desired must be finite, got {desired!r}")
+    return DesiredTrajectorySource(set_point(x_d)), "goal x_d"
+
+
+def build_one_dof_loop(
+    *,
+    name: str = "1-DOF loop",
+    model: str = "prismatic_1dof",
+    plant_params: Mapping | None = None,
+    friction: FrictionModel | None = None,
+    controller: str | None = "servo",
+    omega=None,
+    zeta=1.0,
+    kp=None,
+    kv=None,
+    ki=None,
+    integral_limit=None,
+    mass_estimate=None,
+    friction_estimate: FrictionModel | None = None,
+    desired=0.0,
+    feedforward: bool = True,
+    disturbance: Sequence = (),
+    sampling_period: float | None = None,
+    delay: float | None = None,
+    delay_steps: int = 20,
+    log_period: float | None = _DEFAULT_LOG_PERIOD,
+) -> ControlLoop:
+    """Builds a 1-DOF closed loop of sections 7.2-7.4 with named systems.
+
+    Systems (their names are what the Graphviz picture shows): ``plant``,
+    ``goal x_d`` or ``desired trajectory``, ``PD controller`` or ``servo`` and
+    ``model-based portion``, ``friction b(x, x')``, ``disturbance f_dist``,
+    ``applied forces`` (the sum of the two), ``time delay``, and for the
+    flexible joint ``motor encoder`` and ``link angle``.
+
+    Logs (see :class:`~drake_manip.loops.simulation.SimulationResult`): ``state``
+    (columns ``x``, ``xdot`` of the controlled coordinate), ``link``
+    (``theta_L``, ``theta_L_dot``, flexible joint only), and with a controller
+    ``desired`` (``x_d``, ``xdot_d``), ``force`` (``f``), ``commanded_acceleration``
+    (``f_prime``, servo only) and ``disturbance`` (``f_dist``) when there is one.
+
+    Gains: for ``"servo"`` the unit-mass gains k'_p, k'_v, k'_i, given as
+    ``kp``/``kv``/``ki`` or designed from ``omega``, ``zeta`` (7.27, 7.28);
+    for ``"pd"`` the physical gains k_p, k_v, given or designed on the mass
+    estimate m^ as k_p = m^ omega^2, k_v = 2 m^ zeta omega (7.25, 7.26).
+    ``loop.info`` holds both forms (``kp``, ``kv``, ``ki`` physical,
+    ``kp_prime``, ``kv_prime``, ``ki_prime`` unit-mass), the true and estimated
+    mass (``mass``, ``mass_estimate``) and the desired trajectory.
+
+    Args:
+        name: The Diagram's name.
+        model: ``"prismatic_1dof"`` or ``"flexible_joint"``.
+        plant_params: Overrides of the model's parameters (e.g.
+            ``{"mass": 2.0, "damping": 4.8, "stiffness": 8.0}``).  MultibodyPlant
+            clamps the actuation to the model's ``effort_limit`` (1000 N or N m
+            by default); a linear study with large commands raises it.
+        friction: Friction b(x') applied to the plant besides its joint damping.
+        controller: None (passive), ``"pd"`` or ``"servo"``.
+        omega: Desired closed-loop frequency [rad/s].
+        zeta: Desired damping ratio (default 1).
+        kp, kv: Gains instead of ``omega`` (unit-mass for the servo, physical for PD).
+        ki: Unit-mass integral gain k'_i (servo only), the PID law (7.43).
+        integral_limit: Anti-windup bound of the servo's integral.
+        mass_estimate: m^ (default: the model's mass, or rigid inertia I_m + I_L).
+        friction_estimate: b^ of the model-based portion (default: none, beta = 0).
+        desired: A goal x_d (number) or a 1 x 1 ``PiecewisePolynomial`` x_d(t).
+        feedforward: Connect the desired acceleration x''_d to the servo (7.35).
+        disturbance: :mod:`~drake_manip.robots.disturbance` components, summed.
+        sampling_period: Sample the servo (or PD) at this period [s]; the
+            model-based portion acts continuously on the held command.
+        delay: Delay [s] of the force on its way to the actuator.
+        delay_steps: Number of samples N of the delay line: the delay block
+            samples the force every delay / N seconds and holds it.
+        log_period: Sample period of the logs [s] (None: every simulator step).
+
+    Returns:
+        The :class:`~drake_manip.loops.simulation.ControlLoop`.
+
+    Raises:
+        ValueError: Unknown model or controller, gains for the wrong controller,
+            a non-positive mass estimate, delay or sampling period.
+    """
+    if model not in ONE_DOF_MODELS:
+        raise ValueError(f"model must be one of {ONE_DOF_MODELS}, got {model!r}")
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
+    if friction is not None and not isinstance(friction, FrictionModel):
+        raise ValueError(f"friction must be a FrictionModel or None, got {type(friction).__name__}")
+    if friction_estimate is not None and not isinstance(friction_estimate, FrictionModel):
+        raise ValueError(
+            f"friction_estimate must be a FrictionModel or None, got {type(friction_estimate).__name__}")
+    period = check_sampling_period(sampling_period)
+    if delay is not None:
+        delay = check_positive("delay", delay)
+        delay_steps = check_size("delay_steps", delay_steps)
+    if controller is None:
+        given = [k for k, v in (("omega", omega), ("kp", kp), ("kv", kv), ("ki", ki),
+                                ("mass_estimate", mass_estimate),
+                                ("friction_estimate", friction_estimate),
+                                ("sampling_period", period), ("delay", delay)) if v is not None]
+        if given:
+            raise ValueError(f"a passive loop (controller=None) takes no {', '.join(given)}")
+    if controller == "pd" and (ki is not None or integral_limit is not None or friction_estimate is not None):
+        raise ValueError("ki, integral_limit and friction_estimate need controller='servo'")
+
+    plant, loaded = make_plant(model, **dict(plant_params or {}))
+    mass = controlled_inertia(loaded)
+    m_hat = mass if mass_estimate is None else check_positive("mass_estimate", mass_estimate)
+
+    lb = LoopBuilder(name)
+    lb.add("plant", plant)
+    flexible = model == "flexible_joint"
+    if flexible:
+        # q = [motor, deflection]: the servo reads the motor; the link angle is motor + deflection.
+        encoder = lb.add("motor encoder", MatrixGain(np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0]])))
+        link = lb.add("link angle", MatrixGain(np.array([[1.0, 1.0, 0, 0], [0, 0, 1.0, 1.0]])))
+        lb.connect(plant.get_state_output_port(), encoder.get_input_port())
+        lb.connect(plant.get_state_output_port(), link.get_input_port())
+        state_port = encoder.get_output_port()
+        lb.log("link", link.get_output_port(), ("theta_L", "theta_L_dot"), publish_period=log_period)
+    else:
+        state_port = plant.get_state_output_port()
+    lb.log("state", state_port, ("x", "xdot"), publish_period=log_period)
+
+    applied = []
+    if friction is not None:
+        fr = lb.add("friction b(x, x')", JointFriction(friction, plant.num_positions(),
+                                                      plant.num_velocities()))
+        lb.connect(plant.get_state_output_port(), fr.get_input_port_estimated_state())
+        applied.append(fr.get_output_port_generalized_force())
+    dist = None
+    if disturbance:
+        dist = lb.add("disturbance f_dist", DisturbanceSource(plant.num_velocities(), *disturbance))
+        applied.append(dist.get_output_port_generalized_force())
+        if not flexible:
+            lb.log("disturbance", dist.get_output_port_generalized_force(), ("f_dist",),
+                   publish_period=log_period)
+    if applied:
+        connect_applied_forces(lb.builder, plant, applied)
+
+    info = dict(model=model, params=loaded.params, controller=controller, mass=mass,
+                mass_estimate=m_hat, friction=friction, friction_estimate=friction_estimate,
+                sampling_period=period, delay=delay, delay_steps=delay_steps if delay else None,
+                disturbance=dist)
+    if controller is None:
+        return lb.build(plant, **info)
+
+    source, source_name = _desired_source(desired)
+    lb.add(source_name, source)
+    lb.log("desired", source.get_output_port_desired_state(), ("x_d", "xdot_d"),
+           publish_period=log_period)
+    info.update(desired=source)
+
+    if controller == "pd":
+        if omega is not None:
+            if kp is not None or kv is not None:
+                raise ValueError("give either omega (and zeta) or kp and kv, not both")
+            kp_, kv_ = physical_gains(m_hat, omega, zeta)  # (7.25, 7.26)
+        else:
+            kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
+            kp_, kv_ = float(kp_[0]), float(kv_[0])
+        pd = lb.add("PD controller", PDController(kp_, kv_, num_dofs=1, sampling_period=period))
+        lb.connect(state_port, pd.get_input_port_estimated_state())
+        lb.connect(source.get_output_port_desired_state(), pd.get_input_port_desired_state())
+        force = pd.get_output_port_generalized_force()
+        info.update(kp=float(kp_), kv=float(kv_), ki=0.0, kp_prime=float(kp_) / m_hat,
+                    kv_prime=float(kv_) / m_hat, ki_prime=0.0)
+    else:
+        servo = lb.add("servo", UnitMassServo(1, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
+                                              integral_limit=integral_limit,
+                                              sampling_period=period))
+        lb.connect(state_port, servo.get_input_port_estimated_state())
+        lb.connect(source.get_output_port_desired_state(), servo.get_input_port_desired_state())
+        if feedforward:
+            lb.connect(source.get_output_port_desired_acceleration(),
+                       servo.get_input_port_desired_acceleration())
+        comp = lb.add("model-based portion", MassFrictionCompensation(m_hat, friction_estimate))
+        lb.connect(state_port, comp.get_input_port_estimated_state())
+        lb.connect(servo.get_output_port_commanded_acceleration(),
+                   comp.get_input_port_commanded_acceleration())
+        lb.log("commanded_acceleration", servo.get_output_port_commanded_acceleration(),
+               ("f_prime",), publish_period=log_period)
+        force = comp.get_output_port_generalized_force()
+        kpp, kvp, kip = (float(g[0]) for g in servo.gains)
+        info.update(kp_prime=kpp, kv_prime=kvp, ki_prime=kip, kp=m_hat * kpp, kv=m_hat * kvp,
+                    ki=m_hat * kip)
+    lb.log("force", force, ("f",), publish_period=log_period)
+
+    if delay is not None:
+        line = lb.add("time delay", DiscreteTimeDelay(delay / delay_steps, delay_steps, force.size()))
+        lb.connect(force, line.get_input_port())
+        force = line.get_output_port()
+    if flexible:
+        lb.connect(force, plant.get_actuation_input_port())
+    else:
+        connect_actuation(lb.builder, plant, force)
+    return lb.build(plant, **info)
