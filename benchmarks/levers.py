@@ -42,12 +42,12 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.tree import MultibodyForces
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from drake_manip.robots.control_model import ControlModel
+from drake_manip.control.law_system import ControlLawSystem
 
 __all__ = ["LEVERS", "LeverComputedTorque", "lever_factory"]
 
 
-class LeverComputedTorque(ControlModel, LeafSystem):
+class LeverComputedTorque(ControlLawSystem, LeafSystem):
     """Computed torque with each speed lever switchable (see the module docstring).
 
     Args:

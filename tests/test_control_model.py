@@ -1,9 +1,11 @@
 # Tests of the control-model mixin, its checks and the actuation pseudoinverse.
-"""Tests of :mod:`drake_manip.robots.control_model`.
+"""Tests of :mod:`drake_manip.robots.control_model` and :mod:`drake_manip.control.law_system`.
 
-The mixin is exercised through a small LeafSystem that outputs M^(q) of its
-control model; the expected M(q) is the closed form of the two-link
-point-mass arm, B^+ is compared with numpy's pinv.
+The mixin is exercised through small LeafSystems: one outputs M^(q) of its
+control model, whose expected value is the closed form of the two-link
+point-mass arm; one outputs the law tau = -k x of its input, continuous or
+sampled, with u = B^+ tau for a permuted actuation matrix.  B^+ is compared
+with numpy's pinv.
 """
 
 import math
@@ -12,14 +14,17 @@ import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_manip.robots.control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from drake_manip.control.law_system import ControlLawSystem
+from drake_manip.robots.control_model import actuation_pseudoinverse, check_control_model
 from drake_manip.robots.models import make_plant
 from plants import add_two_revolute
 
 
-class _MassMatrixOutput(LeafSystem, ControlModel):
+class _MassMatrixOutput(LeafSystem, ControlLawSystem):
     """Outputs M^(q) (row-major) of its control model, read through the mixin."""
 
     def __init__(self, control_model):
@@ -105,3 +110,66 @@ def test_check_control_model():
         check_control_model(MultibodyPlant(0.0), name="my_model")
     with pytest.raises(ValueError, match="control_model must be a MultibodyPlant, got float"):
         check_control_model(1.0)
+
+
+class _SpringLaw(LeafSystem, ControlLawSystem):
+    """tau = -k x of its 2-vector input; counts its periodic samples in a discrete state."""
+
+    def __init__(self, k, sampling_period=None, actuation_inverse=None):
+        LeafSystem.__init__(self)
+        self._k = k
+        self._x = self.DeclareVectorInputPort("x", 2)
+        self.evaluations = 0
+        self._declare_law_output("generalized_force", 2, sampling_period,
+                                 actuation_inverse=actuation_inverse, on_sample=self._count)
+        self._samples = self.DeclareDiscreteState(1) if sampling_period else None
+
+    def _law(self, context):
+        self.evaluations += 1
+        return -self._k * self._x.Eval(context)
+
+    def _count(self, context, discrete_state):
+        n = context.get_discrete_state(self._samples).GetAtIndex(0)
+        discrete_state.get_mutable_vector(self._samples).SetAtIndex(0, n + 1.0)
+
+
+SWAP = np.array([[0.0, 1.0], [1.0, 0.0]])
+
+
+def test_continuous_law_output_and_actuation_from_the_cached_torque():
+    system = _SpringLaw(3.0, actuation_inverse=SWAP)
+    context = system.CreateDefaultContext()
+    system.get_input_port().FixValue(context, [1.0, -2.0])
+    np.testing.assert_array_equal(system._law_port.Eval(context), [-3.0, 6.0])
+    np.testing.assert_array_equal(system._actuation_port.Eval(context), [6.0, -3.0])
+    assert system.evaluations == 1  # u reads the output port's cached tau
+    assert system.num_discrete_state_groups() == 0
+
+
+def test_continuous_law_without_actuation():
+    system = _SpringLaw(1.0)
+    assert system._actuation_port is None and system.num_output_ports() == 1
+    assert system.control_model is None
+
+
+def _sampled(h):
+    builder = DiagramBuilder()
+    x = builder.AddSystem(ConstantVectorSource([1.0, 2.0]))
+    law = builder.AddSystem(_SpringLaw(2.0, sampling_period=h, actuation_inverse=SWAP))
+    builder.Connect(x.get_output_port(), law.get_input_port())
+    simulator = Simulator(builder.Build())
+    return law, simulator
+
+
+def test_sampled_law_takes_its_first_sample_at_initialization():
+    h = 0.1
+    law, simulator = _sampled(h)
+    simulator.Initialize()
+    context = law.GetMyContextFromRoot(simulator.get_context())
+    np.testing.assert_array_equal(law._law_port.Eval(context), [-2.0, -4.0])
+    np.testing.assert_array_equal(law._actuation_port.Eval(context), [-4.0, -2.0])
+    # on_sample runs at the periodic samples only: t = 0, h, 2h by t = 2.5 h.
+    assert context.get_discrete_state(2).GetAtIndex(0) == 0.0
+    simulator.AdvanceTo(2.5 * h)
+    assert context.get_discrete_state(2).GetAtIndex(0) == 3.0
+    assert law.GetUniquePeriodicDiscreteUpdateAttribute().period_sec() == h

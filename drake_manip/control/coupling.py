@@ -30,7 +30,8 @@ from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector
-from ..robots.control_model import ControlModel, check_control_model
+from ..robots.control_model import check_control_model
+from .law_system import ControlLawSystem
 from .servo import servo_gains
 
 __all__ = ["COUPLING_TERMS", "JointCoupling", "JointCoupling_", "independent_joint_gains",
@@ -89,7 +90,7 @@ def independent_joint_gains(plant, *, omega=None, zeta=1.0, kp=None, kv=None, po
 
 @TemplateSystem.define("JointCoupling_", T_list=[float, AutoDiffXd])
 def JointCoupling_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """The disturbance each joint's independent loop sees (Fig 7.18).
 
         With M(q), v(q, q'), g(q) and the passive forces of ``plant`` and the

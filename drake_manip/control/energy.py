@@ -23,7 +23,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector
-from ..robots.control_model import ControlModel, check_control_model
+from ..robots.control_model import check_control_model
+from .law_system import ControlLawSystem
 
 __all__ = ["ENERGY_LABELS", "EnergyMonitor", "EnergyMonitor_"]
 
@@ -33,7 +34,7 @@ ENERGY_LABELS = ("kinetic", "potential", "controller_potential", "total")
 
 @TemplateSystem.define("EnergyMonitor_", T_list=[float, AutoDiffXd])
 def EnergyMonitor_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Energies of a PD-controlled arm (7.60-7.62).
 
         Output ``energy`` = [K, V_gravity, V_d, K + V_gravity + V_d] with

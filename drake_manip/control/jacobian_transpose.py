@@ -32,7 +32,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector, check_sampling_period
-from ..robots.control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from ..robots.control_model import actuation_pseudoinverse, check_control_model
+from .law_system import ControlLawSystem
 from .task_space import POSE_SIZE, OperationalTask, TaskFrame
 
 __all__ = ["JacobianTransposeController", "JacobianTransposeController_"]
@@ -40,7 +41,7 @@ __all__ = ["JacobianTransposeController", "JacobianTransposeController_"]
 
 @TemplateSystem.define("JacobianTransposeController_", T_list=[float, AutoDiffXd])
 def JacobianTransposeController_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Potential-field control through the Jacobian transpose (7.69-7.74).
 
             F   = -K_p S e - K_v S V_WE,      e = [e_o; p_WP - p_goal]
@@ -96,9 +97,10 @@ def JacobianTransposeController_(T):
             self._state = self.DeclareVectorInputPort("estimated_state", nx)
             self._goal = self.DeclareVectorInputPort("X_WE_desired", POSE_SIZE)
             self._declare_control_model(control_model, self._state)
-            self._declare_force_outputs(
-                nv, self._period,
-                actuation_pseudoinverse(control_model) if control_model.num_actuators() else None)
+            self._declare_law_output(
+                "generalized_force", nv, self._period,
+                actuation_inverse=(actuation_pseudoinverse(control_model)
+                                   if control_model.num_actuators() else None))
             tickets = {self.all_input_ports_ticket()}
             self._potential_port = self.DeclareVectorOutputPort(
                 "goal_potential", 1, self._calc_potential, prerequisites_of_calc=tickets)
@@ -114,12 +116,12 @@ def JacobianTransposeController_(T):
             return self._goal
 
         def get_output_port_generalized_force(self):
-            return self._tau_port
+            return self._law_port
 
         def get_output_port_actuation(self):
-            if self._Binv is None:
+            if self._actuation_port is None:
                 raise RuntimeError("the control model has no actuators, hence no actuation output")
-            return self._u_port
+            return self._actuation_port
 
         def get_output_port_goal_potential(self):
             return self._potential_port

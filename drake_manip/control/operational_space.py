@@ -78,7 +78,8 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from . import _linalg
 from .._checks import check_positive, check_sampling_period
-from ..robots.control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from ..robots.control_model import actuation_pseudoinverse, check_control_model
+from .law_system import ControlLawSystem as ControlModel
 from .servo import servo_gains
 from .task_space import POSE_SIZE, OperationalTask, TaskFrame
 

@@ -18,14 +18,15 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector, check_sampling_period, check_size
-from ..robots.control_model import ControlModel, actuation_pseudoinverse, check_control_model
+from ..robots.control_model import actuation_pseudoinverse, check_control_model
+from .law_system import ControlLawSystem
 
 __all__ = ["PDController", "PDController_"]
 
 
 @TemplateSystem.define("PDController_", T_list=[float, AutoDiffXd])
 def PDController_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """PD controller with gains in physical units (7.20, 7.59).
 
             tau = -k_p (q - q_d) - k_v (v - v_d) [+ g^(q)]
@@ -95,9 +96,7 @@ def PDController_(T):
                 self._declare_control_model(control_model, self._estimated_state)
                 if control_model.num_actuators():
                     Binv = actuation_pseudoinverse(control_model)
-            else:
-                self._control_model = None
-            self._declare_force_outputs(n, self._period, Binv)
+            self._declare_law_output("generalized_force", n, self._period, actuation_inverse=Binv)
 
         def _construct_copy(self, other, converter=None):
             model = other._control_model
@@ -112,12 +111,12 @@ def PDController_(T):
             return self._desired_state
 
         def get_output_port_generalized_force(self):
-            return self._tau_port
+            return self._law_port
 
         def get_output_port_actuation(self):
-            if self._Binv is None:
+            if self._actuation_port is None:
                 raise RuntimeError("this PDController has no control model, hence no actuation output")
-            return self._u_port
+            return self._actuation_port
 
         @property
         def gains(self):

@@ -50,7 +50,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import check_sampling_period
-from ..robots.control_model import ControlModel, check_control_model
+from ..robots.control_model import check_control_model
+from .law_system import ControlLawSystem as ControlModel
 from .orientation import _offset_rotation_vector_floats, relative_rotation_vector
 from .servo import servo_gains
 

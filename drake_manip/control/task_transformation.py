@@ -43,7 +43,9 @@ from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import check_nonnegative, check_positive, check_sampling_period
-from ..robots.control_model import ControlModel, check_control_model
+from ..robots.control_model import check_control_model
+from ._elementwise import singularity_window
+from .law_system import ControlLawSystem
 
 __all__ = [
     "InverseKinematicsTransformation",
@@ -72,9 +74,7 @@ def singularity_damping(singular_values, damping: float, threshold: float) -> fl
     if s_max <= 0.0 or damping == 0.0:
         return 0.0
     r = float(np.min(s)) / s_max
-    if r >= threshold:
-        return 0.0
-    return damping * s_max * (1.0 - (r / threshold) ** 2) ** 2
+    return damping * s_max * singularity_window(r * r, threshold * threshold)
 
 
 def damped_pseudoinverse(J, damping: float = 0.1, threshold: float = 0.1):
@@ -122,7 +122,7 @@ def _check_square(plant):
 
 @TemplateSystem.define("ResolvedMotionRateTransformation_", T_list=[float, AutoDiffXd])
 def ResolvedMotionRateTransformation_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Resolved motion rate control, q_d = q + J^+(q) (x_d - f(q)) (Fig 7.4, 7.1, 7.2).
 
         x = S p_WE is the position of frame E in the world on the selected
