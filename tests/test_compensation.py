@@ -73,6 +73,14 @@ def test_sampled_holds_the_force():
     np.testing.assert_allclose(update.get_vector(0).CopyToVector(), [6.0])
 
 
+def test_sampled_takes_its_first_sample_at_initialization():
+    system = MassFrictionCompensation(2.0, sampling_period=0.1)
+    context = _fixed(system, [0.0, 0.0], [3.0])
+    simulator = Simulator(system, context)
+    simulator.Initialize()
+    np.testing.assert_allclose(_out(system, context), [6.0])  # m^ f' = 2 * 3 before any step
+
+
 def test_perfect_estimates_make_a_unit_mass():
     """m x'' + b(x') = f with f = m f' + b(x'): x'' = f', so x(t) = x0 + v0 t + f' t^2 / 2."""
     m, fprime, v0, t = 3.0, 0.8, 0.25, 1.2

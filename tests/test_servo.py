@@ -218,6 +218,16 @@ def test_sampled_output_holds_between_samples():
             np.testing.assert_allclose(_output(servo, context), [held], rtol=1e-12)
 
 
+def test_sampled_servo_takes_its_first_sample_at_initialization():
+    """Before the first step the output already holds f'(0) = -k'_p e(0) - k'_i z(0), e(0) = 1, z(0) = 0."""
+    h, kp = 0.1, 3.0
+    diagram, servo, simulator = _sampled_loop(h, kp=kp, kv=1.0, ki=2.0)
+    simulator.Initialize()
+    context = servo.GetMyContextFromRoot(simulator.get_context())
+    np.testing.assert_allclose(_output(servo, context), [-kp * 1.0], rtol=1e-12)
+    np.testing.assert_array_equal(context.get_discrete_state(1).CopyToVector(), [0.0])  # not integrated
+
+
 def test_sampled_discrete_integral():
     """z[k+1] = z[k] + h e[k] with e[k] = 1 + k h; the held f' uses z[k]."""
     h, kp, ki = 0.1, 3.0, 2.0

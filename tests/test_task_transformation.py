@@ -127,6 +127,24 @@ def test_sampled_resolved_rate_holds_its_output():
     assert rmrc.GetUniquePeriodicDiscreteUpdateAttribute().period_sec() == 0.01
 
 
+def test_sampled_transformations_take_their_first_sample_at_initialization():
+    from pydrake.systems.analysis import Simulator
+    plant, _ = make_plant("two_link_arm")
+    frame = plant.GetFrameByName(END_EFFECTOR_FRAME)
+    q, p_d = np.array([0.3, 1.2]), np.array([1.1, 0.0, 0.9])
+    rmrc = ResolvedMotionRateTransformation(plant, frame, axes=(0, 2), sampling_period=0.01)
+    context = _rmrc_context(rmrc, q, [0.0, 0.0], p_d)
+    Simulator(rmrc, context).Initialize()
+    held = rmrc.get_output_port_desired_state().Eval(context)
+    np.testing.assert_allclose(held[:2], q + np.linalg.solve(jacobian(q), p_d[[0, 2]] - f(q)), atol=1e-12)
+    ik = InverseKinematicsTransformation(plant, frame, axes=(0, 2), initial_positions=[0.0, 1.0])
+    context = ik.CreateDefaultContext()
+    ik.get_input_port_p_WE_desired().FixValue(context, [1.2, 0.0, 0.8])
+    Simulator(ik, context).Initialize()
+    np.testing.assert_allclose(f(ik.get_output_port_desired_state().Eval(context)[:2]), [1.2, 0.8], atol=1e-9)
+    assert ik.failures(context) == 0
+
+
 def test_inverse_kinematics_solves_on_the_same_branch():
     plant, _ = make_plant("two_link_arm")
     frame = plant.GetFrameByName(END_EFFECTOR_FRAME)

@@ -17,13 +17,14 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector, check_sampling_period, check_size
 from ..robots.friction import FrictionModel
+from .law_system import ControlLawSystem
 
 __all__ = ["MassFrictionCompensation", "MassFrictionCompensation_"]
 
 
 @TemplateSystem.define("MassFrictionCompensation_", T_list=[float, AutoDiffXd])
 def MassFrictionCompensation_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Model-based portion f = m^ f' + b^(x') (7.30-7.32).
 
         .. pydrake_system::
@@ -59,14 +60,7 @@ def MassFrictionCompensation_(T):
                               sampling_period=self._period)
             self._state = self.DeclareVectorInputPort("estimated_state", 2 * n)
             self._accel = self.DeclareVectorInputPort("commanded_acceleration", n)
-            if self._period is None:
-                self._output = self.DeclareVectorOutputPort(
-                    "generalized_force", n, self._calc,
-                    prerequisites_of_calc={self.all_input_ports_ticket()})
-            else:
-                self._held = self.DeclareDiscreteState(n)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-                self._output = self.DeclareStateOutputPort("generalized_force", self._held)
+            self._declare_law_output("generalized_force", n, self._period)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, converter=converter, **other._args)
@@ -78,7 +72,7 @@ def MassFrictionCompensation_(T):
             return self._accel
 
         def get_output_port_generalized_force(self):
-            return self._output
+            return self._law_port
 
         def _law(self, context):
             f = self._mass * self._accel.Eval(context)
@@ -86,12 +80,6 @@ def MassFrictionCompensation_(T):
                 v = self._state.Eval(context)[self._n:]
                 f = f + self._friction.force(v)
             return f
-
-        def _calc(self, context, output):
-            output.SetFromVector(self._law(context))
-
-        def _update(self, context, discrete_state):
-            discrete_state.get_mutable_vector(self._held).SetFromVector(self._law(context))
 
     return Impl
 

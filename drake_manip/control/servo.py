@@ -39,6 +39,8 @@ from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector, check_positive, check_sampling_period, check_size
+from ._elementwise import clamp
+from .law_system import ControlLawSystem
 
 __all__ = ["LinearUnitMassServo", "LinearUnitMassServo_", "UnitMassServo", "UnitMassServo_",
            "servo_gains"]
@@ -82,20 +84,9 @@ def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
     return kp_, kv_, ki_
 
 
-def _clamp(x, limit):
-    """Clamps each entry of ``x`` to [-limit, limit] (works for AutoDiffXd)."""
-    out = np.array(x, copy=True)
-    for i in range(len(out)):
-        if out[i] > limit[i]:
-            out[i] = out[i] * 0.0 + limit[i]
-        elif out[i] < -limit[i]:
-            out[i] = out[i] * 0.0 - limit[i]
-    return out
-
-
 @TemplateSystem.define("UnitMassServo_", T_list=[float, AutoDiffXd])
 def UnitMassServo_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Unit-mass servo: PD, trajectory tracking and PID (7.35, 7.43).
 
         Computes the commanded acceleration of a unit-mass system
@@ -165,17 +156,12 @@ def UnitMassServo_(T):
                 if self._has_integral:
                     self.DeclareContinuousState(n)
                     inputs.add(self.xc_ticket())
-                self._output = self.DeclareVectorOutputPort(
-                    "commanded_acceleration", n, self._calc_output,
-                    prerequisites_of_calc=inputs)
+                self._declare_law_output("commanded_acceleration", n, prerequisites=inputs)
             else:
-                self._held = self.DeclareDiscreteState(n)
+                self._declare_law_output("commanded_acceleration", n, self._period,
+                                         on_sample=self._integrate if self._has_integral else None)
                 if self._has_integral:
                     self._integral = self.DeclareDiscreteState(n)
-                self.DeclarePeriodicDiscreteUpdateEvent(
-                    self._period, 0.0, self._discrete_update)
-                self._output = self.DeclareStateOutputPort(
-                    "commanded_acceleration", self._held)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, converter=converter, **other._args)
@@ -191,7 +177,7 @@ def UnitMassServo_(T):
             return self._desired_acceleration
 
         def get_output_port_commanded_acceleration(self):
-            return self._output
+            return self._law_port
 
         @property
         def gains(self):
@@ -216,14 +202,20 @@ def UnitMassServo_(T):
                 return self._desired_acceleration.Eval(context)
             return np.zeros(self._n)
 
-        def _law(self, context, integral):
+        def _integral_state(self, context):
+            if self._period is None:
+                return context.get_continuous_state_vector().CopyToVector()
+            return context.get_discrete_state(self._integral).CopyToVector()
+
+        def _law(self, context):
             e, edot = self._errors(context)
             f = self._feedforward(context) - self._kv * edot - self._kp * e
-            if integral is not None:
+            if self._has_integral:
+                integral = self._integral_state(context)
                 if self._integral_limit is not None:
-                    integral = _clamp(integral, self._integral_limit)
+                    integral = clamp(integral, self._integral_limit)
                 f = f - self._ki * integral
-            return f, e
+            return f
 
         def _integral_rate(self, integral, e):
             rate = np.array(e, copy=True)
@@ -233,13 +225,6 @@ def UnitMassServo_(T):
                     if (integral[i] >= lim and e[i] > 0) or (integral[i] <= -lim and e[i] < 0):
                         rate[i] = e[i] * 0.0
             return rate
-
-        def _calc_output(self, context, output):
-            integral = None
-            if self._has_integral:
-                integral = context.get_continuous_state_vector().CopyToVector()
-            f, _ = self._law(context, integral)
-            output.SetFromVector(f)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             # Only the continuous PID law has continuous state (the integral);
@@ -251,17 +236,14 @@ def UnitMassServo_(T):
             derivatives.get_mutable_vector().SetFromVector(
                 self._integral_rate(integral, e))
 
-        def _discrete_update(self, context, discrete_state):
-            integral = None
-            if self._has_integral:
-                integral = context.get_discrete_state(self._integral).CopyToVector()
-            f, e = self._law(context, integral)
-            discrete_state.get_mutable_vector(self._held).SetFromVector(f)
-            if self._has_integral:
-                new = integral + self._period * self._integral_rate(integral, e)
-                if self._integral_limit is not None:
-                    new = _clamp(new, self._integral_limit)
-                discrete_state.get_mutable_vector(self._integral).SetFromVector(new)
+        def _integrate(self, context, discrete_state):
+            """z[k+1] = z[k] + h e[k], clamped to the limit, at every sample."""
+            integral = self._integral_state(context)
+            e, _ = self._errors(context)
+            new = integral + self._period * self._integral_rate(integral, e)
+            if self._integral_limit is not None:
+                new = clamp(new, self._integral_limit)
+            discrete_state.get_mutable_vector(self._integral).SetFromVector(new)
 
     return Impl
 

@@ -179,14 +179,7 @@ def ResolvedMotionRateTransformation_(T):
             self._v_desired = self.DeclareVectorInputPort("v_WE_desired", 3)
             self._declare_control_model(plant, self._estimated_state)
             self._frame_E = plant.get_frame(self._frame_index)
-            if self._period is None:
-                self._output = self.DeclareVectorOutputPort(
-                    "desired_state", 2 * n, self._calc,
-                    prerequisites_of_calc={self.all_input_ports_ticket()})
-            else:
-                self._held = self.DeclareDiscreteState(2 * n)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-                self._output = self.DeclareStateOutputPort("desired_state", self._held)
+            self._declare_law_output("desired_state", 2 * n, self._period)
 
         def _construct_copy(self, other, converter=None):
             model = other._control_model.ToScalarType[T]()
@@ -203,7 +196,7 @@ def ResolvedMotionRateTransformation_(T):
             return self._v_desired
 
         def get_output_port_desired_state(self):
-            return self._output
+            return self._law_port
 
         @property
         def axes(self):
@@ -247,12 +240,6 @@ def ResolvedMotionRateTransformation_(T):
             else:
                 v_d = 0.0 * q_d
             return np.concatenate([q_d, v_d])
-
-        def _calc(self, context, output):
-            output.SetFromVector(self._law(context))
-
-        def _update(self, context, discrete_state):
-            discrete_state.get_mutable_vector(self._held).SetFromVector(self._law(context))
 
     return Impl
 
@@ -322,7 +309,8 @@ class InverseKinematicsTransformation(LeafSystem):
         self._v_desired = self.DeclareVectorInputPort("v_WE_desired", 3)
         self._held = self.DeclareDiscreteState(np.concatenate([q0, np.zeros(n)]))
         self._failures = self.DeclareDiscreteState(1)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._sample)
         self._output = self.DeclareStateOutputPort("desired_state", self._held)
 
     def get_input_port_p_WE_desired(self):
@@ -359,13 +347,13 @@ class InverseKinematicsTransformation(LeafSystem):
         result = Solve(prog, q_guess, self._solver_options)
         return result.is_success(), result.GetSolution(ik.q())
 
-    def _update(self, context, discrete_state):
+    def _hold_solution(self, context, discrete_state) -> bool:
+        """Holds [q_d; v_d] solved from the previous q_d (kept on failure); True on success."""
         n, rows = self._n, list(self._axes)
         q_prev = context.get_discrete_state(self._held).get_value()[:n].copy()
         ok, q = self.solve(self._p_desired.Eval(context), q_prev)
-        failures = self.failures(context)
         if not ok:
-            q, failures = q_prev, failures + 1
+            q = q_prev
         v = np.zeros(n)
         if self._v_desired.HasValue(context):
             plant = self._plant
@@ -376,6 +364,16 @@ class InverseKinematicsTransformation(LeafSystem):
                 plant_context, JacobianWrtVariable.kV, self._frame_E, np.zeros(3), W, W)[rows, :]
             v = damped_pseudoinverse(J)[0] @ self._v_desired.Eval(context)[rows]
         discrete_state.get_mutable_vector(self._held).SetFromVector(np.concatenate([q, v]))
+        return ok
+
+    def _initialize(self, context, discrete_state):
+        # The first sample, at initialization; the periodic sample at t = 0 counts its failure.
+        self._hold_solution(context, discrete_state)
+
+    def _sample(self, context, discrete_state):
+        failures = self.failures(context)
+        if not self._hold_solution(context, discrete_state):
+            failures += 1
         discrete_state.get_mutable_vector(self._failures).SetFromVector([failures])
 
 
