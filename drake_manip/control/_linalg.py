@@ -1,14 +1,12 @@
-# Small dense solves for the controllers' inner loops: numpy's LAPACK kernels without the wrapper overhead.
+# Small dense solves for the controllers' inner loops: numpy's LAPACK kernels without argument checks.
 """Dense linear algebra for per-step controller computations.
 
-A controller at 1 kHz solves a 7 x 7 system and inverts a 6 x 6 one every
-step (and near a singularity solves a 6 x 6 symmetric eigenproblem);
-``np.linalg.solve``, ``inv`` and ``eigh`` spend more time checking their
-arguments (about 3-4 us) than in LAPACK.  This
-module calls the generalized ufuncs those functions are built on (numpy's
+``solve``, ``inv`` and ``eigh`` call the generalized ufuncs that
+``np.linalg.solve``, ``inv`` and ``eigh`` are built on (numpy's
 ``linalg._umath_linalg``, present in numpy 1.x and 2.x) when they are there,
-and the public functions otherwise.  Arguments must be finite float64 arrays
-of matching shapes; the callers guarantee it.
+and the public functions otherwise (benchmarks/NOTES.md says why).
+Arguments must be finite float64 arrays of matching shapes; the callers
+guarantee it.
 """
 
 from __future__ import annotations

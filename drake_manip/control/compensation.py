@@ -41,7 +41,8 @@ def MassFrictionCompensation_(T):
             friction: The estimate b^ as a :class:`FrictionModel`, or None
                 (no friction compensation).
             num_dofs: Number of axes (default: the length of ``mass``).
-            sampling_period: None for a continuous law, else the period [s].
+            sampling_period: None for a continuous law, else the period [s] of a
+                sampled law (first sample at initialization, held between samples).
         """
 
         def _construct(self, mass, friction=None, *, num_dofs=None, sampling_period=None,

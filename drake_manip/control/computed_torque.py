@@ -39,6 +39,9 @@ __all__ = ["ComputedTorqueController", "actuator_effort_limits", "integral_autho
 def actuator_effort_limits(plant) -> np.ndarray:
     """The effort limits of ``plant``'s actuators, in actuator order [N m or N].
 
+    Args:
+        plant: A finalized MultibodyPlant.
+
     Raises:
         ValueError: The plant has no actuators, or an actuator has no finite
             positive limit.
@@ -91,6 +94,15 @@ def integral_authority_limit(control_model, effort_limits, ki, *, positions=None
 class ComputedTorqueController(Diagram):
     """Computed-torque control (Fig 7.19): servo (7.67) + decoupling (7.64).
 
+        tau' = q''_d - k'_v (q' - q'_d) - k'_p (q - q_d) [- k'_i int (q - q_d) dt]   (7.67)
+        tau  = M^(q) tau' + v^(q, q') + g^(q)                                          (7.64)
+
+    With perfect estimates each joint's error obeys e'' + k'_v e' + k'_p e = 0
+    (7.68).  The ports are those of Drake's ``InverseDynamicsController``;
+    ``InverseDynamicsController(plant, kp, ki, kd, True)`` with kp = k'_p,
+    kd = k'_v, ki = k'_i computes the same torque (its integral state is
+    int (q_d - q) dt, the negative of this one's).
+
     .. pydrake_system::
 
         name: ComputedTorqueController
@@ -102,54 +114,42 @@ class ComputedTorqueController(Diagram):
         - generalized_force
         - actuation
 
-    The unit-mass gains are those of the servo: k'_p = omega^2, k'_v =
-    2 zeta omega (7.27, 7.28), or given directly.  Drake's
-    ``InverseDynamicsController(plant, kp, ki, kd, True)`` with kp = k'_p,
-    kd = k'_v, ki = k'_i computes the same torque (its integral state is
-    the negative of this servo's, int (q_d - q) dt).
-
-    The blocks inside follow from ``ki``: with k'_i = 0 (the default) the
-    servo is linear, f' = K [x; x_d; q''_d], and is Drake's C++
-    ``Multiplexer`` and ``MatrixGain`` (as in
-    :class:`~drake_manip.control.servo.LinearUnitMassServo`), so no Python runs
-    while the controller is simulated; with any k'_i > 0 it is a
-    :class:`~drake_manip.control.servo.UnitMassServo`, whose integral is
-    continuous state (clamped by ``integral_limit``).  Both compute the same
-    tau' and treat an unconnected ``desired_acceleration`` as zero.  The
-    decoupling is Drake's C++ ``InverseDynamics`` of the control model (as
-    in :class:`~drake_manip.control.decoupling.JointSpaceDecoupling`).  The blocks
-    sit directly in this Diagram, not in nested Diagrams (each nested level
-    costs a few percent of a simulation step); :attr:`servo` and
-    :attr:`decoupling` name the blocks that compute (7.67) and (7.64).
+    Assumes num_positions() == num_velocities() for the control model;
+    ``actuation`` (and effort limits) need it fully actuated.  The servo is
+    Drake's ``MatrixGain`` of the linear law when k'_i = 0, a
+    :class:`~drake_manip.control.servo.UnitMassServo` with a continuous
+    integral otherwise; the decoupling is Drake's ``InverseDynamics`` of the
+    control model (:attr:`servo`, :attr:`decoupling`).
 
     Args:
-        control_model: Finalized MultibodyPlant of the estimates M^, v^, g^;
-            it needs num_positions() == num_velocities().
-        omega: Closed-loop natural frequency [rad/s], scalar or per joint.
+        control_model: Finalized MultibodyPlant of the estimates M^, v^, g^.
+        omega: Closed-loop natural frequency [rad/s], scalar or per joint
+            (k'_p = omega^2, k'_v = 2 zeta omega, 7.27, 7.28).
         zeta: Damping ratio, scalar or per joint (default 1).
         kp: k'_p [1/s^2] instead of omega.
         kv: k'_v [1/s] instead of omega.
-        ki: k'_i [1/s^3] of the PID law (7.43); default zero (no integral state).
+        ki: k'_i [1/s^3] of the PID law (7.43); default zero (no integral).
         effort_limits: None (no saturation), ``"model"`` (the control model's
-            actuator effort limits) or u_max per actuator: the actuation is
-            clipped to [-u_max, u_max] by Drake's ``Saturation``.
-        integral_limit: Anti-windup bound on |int e dt| per joint: the servo
-            clamps the integral there and stops integrating outward.  Default:
-            with effort limits, k'_i > 0 and ``anti_windup``,
-            :func:`integral_authority_limit`; otherwise none.
+            actuator effort limits) or u_max per actuator; ``actuation`` is
+            clipped to [-u_max, u_max].
+        integral_limit: Anti-windup bound on |int e dt| per joint.  Default:
+            :func:`integral_authority_limit` when there are effort limits,
+            k'_i > 0 and ``anti_windup``; otherwise none.
         anti_windup: Derive the integral bound from the effort limits when
-            ``integral_limit`` is not given (default True; False lets the
-            integral grow while the actuators saturate, for comparison).
+            ``integral_limit`` is not given (default True).
         sampling_period: None for a continuous law; else the period [s] at
-            which tau is computed and held.  A ``ZeroOrderHold`` after the
-            decoupling is the sampled block: at each sample it takes (7.64)
-            of the servo's tau' of the current state, so the sampled law has
-            no extra delay; the servo itself stays continuous (a PID
-            integral is continuous state, as in Drake's
-            ``InverseDynamicsController``).
+            which tau is computed from the current state and held (the
+            servo and its integral stay continuous).
 
     Raises:
         ValueError: A bad gain, model, limit or period (the message names it).
+
+    Example::
+
+        controller = builder.AddSystem(ComputedTorqueController(control_model, omega=10.0))
+        builder.Connect(plant.get_state_output_port(), controller.get_input_port_estimated_state())
+        builder.Connect(reference.get_output_port(), controller.get_input_port_desired_state())
+        builder.Connect(controller.get_output_port_actuation(), plant.get_actuation_input_port())
     """
 
     def __init__(self, control_model, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None,

@@ -82,9 +82,7 @@ def _add_decoupling(builder, T, control_model, sampling_period):
     """Adds the blocks of (7.64) to ``builder``: InverseDynamics [-> ZeroOrderHold] [-> B^+].
 
     One implementation for :class:`JointSpaceDecoupling` and for controllers
-    that lay its blocks out in their own Diagram (one Diagram level less:
-    every nested Diagram adds a Context whose dependency trackers each state
-    change notifies, a few percent of a simulation step).
+    that lay its blocks out in their own Diagram.
 
     Returns:
         The :class:`_DecouplingBlocks` ports; the two inputs are not yet
@@ -127,11 +125,9 @@ def JointSpaceDecoupling_(param):
         matrix B: the same port as ``generalized_force`` when B is the
         identity (the chapter's arms), else a ``MatrixGain`` B^+.
 
-        The system is a small Diagram of Drake's C++ blocks, so a
-        simulation step costs no Python call (``ComputedTorqueController``
-        lays the same blocks out in its own Diagram); the control model's Context
-        lives in ``InverseDynamics``' cache (each simulation context has its
-        own).  A closed loop holding it converts to AutoDiffXd for
+        The system is a small Diagram of Drake's C++ blocks; the control
+        model's Context lives in ``InverseDynamics``' cache (each simulation
+        context has its own).  A closed loop holding it converts to AutoDiffXd for
         ``Linearize`` (Drake's ``InverseDynamics`` scalar-converts, copying
         its control model); ``JointSpaceDecoupling_[AutoDiffXd]`` takes an
         AutoDiffXd control model and evaluates the law on such a copy.

@@ -72,7 +72,8 @@ def JacobianTransposeController_(T):
             kv: Damping K_v per task axis [N s/m, N m s/rad], scalar or vector.
             gravity_compensation: Add g^(q) from the control model.
             joint_damping: k_q [N m s/rad] per joint, scalar or vector (default 0).
-            sampling_period: None for a continuous law, else the period [s].
+            sampling_period: None for a continuous law, else the period [s] of a
+                sampled law (first sample at initialization, held between samples).
         """
 
         def _construct(self, control_model, task=None, *, kp, kv, gravity_compensation=False,

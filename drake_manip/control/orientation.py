@@ -157,7 +157,7 @@ def relative_rotation_vector(q_WE, q_WD) -> np.ndarray:
 
 
 def quaternion_wxyz(quaternion) -> np.ndarray:
-    """(w, x, y, z) array of a Drake ``Quaternion`` or of a length-4 sequence."""
+    """(w, x, y, z) array of a ``quaternion``: a Drake ``Quaternion`` or a length-4 sequence."""
     if hasattr(quaternion, "wxyz"):
         return np.asarray(quaternion.wxyz())
     q = np.asarray(quaternion)

@@ -53,8 +53,8 @@ def PDController_(T):
             gravity_compensation: Add g^(q) from the control model.
             num_dofs: Number of joints when there is no control model and the
                 gains are scalars.
-            sampling_period: None for a continuous law, else the period [s]
-                of a sampled controller whose outputs are held between samples.
+            sampling_period: None for a continuous law, else the period [s] of a
+                sampled law (first sample at initialization, held between samples).
         """
 
         def _construct(self, kp, kv, *, control_model=None, gravity_compensation=False,

@@ -38,7 +38,8 @@ from pydrake.systems.framework import BasicVector_, DiagramBuilder_, Diagram_, L
 from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import as_gain_vector, check_positive, check_sampling_period, check_size
+from .._checks import as_gain_vector, check_sampling_period, check_size
+from ..design import unit_mass_gains
 from ._elementwise import clamp
 from .law_system import ControlLawSystem
 
@@ -74,7 +75,7 @@ def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
             raise ValueError("give either omega (and zeta) or kp and kv, not both")
         w = as_gain_vector("omega", omega, n, positive=True)
         z = as_gain_vector("zeta", zeta, n)
-        kp_, kv_ = w**2, 2.0 * z * w
+        kp_, kv_ = unit_mass_gains(w, z)
     else:
         if kp is None or kv is None:
             raise ValueError("give either omega (and zeta) or both kp and kv")
@@ -104,8 +105,9 @@ def UnitMassServo_(T):
         integrating while the error pushes it outward (anti-windup).
 
         With a ``sampling_period`` the law is a sampled-data controller: at
-        every sample it reads its inputs and the output holds f' until the
-        next sample (a zero-order hold), as a real robot's servo does.
+        initialization and at every sample it reads its inputs and the output
+        holds f' until the next sample (a zero-order hold), as a real robot's
+        servo does; the integral advances at the periodic samples.
 
         .. pydrake_system::
 
@@ -126,7 +128,8 @@ def UnitMassServo_(T):
             kv: k'_v, instead of omega.
             ki: k'_i of the PID law (7.43); default zero (no integral).
             integral_limit: Anti-windup bound on |z| per axis [unit*s].
-            sampling_period: None for a continuous law, else the period [s].
+            sampling_period: None for a continuous law, else the period [s] of a
+                sampled law (first sample at initialization, held between samples).
         """
 
         def _construct(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None,
@@ -270,8 +273,7 @@ def _add_linear_servo(builder, T, kp, kv, law="f' = xdd_d - k'_v e' - k'_p e (7.
     """Adds PassThrough (xdd_d, zero when unconnected) -> Multiplexer -> MatrixGain K to ``builder``.
 
     One implementation for :class:`LinearUnitMassServo` and for controllers
-    that lay its blocks out in their own Diagram (a nested Diagram costs a
-    few percent of a simulation step in dependency tracking).
+    that lay its blocks out in their own Diagram.
 
     Args:
         builder: A DiagramBuilder_[T].
@@ -309,8 +311,8 @@ def LinearUnitMassServo_(param):
             f' = K [x; xd; x_d; xd_d; xdd_d],
             K = [-diag(k'_p)  -diag(k'_v)  diag(k'_p)  diag(k'_v)  I],
 
-        so it is a ``Multiplexer`` into a ``MatrixGain`` K: a simulation step
-        costs no Python call.  ``desired_acceleration`` passes through Drake's
+        so it is a ``Multiplexer`` into a ``MatrixGain`` K, Drake's C++ blocks.
+        ``desired_acceleration`` passes through Drake's
         ``PassThrough``, whose output is zero while its input is unconnected:
         as with :class:`UnitMassServo`, leaving it unconnected gives the
         goal-position law of 7.3.1.  Use :class:`UnitMassServo` for the PID

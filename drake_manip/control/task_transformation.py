@@ -83,6 +83,11 @@ def damped_pseudoinverse(J, damping: float = 0.1, threshold: float = 0.1):
     Computed from the SVD J = U S V^T as V diag(sigma / (sigma^2 + lambda^2)) U^T;
     with lambda = 0 and a full-rank square J it is J^-1 (7.2).
 
+    Args:
+        J: The m x n Jacobian.
+        damping: lambda_max / sigma_max, the relative damping at a singularity.
+        threshold: r_0, the inverse condition number below which damping starts.
+
     Returns:
         ``(J_plus, lambda)``.
     """
@@ -155,7 +160,7 @@ def ResolvedMotionRateTransformation_(T):
             singularity_threshold: Inverse condition number r_0 below which
                 the damping starts.
             sampling_period: None for a continuous law; else the period [s]
-                at which q_d is computed and held.
+                at which q_d is computed and held (first at initialization).
 
         Raises:
             ValueError: Bad plant, frame, axes, damping or period.
@@ -250,7 +255,7 @@ ResolvedMotionRateTransformation = ResolvedMotionRateTransformation_[None]
 class InverseKinematicsTransformation(LeafSystem):
     """Inverse kinematics at a sampling rate: f(q_d) = x_d (Fig 7.3).
 
-    At every sample it solves, with Drake's ``InverseKinematics``,
+    At initialization and at every sample it solves, with Drake's ``InverseKinematics``,
 
         min_q |q - q_prev|^2  subject to  S p_WE(q) = S p_WE_desired,
         joint limits,
@@ -258,7 +263,7 @@ class InverseKinematicsTransformation(LeafSystem):
     starting from the previous solution q_prev, and holds
     ``desired_state`` = [q_d; J^+(q_d) x'_d] until the next sample.  A sample
     whose problem has no solution (a goal out of reach) keeps the previous
-    q_d and counts a failure (:meth:`failures`).  Float only: the solver
+    q_d and counts a failure (:meth:`failures`, periodic samples only).  Float only: the solver
     works on doubles.
 
     .. pydrake_system::
@@ -275,9 +280,10 @@ class InverseKinematicsTransformation(LeafSystem):
         frame_E: The end-effector Frame of ``plant``.
         axes: World axes of p_WE that are controlled.
         sampling_period: The period [s] of the solves (default 10 ms).
-        initial_positions: q_d before the first sample and the first
-            initial guess (default: the plant's default positions); give the
-            robot's starting configuration to pick its branch.
+        initial_positions: The first initial guess, solved from at
+            initialization, and q_d while no solve has succeeded (default:
+            the plant's default positions); give the robot's starting
+            configuration to pick its branch.
         position_tolerance: Allowed |S (p_WE - p_WE_desired)| per axis [m].
 
     Raises:
@@ -335,7 +341,12 @@ class InverseKinematicsTransformation(LeafSystem):
         return int(context.get_discrete_state(self._failures).get_value()[0])
 
     def solve(self, p_desired, q_guess):
-        """One inverse-kinematics solve; returns (success, q)."""
+        """One inverse-kinematics solve; returns (success, q).
+
+        Args:
+            p_desired: The desired p_WE [m] (only the controlled axes matter).
+            q_guess: Initial guess and the q the cost draws the solution to.
+        """
         ik = InverseKinematics(self._plant, with_joint_limits=True)
         lower, upper = np.full(3, -np.inf), np.full(3, np.inf)
         rows = list(self._axes)
