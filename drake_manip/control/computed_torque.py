@@ -31,7 +31,7 @@ from pydrake.systems.primitives import MatrixGain, Saturation
 from .._checks import as_gain_vector, check_sampling_period
 from ..robots.control_model import check_control_model
 from .decoupling import _add_decoupling
-from .servo import UnitMassServo, _add_linear_servo, servo_gains
+from .servo import UnitMassServo, _add_linear_servo, _ServoInputs, servo_gains
 
 __all__ = ["ComputedTorqueController", "actuator_effort_limits", "integral_authority_limit"]
 
@@ -91,7 +91,7 @@ def integral_authority_limit(control_model, effort_limits, ki, *, positions=None
     return z_max
 
 
-class ComputedTorqueController(Diagram):
+class ComputedTorqueController(Diagram, _ServoInputs):
     """Computed-torque control (Fig 7.19): servo (7.67) + decoupling (7.64).
 
         tau' = q''_d - k'_v (q' - q'_d) - k'_p (q - q_d) [- k'_i int (q - q_d) dt]   (7.67)
@@ -235,15 +235,6 @@ class ComputedTorqueController(Diagram):
             builder.ExportOutput(self._saturation.get_output_port(), "actuation")
         builder.BuildInto(self)
         self.set_name("computed torque")
-
-    def get_input_port_estimated_state(self):
-        return self.GetInputPort("estimated_state")
-
-    def get_input_port_desired_state(self):
-        return self.GetInputPort("desired_state")
-
-    def get_input_port_desired_acceleration(self):
-        return self.GetInputPort("desired_acceleration")
 
     def get_output_port_generalized_force(self):
         return self.GetOutputPort("generalized_force")

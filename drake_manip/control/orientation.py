@@ -39,7 +39,6 @@ __all__ = [
     "quaternion_error",
     "relative_rotation_vector",
     "rotation_vector_from_quaternion",
-    "quaternion_wxyz",
 ]
 
 # Below this |q.xyz| the series 2 v / w (1 - |v|^2 / (3 w^2)) replaces 2 atan2(|v|, w) v / |v|.

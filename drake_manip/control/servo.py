@@ -294,11 +294,24 @@ def _add_linear_servo(builder, T, kp, kv, law="f' = xdd_d - k'_v e' - k'_p e (7.
                               feedforward.get_input_port(), gain.get_output_port())
 
 
+class _ServoInputs:
+    """Accessors of a Diagram's servo inputs ``estimated_state``, ``desired_state``, ``desired_acceleration``."""
+
+    def get_input_port_estimated_state(self):
+        return self.GetInputPort("estimated_state")
+
+    def get_input_port_desired_state(self):
+        return self.GetInputPort("desired_state")
+
+    def get_input_port_desired_acceleration(self):
+        return self.GetInputPort("desired_acceleration")
+
+
 @TemplateClass.define("LinearUnitMassServo_", param_list=[(float,), (AutoDiffXd,)])
 def LinearUnitMassServo_(param):
     T, = param
 
-    class Impl(Diagram_[T]):
+    class Impl(Diagram_[T], _ServoInputs):
         """Unit-mass tracking servo without an integral, from Drake's C++ blocks (7.35).
 
         Computes, per axis,
@@ -331,12 +344,7 @@ def LinearUnitMassServo_(param):
             - commanded_acceleration
 
         Args:
-            num_dofs: Number of axes n; ``estimated_state`` and
-                ``desired_state`` are [x; xd] of size 2n.
-            omega: Desired closed-loop frequency [rad/s] (7.27, 7.28).
-            zeta: Desired damping ratio (default 1, critically damped).
-            kp: k'_p, instead of omega.
-            kv: k'_v, instead of omega.
+            num_dofs, omega, zeta, kp, kv: As for :class:`UnitMassServo`.
 
         Raises:
             ValueError: A bad size or gain (see :func:`servo_gains`).
@@ -359,15 +367,6 @@ def LinearUnitMassServo_(param):
             """This servo for AutoDiffXd (inside a larger Diagram, Drake's own
             conversion gives a plain Diagram with the same ports and blocks)."""
             return LinearUnitMassServo_[AutoDiffXd](self._n, kp=self._kp, kv=self._kv)
-
-        def get_input_port_estimated_state(self):
-            return self.GetInputPort("estimated_state")
-
-        def get_input_port_desired_state(self):
-            return self.GetInputPort("desired_state")
-
-        def get_input_port_desired_acceleration(self):
-            return self.GetInputPort("desired_acceleration")
 
         def get_output_port_commanded_acceleration(self):
             return self.GetOutputPort("commanded_acceleration")

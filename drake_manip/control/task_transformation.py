@@ -53,7 +53,6 @@ __all__ = [
     "ResolvedMotionRateTransformation",
     "ResolvedMotionRateTransformation_",
     "damped_pseudoinverse",
-    "singularity_damping",
 ]
 
 
@@ -276,9 +275,7 @@ class InverseKinematicsTransformation(LeafSystem):
         - desired_state
 
     Args:
-        plant: Finalized MultibodyPlant of the arm (nq = nv).
-        frame_E: The end-effector Frame of ``plant``.
-        axes: World axes of p_WE that are controlled.
+        plant, frame_E, axes: As for :class:`ResolvedMotionRateTransformation`.
         sampling_period: The period [s] of the solves (default 10 ms).
         initial_positions: The first initial guess, solved from at
             initialization, and q_d while no solve has succeeded (default:
