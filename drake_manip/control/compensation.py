@@ -43,6 +43,16 @@ def MassFrictionCompensation_(T):
             num_dofs: Number of axes (default: the length of ``mass``).
             sampling_period: None for a continuous law, else the period [s] of a
                 sampled law (first sample at initialization, held between samples).
+
+        Example::
+
+            compensation = builder.AddSystem(
+                MassFrictionCompensation(m_hat, FrictionModel(viscous=b_hat)))
+            builder.Connect(plant.get_state_output_port(), compensation.get_input_port_estimated_state())
+            builder.Connect(servo.get_output_port_commanded_acceleration(),
+                            compensation.get_input_port_commanded_acceleration())
+            builder.Connect(compensation.get_output_port_generalized_force(),
+                            plant.get_actuation_input_port())
         """
 
         def _construct(self, mass, friction=None, *, num_dofs=None, sampling_period=None,

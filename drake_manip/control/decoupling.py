@@ -157,6 +157,14 @@ def JointSpaceDecoupling_(param):
         Raises:
             ValueError: ``control_model`` is not a finalized MultibodyPlant
                 of this scalar type, or ``sampling_period`` is not positive.
+
+        Example::
+
+            decoupling = builder.AddSystem(JointSpaceDecoupling(control_model))
+            builder.Connect(plant.get_state_output_port(), decoupling.get_input_port_estimated_state())
+            builder.Connect(servo.get_output_port_commanded_acceleration(),
+                            decoupling.get_input_port_commanded_acceleration())
+            builder.Connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
         """
 
         def __init__(self, control_model, *, sampling_period=None):

@@ -74,6 +74,14 @@ def JacobianTransposeController_(T):
             joint_damping: k_q [N m s/rad] per joint, scalar or vector (default 0).
             sampling_period: None for a continuous law, else the period [s] of a
                 sampled law (first sample at initialization, held between samples).
+
+        Example::
+
+            controller = builder.AddSystem(JacobianTransposeController(
+                control_model, kp=200.0, kv=30.0, gravity_compensation=True))
+            builder.Connect(plant.get_state_output_port(), controller.get_input_port_estimated_state())
+            builder.Connect(goal_pose.get_output_port(), controller.get_input_port_X_WE_desired())
+            builder.Connect(controller.get_output_port_actuation(), plant.get_actuation_input_port())
         """
 
         def _construct(self, control_model, task=None, *, kp, kv, gravity_compensation=False,

@@ -55,6 +55,14 @@ def PDController_(T):
                 gains are scalars.
             sampling_period: None for a continuous law, else the period [s] of a
                 sampled law (first sample at initialization, held between samples).
+
+        Example::
+
+            pd = builder.AddSystem(PDController(
+                [400.0, 100.0], [40.0, 10.0], control_model=control_model, gravity_compensation=True))
+            builder.Connect(plant.get_state_output_port(), pd.get_input_port_estimated_state())
+            builder.Connect(goal.get_output_port(), pd.get_input_port_desired_state())
+            builder.Connect(pd.get_output_port_actuation(), plant.get_actuation_input_port())
         """
 
         def _construct(self, kp, kv, *, control_model=None, gravity_compensation=False,

@@ -130,6 +130,13 @@ def UnitMassServo_(T):
             integral_limit: Anti-windup bound on |z| per axis [unit*s].
             sampling_period: None for a continuous law, else the period [s] of a
                 sampled law (first sample at initialization, held between samples).
+
+        Example::
+
+            servo = builder.AddSystem(UnitMassServo(1, omega=10.0))       # k'_p = 100, k'_v = 20
+            builder.Connect(plant.get_state_output_port(), servo.get_input_port_estimated_state())
+            builder.Connect(goal.get_output_port(), servo.get_input_port_desired_state())
+            # f' drives a model-based portion, e.g. MassFrictionCompensation
         """
 
         def _construct(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None,
@@ -348,6 +355,10 @@ def LinearUnitMassServo_(param):
 
         Raises:
             ValueError: A bad size or gain (see :func:`servo_gains`).
+
+        Example::
+
+            servo = builder.AddSystem(LinearUnitMassServo(2, omega=10.0))
         """
 
         def __init__(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None):

@@ -163,6 +163,14 @@ def ResolvedMotionRateTransformation_(T):
 
         Raises:
             ValueError: Bad plant, frame, axes, damping or period.
+
+        Example::
+
+            rmrc = builder.AddSystem(ResolvedMotionRateTransformation(
+                control_model, control_model.GetFrameByName("end_effector"), axes=(0, 2)))
+            builder.Connect(plant.get_state_output_port(), rmrc.get_input_port_estimated_state())
+            builder.Connect(path.get_output_port(), rmrc.get_input_port_p_WE_desired())
+            builder.Connect(rmrc.get_output_port_desired_state(), joint_servo.get_input_port_desired_state())
         """
 
         def _construct(self, plant, frame_E, *, axes=(0, 1, 2), damping=0.1,
