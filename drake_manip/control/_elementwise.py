@@ -22,6 +22,8 @@ def clamp(x, limit) -> np.ndarray:
         limit: Nonnegative bounds, one per entry (inf for none).
     """
     out = np.array(x, copy=True)
+    if out.dtype != object:
+        return np.minimum(np.maximum(out, np.negative(limit)), limit)
     for i in range(len(out)):
         if limit[i] == np.inf:
             continue

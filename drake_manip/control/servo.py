@@ -212,16 +212,13 @@ def UnitMassServo_(T):
                 return self._desired_acceleration.Eval(context)
             return np.zeros(self._n)
 
-        def _integral_state(self, context):
-            if self._period is None:
-                return context.get_continuous_state_vector().CopyToVector()
-            return context.get_discrete_state(self._integral).CopyToVector()
-
         def _law(self, context):
             e, edot = self._errors(context)
             f = self._feedforward(context) - self._kv * edot - self._kp * e
             if self._has_integral:
-                integral = self._integral_state(context)
+                integral = (context.get_continuous_state_vector().CopyToVector()
+                            if self._period is None
+                            else context.get_discrete_state(self._integral).CopyToVector())
                 if self._integral_limit is not None:
                     integral = clamp(integral, self._integral_limit)
                 f = f - self._ki * integral
@@ -248,7 +245,7 @@ def UnitMassServo_(T):
 
         def _integrate(self, context, discrete_state):
             """z[k+1] = z[k] + h e[k], clamped to the limit, at every sample."""
-            integral = self._integral_state(context)
+            integral = context.get_discrete_state(self._integral).CopyToVector()
             e, _ = self._errors(context)
             new = integral + self._period * self._integral_rate(integral, e)
             if self._integral_limit is not None:
