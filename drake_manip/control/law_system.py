@@ -1,10 +1,10 @@
-# The mixin every controller uses: a LeafSystem that evaluates a law, optionally on a control model, and outputs it.
+# The mixin of the LeafSystem controllers: evaluate a law, optionally on a control model, and output it.
 """Control-law systems: how a controller declares its law's outputs.
 
-Every controller of :mod:`drake_manip.control` is a LeafSystem that
-evaluates a law ``self._law(context)`` (a torque tau, a commanded
-acceleration f', a desired state) and outputs it.  :class:`ControlLawSystem`
-declares that output once for all of them:
+Each LeafSystem controller of :mod:`drake_manip.control` evaluates a law
+``self._law(context)`` (a torque tau, a commanded acceleration f', a desired
+state) and outputs it.  :class:`ControlLawSystem` declares that output
+once for all of them:
 
 - continuous: a direct-feedthrough output port whose value (cached by Drake)
   is the law at the context;
@@ -14,9 +14,9 @@ declares that output once for all of them:
 - optionally ``actuation`` u = B^+ tau beside a ``generalized_force`` tau,
   computed from the held or cached tau, never by evaluating the law again.
 
-A model-based law reads the estimates M^, v^, g^ from a control model: a
-MultibodyPlant the controller owns (:func:`~drake_manip.robots.control_model.check_control_model`).
-Its Context lives in a cache entry of the controller's own Context, so that
+A model-based law reads the estimates M^, v^, g^ from a control model, a
+MultibodyPlant the controller owns
+(:func:`~drake_manip.robots.control_model.check_control_model`).  Its Context lives in a cache entry of the controller's own Context, so that
 every simulation context has its own, with q and v written into it only
 when the ``estimated_state`` input changes.
 """
