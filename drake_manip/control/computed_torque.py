@@ -98,10 +98,8 @@ class ComputedTorqueController(Diagram, _ServoInputs):
         tau  = M^(q) tau' + v^(q, q') + g^(q)                                          (7.64)
 
     With perfect estimates each joint's error obeys e'' + k'_v e' + k'_p e = 0
-    (7.68).  The ports are those of Drake's ``InverseDynamicsController``;
-    ``InverseDynamicsController(plant, kp, ki, kd, True)`` with kp = k'_p,
-    kd = k'_v, ki = k'_i computes the same torque (its integral state is
-    int (q_d - q) dt, the negative of this one's).
+    (7.68).  Same ports and torque as Drake's ``InverseDynamicsController``
+    with kp = k'_p, kd = k'_v, ki = k'_i (whose integral is int (q_d - q) dt).
 
     .. pydrake_system::
 
@@ -114,35 +112,24 @@ class ComputedTorqueController(Diagram, _ServoInputs):
         - generalized_force
         - actuation
 
-    Assumes num_positions() == num_velocities() for the control model;
-    ``actuation`` (and effort limits) need it fully actuated.  The servo is
-    Drake's ``MatrixGain`` of the linear law when k'_i = 0, a
-    :class:`~drake_manip.control.servo.UnitMassServo` with a continuous
-    integral otherwise; the decoupling is Drake's ``InverseDynamics`` of the
-    control model (:attr:`servo`, :attr:`decoupling`).
+    Assumes nq = nv for the control model; ``actuation`` and effort limits
+    need it fully actuated.  :attr:`servo` and :attr:`decoupling` are the
+    blocks of (7.67) and (7.64).
 
     Args:
         control_model: Finalized MultibodyPlant of the estimates M^, v^, g^.
-        omega: Closed-loop natural frequency [rad/s], scalar or per joint
-            (k'_p = omega^2, k'_v = 2 zeta omega, 7.27, 7.28).
-        zeta: Damping ratio, scalar or per joint (default 1).
-        kp: k'_p [1/s^2] instead of omega.
-        kv: k'_v [1/s] instead of omega.
-        ki: k'_i [1/s^3] of the PID law (7.43); default zero (no integral).
-        effort_limits: None (no saturation), ``"model"`` (the control model's
-            actuator effort limits) or u_max per actuator; ``actuation`` is
-            clipped to [-u_max, u_max].
-        integral_limit: Anti-windup bound on |int e dt| per joint.  Default:
-            :func:`integral_authority_limit` when there are effort limits,
-            k'_i > 0 and ``anti_windup``; otherwise none.
-        anti_windup: Derive the integral bound from the effort limits when
-            ``integral_limit`` is not given (default True).
-        sampling_period: None for a continuous law; else the period [s] at
-            which tau is computed from the current state and held (the
-            servo and its integral stay continuous).
-
-    Raises:
-        ValueError: A bad gain, model, limit or period (the message names it).
+        omega: Closed-loop frequency [rad/s] per joint (7.27, 7.28).
+        zeta: Damping ratio per joint (default 1).
+        kp, kv: k'_p [1/s^2] and k'_v [1/s] instead of omega.
+        ki: k'_i [1/s^3] of the PID law (7.43); default zero.
+        effort_limits: None, ``"model"`` (the model's actuator limits) or
+            u_max per actuator: ``actuation`` is clipped to [-u_max, u_max].
+        integral_limit: Anti-windup bound on |int e dt| per joint (default:
+            :func:`integral_authority_limit` with effort limits and
+            ``anti_windup``, else none).
+        anti_windup: Derive that default bound (default True).
+        sampling_period: None for a continuous law, else the period [s] at
+            which tau is computed and held (the servo stays continuous).
 
     Example::
 
