@@ -14,7 +14,7 @@ from __future__ import annotations
 from drake_manip import (DesiredTrajectorySource, LoopBuilder, MassFrictionCompensation,
                          UnitMassServo, connect_actuation, set_point)
 from drake_manip.figures import Comparison, Figure, FigureRun
-from drake_manip.design.gains import analyze_second_order
+from drake_manip.design import analyze_second_order
 from drake_manip.robots.models import add_model_to_builder
 
 MASS = 2.0  # kg

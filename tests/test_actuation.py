@@ -19,7 +19,7 @@ from drake_manip.robots.actuation import (
     reflected_inertias,
 )
 from drake_manip.figures import gear_reduction
-from drake_manip.robots.models import make_plant
+from drake_manip.robots import make_plant
 
 
 def step_response(t, m, b, k, x_d):

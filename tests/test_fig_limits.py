@@ -10,7 +10,7 @@ from pydrake.systems.primitives import Linearize
 
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
-from drake_manip.design.gains import max_admissible_omega
+from drake_manip.design import max_admissible_omega
 from drake_manip.analysis.measurements import crossing_times, damped_frequency
 from drake_manip.loops.one_dof import build_one_dof_loop
 from drake_manip.loops.simulation import SimulationDiverged

@@ -1,5 +1,5 @@
-# Tests for drake_manip.design.gains: expected values from chapter 7's math or independent numerics.
-"""Tests for ``drake_manip.design.gains``.
+# Tests for drake_manip.design's gains, second_order and limits: expected values from chapter 7's math or independent numerics.
+"""Tests for ``drake_manip.design.gains``, ``.second_order`` and ``.limits``.
 
 Expected numbers come from the chapter (the worked example of 7.2.2, the gain formulas) or from
 computations independent of the module: an RK4 integration of m x'' + b x' + k x = 0, the matrix
@@ -16,8 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from drake_manip.design import gains
-from drake_manip.design.gains import (
+from drake_manip.design import (
     GainLimit,
     GainLimitError,
     GainLimitWarning,
@@ -27,18 +26,20 @@ from drake_manip.design.gains import (
     disturbance_steady_state_error,
     effective_damping,
     effective_inertia,
+    gains,
     geared_gains,
+    limits,
     max_admissible_omega,
-    motor_side_damping,
-    motor_side_inertia,
-    pd_closed_loop,
     physical_gains,
     pid_characteristic_roots,
     pid_is_stable,
-    pid_steady_state_error,
-    scale_gains,
+    second_order,
     unit_mass_gains,
 )
+from drake_manip.design.gains import motor_side_damping, motor_side_inertia, scale_gains
+from drake_manip.design.second_order import pd_closed_loop, pid_steady_state_error
+
+DESIGN_MODULES = (gains, second_order, limits)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -74,18 +75,20 @@ def expm_free_response(m, b, k, x0, v0, t):
 # ----------------------------------------------------------------------------------------------
 # Module surface
 # ----------------------------------------------------------------------------------------------
-def test_all_lists_public_names_and_they_exist():
-    assert gains.__all__, "__all__ must not be empty"
-    for name in gains.__all__:
-        assert hasattr(gains, name), name
+@pytest.mark.parametrize("module", DESIGN_MODULES, ids=lambda m: m.__name__)
+def test_all_lists_public_names_and_they_exist(module):
+    assert module.__all__, "__all__ must not be empty"
+    for name in module.__all__:
+        assert hasattr(module, name), name
         assert not name.startswith("_")
 
 
-def test_every_public_function_cites_a_chapter_equation():
+@pytest.mark.parametrize("module", DESIGN_MODULES, ids=lambda m: m.__name__)
+def test_every_public_function_cites_a_chapter_equation(module):
     import re
 
-    for name in gains.__all__:
-        obj = getattr(gains, name)
+    for name in module.__all__:
+        obj = getattr(module, name)
         if callable(obj) and not isinstance(obj, type):
             doc = obj.__doc__ or ""
             assert "Args:" in doc and "Returns:" in doc and "Raises:" in doc, name

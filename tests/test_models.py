@@ -16,8 +16,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JointIndex, MultibodyForces
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_manip.robots import models
-from drake_manip.robots.models import (
+from drake_manip.robots import (
+    DEFAULT_EFFORT_LIMIT,
     END_EFFECTOR_FRAME,
     MODELS_DIR,
     FlexibleJointParams,
@@ -158,7 +158,7 @@ def test_actuators_and_frames(name, n_actuators, actuators):
         assert plant.num_velocities() == 2
     for actuator_name in actuators:
         actuator = plant.GetJointActuatorByName(actuator_name, model.instance)
-        assert actuator.effort_limit() == models.DEFAULT_EFFORT_LIMIT
+        assert actuator.effort_limit() == DEFAULT_EFFORT_LIMIT
     frame = model.end_effector_frame(plant)
     assert frame.name() == END_EFFECTOR_FRAME
     assert plant.GetFrameByName(END_EFFECTOR_FRAME, model.instance).index() == frame.index()

@@ -16,7 +16,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
 from drake_manip.robots import models
-from drake_manip.robots.models import IIWA14_JOINTS, Iiwa14Params, make_control_model, make_plant
+from drake_manip.robots import IIWA14_JOINTS, Iiwa14Params, make_control_model, make_plant
 
 # Link: (mass, centre of mass in the link frame, (ixx, iyy, izz)).
 PUBLISHED = {

@@ -1,7 +1,8 @@
 # Closed-form kinematics and dynamics of the chapter's two-link arm with point masses (Fig 7.16, 7.53-7.55).
 """The two-link arm of Fig 7.16 in closed form.
 
-The model ``two_link_arm`` (``drake_manip.robots.models``) has point masses m1 at
+The model ``two_link_arm`` (``drake_manip.robots``), whose parameters are
+:class:`TwoLinkParams`, has point masses m1 at
 the end of link 1 and m2 at the end of link 2, link lengths l1, l2, and q2
 measured from link 1.  Lagrange's equations give the chapter's (7.53):
 
@@ -28,17 +29,75 @@ predictions the figures and tests compare Drake's MultibodyPlant against.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import ClassVar, Union
 
 import numpy as np
 
-from ..robots.models import TwoLinkParams
+from .._checks import check_choice, check_fields
 
-__all__ = ["STANDARD_GRAVITY", "TwoLinkTerms", "two_link_terms", "two_link_position",
-           "two_link_jacobian", "two_link_potential_energy"]
+__all__ = ["DEFAULT_EFFORT_LIMIT", "PLANES", "STANDARD_GRAVITY", "TwoLinkParams", "TwoLinkTerms",
+           "two_link_terms", "two_link_position", "two_link_jacobian", "two_link_potential_energy"]
 
 STANDARD_GRAVITY = 9.81
 """Drake's default gravity magnitude [m/s^2]."""
+
+DEFAULT_EFFORT_LIMIT = 1000.0
+"""Default joint effort limit, N m or N: generous, so it never binds unless asked to."""
+
+PLANES = ("vertical", "horizontal")
+"""Valid values of the planar arms' ``plane`` parameter."""
+
+FloatOrSeq = Union[float, Sequence[float]]
+"""A scalar (for every joint) or one value per joint."""
+
+
+@dataclass(frozen=True)
+class TwoLinkParams:
+    """Parameters of ``two_link_arm``: the planar RR arm of Fig 7.16 with point masses.
+
+    Args:
+        m1: Point mass at the end of link 1, kg (> 0).
+        m2: Point mass at the end of link 2 (the end effector), kg (> 0).
+        l1: Length of link 1, m (> 0).
+        l2: Length of link 2, m (> 0).
+        plane: ``"vertical"`` (world x-z plane, gravity in the plane) or ``"horizontal"``
+            (world x-y plane, no gravity torque).
+        damping: Viscous damping per joint, N m s/rad (>= 0); a scalar applies to both.
+        effort_limit: Torque limit per joint, N m (> 0); a scalar applies to both.
+        rotor_inertia: Motor rotor inertia I_m per joint, kg m^2 (>= 0); a scalar applies to
+            both. Reflected to the joint as gear_ratio^2 I_m (7.50).
+        gear_ratio: Gear ratio eta per joint (> 0); a scalar applies to both.
+
+    Example::
+
+        params = TwoLinkParams(m2=1.5, plane="horizontal")
+    """
+
+    m1: float = 2.0
+    m2: float = 1.0
+    l1: float = 1.0
+    l2: float = 1.0
+    plane: str = "vertical"
+    damping: FloatOrSeq = (0.0, 0.0)
+    effort_limit: FloatOrSeq = (DEFAULT_EFFORT_LIMIT, DEFAULT_EFFORT_LIMIT)
+    rotor_inertia: FloatOrSeq = (0.0, 0.0)
+    gear_ratio: FloatOrSeq = (1.0, 1.0)
+
+    _INERTIAL_FIELDS: ClassVar[tuple[str, ...]] = ("m1", "m2", "rotor_inertia")
+    _FRICTION_FIELDS: ClassVar[tuple[str, ...]] = ("damping",)
+    _FIELDS: ClassVar[dict] = {
+        "m1": ("positive", "kg"), "m2": ("positive", "kg"),
+        "l1": ("positive", "m"), "l2": ("positive", "m"),
+        "damping": ("nonnegative", "N m s/rad"), "effort_limit": ("positive", "N m"),
+        "rotor_inertia": ("nonnegative", "kg m^2"), "gear_ratio": ("positive", "dimensionless"),
+    }
+    _PER_JOINT: ClassVar[tuple[str, ...]] = ("damping", "effort_limit", "rotor_inertia", "gear_ratio")
+
+    def __post_init__(self) -> None:
+        check_fields(self, self._FIELDS, per_joint=self._PER_JOINT, size=2)
+        check_choice("plane", self.plane, PLANES, owner="TwoLinkParams")
 
 
 @dataclass(frozen=True)

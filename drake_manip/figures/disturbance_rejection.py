@@ -26,8 +26,8 @@ from pydrake.systems.primitives import Linearize
 
 from ..robots.disturbance import Step
 from ..robots.friction import FrictionModel
-from ..design.gains import (analyze_second_order, disturbance_steady_state_error, pid_characteristic_roots,
-                     unit_mass_gains)
+from ..design import (analyze_second_order, disturbance_steady_state_error, pid_characteristic_roots,
+                      unit_mass_gains)
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register

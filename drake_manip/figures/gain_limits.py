@@ -50,9 +50,9 @@ import math
 import numpy as np
 
 from .._checks import check_positive
-from ..design.gains import analyze_second_order, max_admissible_omega, unit_mass_gains
+from ..design import analyze_second_order, max_admissible_omega, unit_mass_gains
 from ..analysis.measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
-from ..robots.models import FlexibleJointParams, flexible_joint_resonance
+from ..robots import FlexibleJointParams, flexible_joint_resonance
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.simulation import SimulationDiverged

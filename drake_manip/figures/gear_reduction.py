@@ -29,7 +29,7 @@ import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource, Gain
 
 from ..robots.actuation import GearReduction, reflected_inertias
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order
 from ..analysis.measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
 from ..robots.models import make_plant
 from ..control.pd import PDController

@@ -26,7 +26,7 @@ import numpy as np
 from pydrake.systems.primitives import Linearize
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order
 from ..loops.joint_loops import build_independent_pd_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment

@@ -31,7 +31,7 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order
 from ..loops.joint_loops import build_computed_torque_loop, build_independent_pd_loop
 from ..robots.models import make_plant
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..robots.friction import FrictionModel
-from ..design.gains import analyze_second_order, unit_mass_gains
+from ..design import analyze_second_order, unit_mass_gains
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order
 from ..analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                             extrema)
 from ..loops.one_dof import build_one_dof_loop

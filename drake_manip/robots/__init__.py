@@ -1,9 +1,10 @@
 # Robots and their plants: the models the chapter controls, and what acts on them.
 """Robots and their plants: the models the chapter controls, and what acts on them.
 
-The model catalogue (1-DOF mass, two-link arm, RP arm, flexible joint, 7-DOF arm), user robots
-from URDF/SDF, contact scenes, actuation and gear reduction, friction, disturbances, force
-sensing, and control models (the plant whose estimates a controller uses).
+The model catalogue (1-DOF mass, two-link arm, RP arm, flexible joint, 7-DOF arm) as parameters,
+URDF writing and loading; user robots from URDF/SDF, contact scenes, actuation and gear
+reduction, friction, disturbances, force sensing, and control models (the plant whose estimates a
+controller uses).
 """
 
 from .actuation import (GearReduction, GearReduction_, actuator_gear_ratios, actuator_rotor_inertias, reflected_inertias)
@@ -11,7 +12,9 @@ from .control_model import (ControlModel, actuation_pseudoinverse, check_control
 from .disturbance import (Constant, DisturbanceSource, DisturbanceSource_, Noise, Sinusoid, Step)
 from .force_sensing import (ContactForceSensor, ContactForceSensor_, WristForceSensor, WristForceSensor_)
 from .friction import (FrictionModel, JointFriction, JointFriction_)
-from .models import (DEFAULT_EFFORT_LIMIT, END_EFFECTOR_FRAME, FlexibleJointParams, IIWA14_JOINTS, Iiwa14Params, LoadedModel, MODELS_DIR, ModelParams, PACKAGE_NAME, PLANES, PrismaticParams, RPParams, TwoLinkParams, add_model, add_model_to_builder, default_params, flexible_joint_resonance, make_control_model, make_plant, model_names, model_path, model_urdf, scale_inertias_in_urdf)
+from .models import (LoadedModel, add_model, add_model_to_builder, default_params, make_control_model, make_plant, model_names, model_path, model_urdf)
+from .parameters import (DEFAULT_EFFORT_LIMIT, FlexibleJointParams, IIWA14_JOINTS, Iiwa14Params, ModelParams, PLANES, PrismaticParams, RPParams, TwoLinkParams, flexible_joint_resonance)
+from .urdf import (END_EFFECTOR_FRAME, MODELS_DIR, PACKAGE_NAME, scale_inertias_in_urdf)
 from .scenes import (ContactParams, CooperativeScene, WallScene, add_arm, add_tool, add_wall, make_arm_control_model, make_cooperative_scene, make_wall_scene)
 from .user_robot import (COLLISION_MESH_EXTENSIONS, GEOMETRY_MODES, UserRobot, VISUAL_MESH_EXTENSIONS, add_user_robot, add_user_robot_to_builder, make_user_plant)
 
