@@ -112,7 +112,7 @@ def test_bad_arguments():
         GearReduction(plant, gear_ratio=(1.0, 2.0, 3.0))
     with pytest.raises(ValueError, match="plant must be a MultibodyPlant"):
         GearReduction(3)
-    with pytest.raises(ValueError, match=r"TwoLinkParams.gear_ratio\[1\] must be a positive"):
+    with pytest.raises(ValueError, match=r"TwoLinkParams.gear_ratio must be positive.*at index 1"):
         make_plant("two_link_arm", gear_ratio=(1.0, -2.0))
-    with pytest.raises(ValueError, match=r"TwoLinkParams.rotor_inertia\[0\] must be a non-negative"):
+    with pytest.raises(ValueError, match=r"TwoLinkParams.rotor_inertia must be non-negative.*at index 0"):
         make_plant("two_link_arm", rotor_inertia=(-1.0, 0.0))

@@ -640,17 +640,19 @@ def test_check_gain_limits_bad_mode():
 # ----------------------------------------------------------------------------------------------
 # Argument checking: every bad argument gives a ValueError naming it and the expected value
 # ----------------------------------------------------------------------------------------------
-POS = "must be positive and finite"
-NONNEG = "must be non-negative and finite"
+UNIT = r"(?: \(.+\))?"  # the argument's unit, where it has one
+POS = rf"must be positive{UNIT}"
+NONNEG = rf"must be non-negative{UNIT}"
+FIN = rf"must be finite{UNIT}"
 
 BAD_ARGS = [
     (lambda: unit_mass_gains(-1.0), rf"omega {POS}, got -1\.0"),
     (lambda: unit_mass_gains(0.0), rf"omega {POS}, got 0\.0"),
-    (lambda: unit_mass_gains(float("nan")), rf"omega {POS}, got nan"),
-    (lambda: unit_mass_gains(float("inf")), rf"omega {POS}, got inf"),
+    (lambda: unit_mass_gains(float("nan")), rf"omega {FIN}, got nan"),
+    (lambda: unit_mass_gains(float("inf")), rf"omega {FIN}, got inf"),
     (lambda: unit_mass_gains([1.0, -2.0]), rf"omega {POS}, got -2\.0 at index 1"),
     (lambda: unit_mass_gains(1.0, -0.1), rf"zeta {NONNEG}, got -0\.1"),
-    (lambda: unit_mass_gains(1.0, float("inf")), rf"zeta {NONNEG}, got inf"),
+    (lambda: unit_mass_gains(1.0, float("inf")), rf"zeta {FIN}, got inf"),
     (lambda: scale_gains(-1.0, 1.0, 1.0), rf"kp_prime {NONNEG}, got -1\.0"),
     (lambda: scale_gains(1.0, -1.0, 1.0), rf"kv_prime {NONNEG}, got -1\.0"),
     (lambda: scale_gains(1.0, 1.0, 0.0), rf"mass {POS}, got 0\.0"),
@@ -662,7 +664,7 @@ BAD_ARGS = [
     (lambda: effective_inertia(1.0, -1.0, 1.0), rf"motor_inertia {NONNEG}, got -1\.0"),
     (lambda: effective_inertia(1.0, 1.0, 0.0), rf"gear_ratio {POS}, got 0\.0"),
     (lambda: effective_damping(-1.0, 1.0, 1.0), rf"link_damping {NONNEG}, got -1\.0"),
-    (lambda: effective_damping(1.0, float("nan"), 1.0), rf"motor_damping {NONNEG}, got nan"),
+    (lambda: effective_damping(1.0, float("nan"), 1.0), rf"motor_damping {FIN}, got nan"),
     (lambda: motor_side_inertia(1.0, 1.0, -3.0), rf"gear_ratio {POS}, got -3\.0"),
     (lambda: motor_side_damping(1.0, -1.0, 2.0), rf"motor_damping {NONNEG}, got -1\.0"),
     (lambda: geared_gains(1.0, 1.0, 1.0, 0.0), rf"omega {POS}, got 0\.0"),
@@ -674,13 +676,13 @@ BAD_ARGS = [
     (lambda: analyze_second_order(1.0, -1.0, 1.0), rf"b {NONNEG}, got -1\.0"),
     (lambda: analyze_second_order(1.0, 1.0, 0.0), rf"k {POS}, got 0\.0: without a restoring force"),
     (lambda: analyze_second_order(1.0, 1.0, -4.0), rf"k {POS}, got -4\.0"),
-    (lambda: analyze_second_order(1.0, 1.0, float("nan")), rf"k {POS}, got nan"),
+    (lambda: analyze_second_order(1.0, 1.0, float("nan")), rf"k {FIN}, got nan"),
     (lambda: analyze_second_order([1.0, 2.0], 1.0, 1.0), r"m must be a scalar"),
-    (lambda: analyze_second_order(1.0, 1.0, 1.0).response(float("nan"), 1.0, 0.0), r"t must be finite, got nan"),
+    (lambda: analyze_second_order(1.0, 1.0, 1.0).response(float("nan"), 1.0, 0.0), rf"t {FIN}, got nan"),
     (lambda: analyze_second_order(1.0, 1.0, 1.0).response(1.0, float("inf"), 0.0), r"x0 must be finite, got inf"),
     (lambda: analyze_second_order(1.0, 1.0, 1.0).velocity(1.0, 0.0, float("nan")), r"v0 must be finite, got nan"),
     (lambda: analyze_second_order(1.0, 1.0, 1.0).response(1.0, 0.0, 0.0, float("inf")), r"x_eq must be finite"),
-    (lambda: disturbance_steady_state_error(float("nan"), 1.0), r"f_dist must be finite, got nan"),
+    (lambda: disturbance_steady_state_error(float("nan"), 1.0), rf"f_dist {FIN}, got nan"),
     (lambda: disturbance_steady_state_error(1.0, 0.0), rf"kp {POS}, got 0\.0"),
     (lambda: disturbance_steady_state_error(1.0, mass=-1.0, kp_prime=1.0), rf"mass {POS}, got -1\.0"),
     (lambda: disturbance_steady_state_error(1.0, mass=1.0, kp_prime=0.0), rf"kp_prime {POS}, got 0\.0"),
@@ -689,10 +691,10 @@ BAD_ARGS = [
     (lambda: pid_characteristic_roots(-1.0, 1.0, 1.0), rf"kp_prime {NONNEG}, got -1\.0"),
     (lambda: pid_characteristic_roots(1.0, -1.0, 1.0), rf"kv_prime {NONNEG}, got -1\.0"),
     (lambda: pid_is_stable(1.0, 1.0, -1.0), rf"ki_prime {NONNEG}, got -1\.0"),
-    (lambda: pid_is_stable(1.0, float("inf"), 1.0), rf"kv_prime {NONNEG}, got inf"),
+    (lambda: pid_is_stable(1.0, float("inf"), 1.0), rf"kv_prime {FIN}, got inf"),
     (lambda: max_admissible_omega(resonant_frequency=0.0), rf"resonant_frequency {POS}, got 0\.0"),
     (lambda: max_admissible_omega(delay=-0.1), rf"delay {POS}, got -0\.1"),
-    (lambda: max_admissible_omega(sampling_period=float("nan")), rf"sampling_period {POS}, got nan"),
+    (lambda: max_admissible_omega(sampling_period=float("nan")), rf"sampling_period {FIN}, got nan"),
     (lambda: check_gain_limits(-1.0, delay=0.1), rf"omega {POS}, got -1\.0"),
     (lambda: check_gain_limits(1.0, sampling_period=0.0), rf"sampling_period {POS}, got 0\.0"),
 ]

@@ -435,7 +435,7 @@ def test_scale_inertias_in_urdf_user_text():
     plant.Finalize()
     # izz + rotor inertia (gear ratio 1): 3 * (0.3 + 0.5).
     np.testing.assert_allclose(plant.CalcMassMatrix(plant.CreateDefaultContext()), [[2.4]])
-    with pytest.raises(ValueError, match="scale must be a positive finite number"):
+    with pytest.raises(ValueError, match=r"scale_inertias_in_urdf\.scale must be positive"):
         scale_inertias_in_urdf(text, 0.0)
     with pytest.raises(ValueError, match="not valid XML"):
         scale_inertias_in_urdf("<robot", 2.0)
@@ -478,35 +478,35 @@ def test_add_two_models_with_prefixed_parsers_and_autodiff():
 @pytest.mark.parametrize(
     "cls, kwargs, message",
     [
-        (PrismaticParams, {"mass": 0.0}, r"PrismaticParams\.mass must be a positive finite number \(kg\)"),
-        (PrismaticParams, {"mass": float("nan")}, r"PrismaticParams\.mass must be a positive"),
-        (PrismaticParams, {"damping": -1.0}, r"PrismaticParams\.damping must be a non-negative"),
-        (PrismaticParams, {"stiffness": -2.0}, r"PrismaticParams\.stiffness must be a non-negative"),
-        (PrismaticParams, {"coulomb": -0.1}, r"PrismaticParams\.coulomb must be a non-negative"),
-        (PrismaticParams, {"spring_reference": math.inf}, r"PrismaticParams\.spring_reference must be a finite"),
-        (PrismaticParams, {"effort_limit": 0.0}, r"PrismaticParams\.effort_limit must be a positive"),
-        (PrismaticParams, {"mass": "heavy"}, r"PrismaticParams\.mass must be a positive"),
-        (TwoLinkParams, {"m1": -2.0}, r"TwoLinkParams\.m1 must be a positive finite number \(kg\)"),
-        (TwoLinkParams, {"m2": 0.0}, r"TwoLinkParams\.m2 must be a positive"),
-        (TwoLinkParams, {"l1": 0.0}, r"TwoLinkParams\.l1 must be a positive finite number \(m\)"),
-        (TwoLinkParams, {"l2": -1.0}, r"TwoLinkParams\.l2 must be a positive"),
+        (PrismaticParams, {"mass": 0.0}, r"PrismaticParams\.mass must be positive \(kg\)"),
+        (PrismaticParams, {"mass": float("nan")}, r"PrismaticParams\.mass must be finite \(kg\)"),
+        (PrismaticParams, {"damping": -1.0}, r"PrismaticParams\.damping must be non-negative"),
+        (PrismaticParams, {"stiffness": -2.0}, r"PrismaticParams\.stiffness must be non-negative"),
+        (PrismaticParams, {"coulomb": -0.1}, r"PrismaticParams\.coulomb must be non-negative"),
+        (PrismaticParams, {"spring_reference": math.inf}, r"PrismaticParams\.spring_reference must be finite"),
+        (PrismaticParams, {"effort_limit": 0.0}, r"PrismaticParams\.effort_limit must be positive"),
+        (PrismaticParams, {"mass": "heavy"}, r"PrismaticParams\.mass must be a real number, got 'heavy'"),
+        (TwoLinkParams, {"m1": -2.0}, r"TwoLinkParams\.m1 must be positive \(kg\)"),
+        (TwoLinkParams, {"m2": 0.0}, r"TwoLinkParams\.m2 must be positive"),
+        (TwoLinkParams, {"l1": 0.0}, r"TwoLinkParams\.l1 must be positive \(m\)"),
+        (TwoLinkParams, {"l2": -1.0}, r"TwoLinkParams\.l2 must be positive"),
         (TwoLinkParams, {"plane": "sideways"}, r"TwoLinkParams\.plane must be one of \('vertical', 'horizontal'\)"),
-        (TwoLinkParams, {"damping": (0.1, -0.1)}, r"TwoLinkParams\.damping\[1\] must be a non-negative"),
-        (TwoLinkParams, {"damping": (0.1, 0.1, 0.1)}, r"TwoLinkParams\.damping must be a number or 2 numbers"),
-        (TwoLinkParams, {"effort_limit": (1.0, 0.0)}, r"TwoLinkParams\.effort_limit\[1\] must be a positive"),
-        (RPParams, {"m1": 0.0}, r"RPParams\.m1 must be a positive"),
-        (RPParams, {"m2": -1.0}, r"RPParams\.m2 must be a positive"),
-        (RPParams, {"l1": 0.0}, r"RPParams\.l1 must be a positive"),
-        (RPParams, {"izz1": 0.0}, r"RPParams\.izz1 must be a positive finite number \(kg m\^2\)"),
-        (RPParams, {"izz2": -0.1}, r"RPParams\.izz2 must be a positive"),
+        (TwoLinkParams, {"damping": (0.1, -0.1)}, r"TwoLinkParams\.damping must be non-negative.*at index 1"),
+        (TwoLinkParams, {"damping": (0.1, 0.1, 0.1)}, r"TwoLinkParams\.damping must be a scalar or have length 2"),
+        (TwoLinkParams, {"effort_limit": (1.0, 0.0)}, r"TwoLinkParams\.effort_limit must be positive.*at index 1"),
+        (RPParams, {"m1": 0.0}, r"RPParams\.m1 must be positive"),
+        (RPParams, {"m2": -1.0}, r"RPParams\.m2 must be positive"),
+        (RPParams, {"l1": 0.0}, r"RPParams\.l1 must be positive"),
+        (RPParams, {"izz1": 0.0}, r"RPParams\.izz1 must be positive \(kg m\^2\)"),
+        (RPParams, {"izz2": -0.1}, r"RPParams\.izz2 must be positive"),
         (RPParams, {"d2_min": 1.0, "d2_max": 0.5}, r"RPParams\.d2_max must be greater than d2_min = 1\.0"),
-        (RPParams, {"d2_max": math.inf}, r"RPParams\.d2_max must be a finite"),
+        (RPParams, {"d2_max": math.inf}, r"RPParams\.d2_max must be finite"),
         (RPParams, {"plane": "Vertical"}, r"RPParams\.plane must be one of"),
-        (RPParams, {"damping": -1.0}, r"RPParams\.damping\[0\] must be a non-negative"),
-        (FlexibleJointParams, {"motor_inertia": 0.0}, r"FlexibleJointParams\.motor_inertia must be a positive"),
-        (FlexibleJointParams, {"link_inertia": -1.0}, r"FlexibleJointParams\.link_inertia must be a positive"),
-        (FlexibleJointParams, {"stiffness": 0.0}, r"FlexibleJointParams\.stiffness must be a positive"),
-        (FlexibleJointParams, {"damping": -0.5}, r"FlexibleJointParams\.damping must be a non-negative"),
+        (RPParams, {"damping": -1.0}, r"RPParams\.damping must be non-negative"),
+        (FlexibleJointParams, {"motor_inertia": 0.0}, r"FlexibleJointParams\.motor_inertia must be positive"),
+        (FlexibleJointParams, {"link_inertia": -1.0}, r"FlexibleJointParams\.link_inertia must be positive"),
+        (FlexibleJointParams, {"stiffness": 0.0}, r"FlexibleJointParams\.stiffness must be positive"),
+        (FlexibleJointParams, {"damping": -0.5}, r"FlexibleJointParams\.damping must be non-negative"),
     ],
 )
 def test_bad_params(cls, kwargs, message):
@@ -532,13 +532,13 @@ def test_bad_loader_arguments():
         make_control_model("rp_arm", m3=1.0)
     with pytest.raises(ValueError, match="unknown override 'k'"):
         add_model_to_builder(DiagramBuilder(), "flexible_joint", k=1.0)
-    with pytest.raises(ValueError, match=r"TwoLinkParams\.m1 must be a positive"):
+    with pytest.raises(ValueError, match=r"TwoLinkParams\.m1 must be positive"):
         make_plant("two_link_arm", m1=-1.0)
-    with pytest.raises(ValueError, match=r"make_plant\.time_step must be a non-negative"):
+    with pytest.raises(ValueError, match=r"make_plant\.time_step must be non-negative"):
         make_plant("two_link_arm", time_step=-0.1)
-    with pytest.raises(ValueError, match=r"add_model_to_builder\.time_step must be a non-negative"):
+    with pytest.raises(ValueError, match=r"add_model_to_builder\.time_step must be non-negative"):
         add_model_to_builder(DiagramBuilder(), "two_link_arm", time_step=-1.0)
-    with pytest.raises(ValueError, match=r"make_control_model\.mass_scale must be a positive"):
+    with pytest.raises(ValueError, match=r"make_control_model\.mass_scale must be positive"):
         make_control_model("two_link_arm", mass_scale=0.0)
     with pytest.raises(ValueError, match="params for model 'rp_arm' must be a RPParams, got TwoLinkParams"):
         make_plant("rp_arm", params=TwoLinkParams())

@@ -134,7 +134,7 @@ def test_parameters_and_control_model():
     ch = heavy.CreateDefaultContext()
     np.testing.assert_allclose(heavy.CalcMassMatrix(ch), 1.1 * base.CalcMassMatrix(cb), rtol=1e-12)
     assert estimate.params.damping == (0.0,) * 7
-    with pytest.raises(ValueError, match=r"Iiwa14Params.effort_limit must be a number or 7 numbers"):
+    with pytest.raises(ValueError, match=r"Iiwa14Params.effort_limit must be a scalar or have length 7"):
         Iiwa14Params(effort_limit=(1.0, 2.0))
-    with pytest.raises(ValueError, match=r"Iiwa14Params.damping\[0\] must be a non-negative"):
+    with pytest.raises(ValueError, match=r"Iiwa14Params.damping must be non-negative"):
         Iiwa14Params(damping=-1.0)
