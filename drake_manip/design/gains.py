@@ -160,11 +160,7 @@ def effective_inertia(link_inertia: ArrayLike, motor_inertia: ArrayLike, gear_ra
 
 
 def effective_damping(link_damping: ArrayLike, motor_damping: ArrayLike, gear_ratio: ArrayLike):
-    """Viscous damping seen at the link through a gear reduction (7.50).
-
-    ::
-
-        b_eff = b_L + eta^2 b_m  (7.50)
+    """Viscous damping seen at the link through a gear reduction, b_eff = b_L + eta^2 b_m (7.50).
 
     Args:
         link_damping: Link-side viscous damping b_L in N m s/rad, >= 0.
@@ -172,58 +168,27 @@ def effective_damping(link_damping: ArrayLike, motor_damping: ArrayLike, gear_ra
         gear_ratio: Gear ratio eta, > 0.
 
     Returns:
-        The effective damping: a float if every argument is a scalar, else a broadcast array.
+        b_eff, broadcast like :func:`effective_inertia`.
 
     Raises:
-        ValueError: If a damping is negative or not finite, ``gear_ratio`` is not positive and
-            finite, or the shapes do not broadcast.
+        ValueError: As :func:`effective_inertia`, for the dampings.
     """
     return _through_gear("effective_damping", _DAMPINGS, link_damping, motor_damping, gear_ratio,
                          "N m s/rad", motor_side=False)
 
 
 def motor_side_inertia(link_inertia: ArrayLike, motor_inertia: ArrayLike, gear_ratio: ArrayLike):
-    """Inertia seen at the motor through a gear reduction (7.49).
-
-    ::
-
-        I_motor_side = I_m + I_L / eta^2   (7.49)
-
-    Args:
-        link_inertia: Link inertia I_L in kg m^2, >= 0.
-        motor_inertia: Motor rotor inertia I_m in kg m^2, >= 0.
-        gear_ratio: Gear ratio eta, > 0.
-
-    Returns:
-        The motor-side inertia: a float if every argument is a scalar, else a broadcast array.
-
-    Raises:
-        ValueError: If an inertia is negative or not finite, ``gear_ratio`` is not positive and
-            finite, or the shapes do not broadcast.
-    """
+    """Inertia seen at the motor, I_m + I_L / eta^2 (7.49), for ``link_inertia`` I_L,
+    ``motor_inertia`` I_m (kg m^2, >= 0) and ``gear_ratio`` eta (> 0); checked and broadcast as
+    :func:`effective_inertia`."""
     return _through_gear("motor_side_inertia", _INERTIAS, link_inertia, motor_inertia, gear_ratio,
                          "kg m^2", motor_side=True)
 
 
 def motor_side_damping(link_damping: ArrayLike, motor_damping: ArrayLike, gear_ratio: ArrayLike):
-    """Viscous damping seen at the motor through a gear reduction (7.49).
-
-    ::
-
-        b_motor_side = b_m + b_L / eta^2   (7.49)
-
-    Args:
-        link_damping: Link-side viscous damping b_L in N m s/rad, >= 0.
-        motor_damping: Motor viscous damping b_m in N m s/rad, >= 0.
-        gear_ratio: Gear ratio eta, > 0.
-
-    Returns:
-        The motor-side damping: a float if every argument is a scalar, else a broadcast array.
-
-    Raises:
-        ValueError: If a damping is negative or not finite, ``gear_ratio`` is not positive and
-            finite, or the shapes do not broadcast.
-    """
+    """Viscous damping seen at the motor, b_m + b_L / eta^2 (7.49), for ``link_damping`` b_L,
+    ``motor_damping`` b_m (N m s/rad, >= 0) and ``gear_ratio`` eta (> 0); checked and broadcast
+    as :func:`effective_inertia`."""
     return _through_gear("motor_side_damping", _DAMPINGS, link_damping, motor_damping, gear_ratio,
                          "N m s/rad", motor_side=True)
 

@@ -13,13 +13,18 @@ damping b_L + eta^2 b_m, and the PD gains are designed with the effective
 inertia, k_p = (I_L + eta^2 I_m) k'_p, k_v = (I_L + eta^2 I_m) k'_v
 (7.51, 7.52).
 
-In drake_manip the two halves of (7.50) live where Drake puts them: the
-rotor inertia and gear ratio are the plant's ``JointActuator`` parameters
-(``models.make_plant(..., rotor_inertia=..., gear_ratio=...)`` or the URDF's
+The two halves of (7.50) live where Drake puts them: the rotor inertia and
+gear ratio are the plant's ``JointActuator`` parameters
+(``make_plant(..., rotor_inertia=..., gear_ratio=...)`` or the URDF's
 ``<drake:rotor_inertia>``/``<drake:gear_ratio>``), which add eta^2 I_m to the
 diagonal of M(q); :class:`GearReduction` turns motor torques into the link
 torques the plant's ``actuation`` input takes, minus the reflected motor
 damping eta^2 b_m theta'_L.
+
+Example::
+
+    plant, _ = make_plant("two_link_arm", rotor_inertia=1e-4, gear_ratio=50.0)
+    gears = GearReduction(plant, motor_damping=1e-3)
 """
 
 from __future__ import annotations
@@ -41,17 +46,29 @@ def _actuators(plant):
 
 
 def actuator_gear_ratios(plant) -> np.ndarray:
-    """The gear ratio eta of each of ``plant``'s actuators (in actuator order)."""
+    """The gear ratio eta of each of ``plant``'s actuators (in actuator order).
+
+    Args:
+        plant: A MultibodyPlant.
+    """
     return np.array([a.default_gear_ratio() for a in _actuators(plant)], dtype=float)
 
 
 def actuator_rotor_inertias(plant) -> np.ndarray:
-    """The rotor inertia I_m of each of ``plant``'s actuators [kg m^2]."""
+    """The rotor inertia I_m of each of ``plant``'s actuators [kg m^2].
+
+    Args:
+        plant: A MultibodyPlant.
+    """
     return np.array([a.default_rotor_inertia() for a in _actuators(plant)], dtype=float)
 
 
 def reflected_inertias(plant) -> np.ndarray:
-    """eta^2 I_m per actuator: the motor inertia as the joint feels it (7.50)."""
+    """eta^2 I_m per actuator of ``plant``: the motor inertia as the joint feels it (7.50) [kg m^2].
+
+    Args:
+        plant: A MultibodyPlant.
+    """
     return actuator_gear_ratios(plant) ** 2 * actuator_rotor_inertias(plant)
 
 
@@ -95,7 +112,7 @@ def GearReduction_(T):
                 raise ValueError("plant must have actuators for a gear reduction, it has none")
             eta = (actuator_gear_ratios(plant) if gear_ratio is None
                    else as_gain_vector("gear_ratio", gear_ratio, nu, positive=True))
-            bm = as_gain_vector("motor_damping", motor_damping, nu)
+            bm = as_gain_vector("motor_damping", motor_damping, nu, unit="N m s/rad at the motor")
             Impl._declare(self, eta, bm, plant.MakeActuationMatrix().T, plant.num_positions(),
                           converter)
 

@@ -4,9 +4,13 @@
 The chapter's disturbance f_dist enters at the plant input,
 m x'' + b(x, x') = f + f_dist (7.38).  :class:`DisturbanceSource` emits a sum
 of components (constant, step, sinusoid, seeded noise) sized to the plant;
-wire it into the plant's ``applied_generalized_force``, never into the
-actuation, so that the controller's command and the disturbance stay
-separate signals in the logs and in the diagram.
+wire it into the plant's ``applied_generalized_force``, not into the
+actuation, so that command and disturbance stay separate signals.
+
+Example::
+
+    source = builder.AddSystem(DisturbanceSource(plant.num_velocities(), Step(1.0, 2.0)))
+    builder.Connect(source.get_output_port(), plant.get_applied_generalized_force_input_port())
 """
 
 from __future__ import annotations
@@ -19,15 +23,15 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import check_nonnegative, check_positive, check_size
+from .._checks import check_array, check_nonnegative, check_positive, check_size
 
 __all__ = ["Constant", "Step", "Sinusoid", "Noise", "DisturbanceSource", "DisturbanceSource_"]
 
 
-def _vector(name, value, size=None):
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
-    if arr.ndim != 1 or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be a finite scalar or vector, got {value!r}")
+def _vector(name, value, size=None, domain="finite", unit="N or N m"):
+    arr = np.atleast_1d(check_array(name, value, domain, unit=unit))
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be a scalar or a vector, got shape {arr.shape}")
     if size is not None and arr.shape[0] != size:
         if arr.shape[0] != 1:
             raise ValueError(f"{name} has {arr.shape[0]} values; the disturbance has size {size}")
@@ -35,53 +39,85 @@ def _vector(name, value, size=None):
     return arr
 
 
+_EVALUATE_ARGS = """
+        Args:
+            t: Time in s.
+            size: The disturbance's size; a scalar component is applied to every coordinate.
+"""
+
+
 @dataclass(frozen=True)
 class Constant:
-    """f_dist(t) = value for all t (the chapter's constant disturbance, 7.39)."""
+    """f_dist(t) = value for all t (the chapter's constant disturbance, 7.39).
+
+    Args:
+        value: The force in N or N m, a scalar or one per coordinate.
+    """
 
     value: object
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         return _vector("value", self.value, size)
 
+    evaluate.__doc__ = "f_dist(t) as a vector of ``size``.\n" + _EVALUATE_ARGS
+
 
 @dataclass(frozen=True)
 class Step:
-    """f_dist(t) = value for t >= time, zero before."""
+    """f_dist(t) = value for t >= time, zero before.
+
+    Args:
+        time: The step's time in s, >= 0.
+        value: The force after it in N or N m, a scalar or one per coordinate.
+    """
 
     time: float
     value: object
 
     def __post_init__(self):
-        check_nonnegative("time", self.time)
+        check_nonnegative("time", self.time, unit="s", owner="Step")
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         v = _vector("value", self.value, size)
         return v if t >= self.time else 0.0 * v
 
+    evaluate.__doc__ = Constant.evaluate.__doc__
+
 
 @dataclass(frozen=True)
 class Sinusoid:
-    """f_dist(t) = amplitude sin(frequency t + phase), frequency in rad/s."""
+    """f_dist(t) = amplitude sin(frequency t + phase).
+
+    Args:
+        amplitude: In N or N m, a scalar or one per coordinate.
+        frequency: In rad/s, >= 0.
+        phase: In rad.
+    """
 
     amplitude: object
     frequency: float
     phase: float = 0.0
 
     def __post_init__(self):
-        check_nonnegative("frequency", self.frequency)
+        check_nonnegative("frequency", self.frequency, unit="rad/s", owner="Sinusoid")
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         return _vector("amplitude", self.amplitude, size) * math.sin(self.frequency * t + self.phase)
+
+    evaluate.__doc__ = Constant.evaluate.__doc__
 
 
 @dataclass(frozen=True)
 class Noise:
     """Zero-mean Gaussian noise, held constant over each ``period``.
 
-    The sample of interval k = floor(t / period) is drawn from a generator
-    seeded by (seed, k), so the noise is a pure function of time:
-    reproducible, and the same whichever steps the integrator takes.
+    The sample of interval k = floor(t / period) is drawn from a generator seeded by (seed, k),
+    so the noise is a pure function of time, the same whichever steps the integrator takes.
+
+    Args:
+        std: Standard deviation in N or N m, >= 0, a scalar or one per coordinate.
+        period: The hold period in s, > 0.
+        seed: A non-negative integer.
     """
 
     std: object
@@ -89,17 +125,19 @@ class Noise:
     seed: int = 0
 
     def __post_init__(self):
-        check_positive("period", self.period)
-        if not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise ValueError(f"seed must be a non-negative integer, got {self.seed!r}")
-        if np.any(_vector("std", self.std) < 0):
-            raise ValueError(f"std must be non-negative, got {self.std!r}")
+        check_positive("period", self.period, unit="s", owner="Noise")
+        if (isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer))
+                or self.seed < 0):
+            raise ValueError(f"Noise.seed must be a non-negative integer, got {self.seed!r}")
+        _vector("Noise.std", self.std, domain="nonnegative")
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         std = _vector("std", self.std, size)
         k = int(math.floor(t / self.period + 1e-9))
         rng = np.random.default_rng([self.seed, max(k, 0)])
         return std * rng.standard_normal(std.shape[0])
+
+    evaluate.__doc__ = Constant.evaluate.__doc__
 
 
 _COMPONENTS = (Constant, Step, Sinusoid, Noise)
@@ -124,8 +162,9 @@ def DisturbanceSource_(T):
             components: :class:`Constant`, :class:`Step`, :class:`Sinusoid`
                 and :class:`Noise` terms, summed.
 
-        Example:
-            ``DisturbanceSource(plant.num_velocities(), Step(1.0, 2.0), Noise(0.1, seed=3))``
+        Example::
+
+            DisturbanceSource(plant.num_velocities(), Step(1.0, 2.0), Noise(0.1, seed=3))
         """
 
         def _construct(self, size, *components, converter=None):
@@ -153,7 +192,7 @@ def DisturbanceSource_(T):
             return self._components
 
         def value(self, t: float) -> np.ndarray:
-            """f_dist(t) as a float vector, for plotting and prediction."""
+            """f_dist(t) as a float vector at time ``t`` in s, for plotting and prediction."""
             total = np.zeros(self._n)
             for c in self._components:
                 total = total + c.evaluate(t, self._n)

@@ -5,8 +5,13 @@ The chapter's nonlinear 1-DOF system is m x'' + b(x, x') = f (7.29) with a
 friction b that is viscous, Coulomb, or both.  MultibodyPlant has viscous
 joint damping but no Coulomb friction, so :class:`JointFriction` applies
 b(x') to a plant through its ``applied_generalized_force`` input, and the
-model-based portion (:class:`~drake_manip.control.compensation.MassFrictionCompensation`)
+model-based portion (:class:`~drake_manip.control.MassFrictionCompensation`)
 uses the same :class:`FrictionModel` as its estimate b^.
+
+Example::
+
+    friction = FrictionModel(viscous=0.5, coulomb=2.0)
+    applied = builder.AddSystem(JointFriction(friction, plant.num_positions(), plant.num_velocities()))
 """
 
 from __future__ import annotations
@@ -18,9 +23,11 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import as_gain_vector, check_positive, check_size
+from .._checks import as_gain_vector, check_array, check_positive, check_size
 
 __all__ = ["FrictionModel", "JointFriction", "JointFriction_"]
+
+_UNITS = {"viscous": "N s/m or N m s/rad", "coulomb": "N or N m"}
 
 
 @dataclass(frozen=True)
@@ -44,19 +51,22 @@ class FrictionModel:
     smoothing_velocity: float = 1e-2
 
     def __post_init__(self):
-        for name in ("viscous", "coulomb"):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if not np.all(np.isfinite(value)) or np.any(value < 0):
-                raise ValueError(f"{name} must be non-negative and finite, got {getattr(self, name)!r}")
-        check_positive("smoothing_velocity", self.smoothing_velocity)
+        check_array("viscous", self.viscous, "nonnegative", unit=_UNITS["viscous"], owner="FrictionModel")
+        check_array("coulomb", self.coulomb, "nonnegative", unit=_UNITS["coulomb"], owner="FrictionModel")
+        check_positive("smoothing_velocity", self.smoothing_velocity, unit="m/s or rad/s",
+                       owner="FrictionModel")
 
     def coefficients(self, size: int):
-        """Returns (b_v, f_c) broadcast to ``size`` joints."""
-        return (as_gain_vector("viscous", self.viscous, size),
-                as_gain_vector("coulomb", self.coulomb, size))
+        """Returns (b_v, f_c) broadcast to ``size`` joints.
+
+        Args:
+            size: The number of joints.
+        """
+        return (as_gain_vector("viscous", self.viscous, size, unit=_UNITS["viscous"]),
+                as_gain_vector("coulomb", self.coulomb, size, unit=_UNITS["coulomb"]))
 
     def force(self, v):
-        """Evaluates b(v) for a float or AutoDiffXd vector ``v``."""
+        """Evaluates b(v) for a float or AutoDiffXd vector ``v`` of joint rates."""
         v = np.asarray(v)
         bv, fc = self.coefficients(v.shape[0] if v.ndim else 1)
         return bv * v + fc * np.tanh(v / self.smoothing_velocity)

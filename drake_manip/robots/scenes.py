@@ -17,20 +17,15 @@ all built in code from Drake primitives:
   object welded to the first arm's end effector (a weld joint, part of the
   tree) and closed to the others by weld constraints.
 
-The closing weld constraint is MultibodyPlant's ``AddWeldConstraint``, which
-the SAP solver of a discrete plant imposes implicitly at every step, near
-rigidly (its regularization acts on the time-step scale, so the grasp stays
-closed to a small fraction of a millimetre under the arms' forces).  A stiff
-bushing (``LinearBushingRollPitchYaw``) would be an explicit force element:
-rigid enough to hold the object it would be stiffer than the step can
-integrate, soft enough to integrate it would add a grasp mode the
-augmented-object model does not have.
+The grasp is closed by MultibodyPlant's ``AddWeldConstraint``, which the SAP
+solver of a discrete plant imposes implicitly at every step. Contact is Drake's
+point contact on a discrete plant (:class:`ContactParams`), by default with the
+"lagged" discrete approximation, whose friction does not lift a sliding tool off
+the surface.
 
-Contact is Drake's point contact on a discrete plant (:class:`ContactParams`):
-the "lagged" discrete approximation (Drake's default), a convex model whose
-friction does not lift a sliding body off the surface (SAP's approximation
-does: while sliding it adds a normal separation speed of mu times the slip
-speed, which makes a pressing tool chatter).
+Example::
+
+    scene = make_wall_scene(builder, wall_point=[1.2, 0, 0], wall_normal=[-1, 0, 0])
 """
 
 from __future__ import annotations
@@ -47,7 +42,7 @@ from pydrake.multibody.plant import (AddMultibodyPlantSceneGraph, ContactModel, 
                                      DiscreteContactApproximation, MultibodyPlant)
 from pydrake.multibody.tree import SpatialInertia, WeldJoint
 
-from .._checks import check_nonnegative, check_positive
+from .._checks import check_array, check_choice, check_nonnegative, check_positive
 from .models import LoadedModel, add_model, default_params, model_urdf
 
 __all__ = [
@@ -94,13 +89,12 @@ class ContactParams:
     time_step: float = 1e-3
 
     def __post_init__(self):
-        check_positive("ContactParams.stiffness", self.stiffness)
-        check_nonnegative("ContactParams.dissipation", self.dissipation)
-        check_nonnegative("ContactParams.friction", self.friction)
-        check_positive("ContactParams.time_step", self.time_step)
-        if self.approximation not in _APPROXIMATIONS:
-            raise ValueError(f"ContactParams.approximation must be one of {sorted(_APPROXIMATIONS)}, "
-                             f"got {self.approximation!r}")
+        check_positive("stiffness", self.stiffness, unit="N/m", owner="ContactParams")
+        check_nonnegative("dissipation", self.dissipation, unit="s/m", owner="ContactParams")
+        check_nonnegative("friction", self.friction, owner="ContactParams")
+        check_positive("time_step", self.time_step, unit="s", owner="ContactParams")
+        check_choice("approximation", self.approximation, tuple(sorted(_APPROXIMATIONS)),
+                     owner="ContactParams")
 
     def proximity_properties(self) -> ProximityProperties:
         """The properties of one geometry of the pair."""
@@ -140,10 +134,10 @@ def add_wall(plant, point, normal, *, size=(0.1, 1.0, 2.0), contact=None, name="
         The collision GeometryId.
     """
     n = _direction("normal", normal)
-    point = np.asarray(point, dtype=float)
+    point = check_array("point", point, unit="m")
     if point.shape != (3,):
         raise ValueError(f"point must be 3 numbers, got {point!r}")
-    thickness, width, height = (check_positive("size", s) for s in size)
+    thickness, width, height = check_array("size", size, "positive", unit="m")
     contact = ContactParams() if contact is None else contact
     R = RotationMatrix.MakeFromOneVector(-n, 0)  # box x axis into the wall
     X_WB = RigidTransform(R, point - 0.5 * thickness * n)
@@ -174,7 +168,7 @@ def add_tool(plant, frame, *, radius=0.02, contact=None, name="tool", joint_name
     Returns:
         ``(tool body, wrist joint)``.
     """
-    r = check_positive("radius", radius)
+    r = check_positive("radius", radius, unit="m")
     contact = ContactParams() if contact is None else contact
     tool = plant.AddRigidBody(name, frame.model_instance(), SpatialInertia.Zero())
     wrist = plant.AddJoint(WeldJoint(joint_name, frame, tool.body_frame(), RigidTransform()))
@@ -299,6 +293,12 @@ def _params(name, overrides):
 def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm", **overrides):
     """A continuous, finalized plant holding only ``name`` at ``base_pose``: a control model.
 
+    Args:
+        name: One of the placeable models, as for :func:`add_arm`.
+        base_pose: The base's pose in the world (a RigidTransform; default the identity).
+        instance_name: The model instance's name.
+        **overrides: Fields of the model's parameter class to change.
+
     Returns:
         ``(plant, loaded_model)``.
     """
@@ -355,7 +355,7 @@ def make_cooperative_scene(builder, *, base_poses, X_EO, obj, arm_model="iiwa14"
     if len(names) < 2 or set(names) != set(X_EO):
         raise ValueError("base_poses and X_EO must name the same two or more arms, "
                          f"got {names} and {list(X_EO)}")
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=check_positive("time_step", time_step))
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=check_positive("time_step", time_step, unit="s"))
     arms = {name: add_arm(plant, arm_model, instance_name=name, base_pose=base_poses[name])
             for name in names}
     instance = plant.AddModelInstance("object")

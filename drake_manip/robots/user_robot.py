@@ -40,7 +40,7 @@ from pathlib import Path
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 
-from .._checks import check_nonnegative, check_positive
+from .._checks import check_choice, check_nonnegative, check_positive
 
 __all__ = [
     "COLLISION_MESH_EXTENSIONS",
@@ -87,6 +87,10 @@ class UserRobot:
 
     def frame(self, plant, name: str):
         """The frame (or body frame) called ``name`` in this model instance.
+
+        Args:
+            plant: The plant the robot was added to.
+            name: The frame's name.
 
         Raises:
             ValueError: No such frame; the message lists the model's frames.
@@ -265,11 +269,10 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
     if not path.is_file():
         raise ValueError(f"path must be an existing URDF or SDF file, got {str(path)!r}")
     file_type = _file_type(path)
-    if geometry not in GEOMETRY_MODES:
-        raise ValueError(f"geometry must be one of {GEOMETRY_MODES}, got {geometry!r}")
+    check_choice("geometry", geometry, GEOMETRY_MODES)
     scale = check_positive("mass_scale", mass_scale)
     if not (default_effort_limit == math.inf):
-        check_nonnegative("default_effort_limit", default_effort_limit)
+        check_nonnegative("default_effort_limit", default_effort_limit, unit="N m or N")
     if plant.is_finalized():
         raise ValueError("plant must not be finalized to add a robot")
     if parser is None:
@@ -336,7 +339,7 @@ def make_user_plant(path, *, time_step=0.0, geometry="none", **kwargs):
     Returns:
         ``(plant, robot)``.
     """
-    dt = check_nonnegative("time_step", time_step)
+    dt = check_nonnegative("time_step", time_step, unit="s")
     plant = MultibodyPlant(time_step=dt)
     robot = add_user_robot(plant, path, geometry=geometry, **kwargs)
     plant.Finalize()
@@ -358,7 +361,7 @@ def add_user_robot_to_builder(builder, path, *, time_step=0.0, geometry="readabl
     Returns:
         ``(plant, scene_graph, robot)``.
     """
-    dt = check_nonnegative("time_step", time_step)
+    dt = check_nonnegative("time_step", time_step, unit="s")
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=dt)
     parser = Parser(plant)
     for xml in package_xml:
