@@ -98,7 +98,7 @@ def test_servo_loop_names_its_blocks():
     (dict(omega=2.0, friction_estimate=0.3), "friction_estimate must be a FrictionModel"),
     (dict(controller="pd", omega=2.0, kp=1.0, kv=1.0), "either omega .* or kp and kv"),
     (dict(omega=-2.0), "omega must be positive"),
-    (dict(omega=2.0, plant_params=dict(mass=0.0)), "mass must be a positive"),
+    (dict(omega=2.0, plant_params=dict(mass=0.0)), "mass must be positive"),
 ])
 def test_builder_rejects_bad_arguments(kwargs, message):
     with pytest.raises(ValueError, match=message):

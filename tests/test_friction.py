@@ -53,7 +53,7 @@ def test_force_of_autodiff_velocity_has_the_derivative():
     (dict(viscous=-1.0), "viscous must be non-negative"),
     (dict(coulomb=-0.1), "coulomb must be non-negative"),
     (dict(viscous=(1.0, -1.0)), "viscous must be non-negative"),
-    (dict(coulomb=math.inf), "coulomb must be non-negative and finite"),
+    (dict(coulomb=math.inf), "coulomb must be finite"),
     (dict(smoothing_velocity=0.0), "smoothing_velocity must be positive"),
     (dict(smoothing_velocity=-1.0), "smoothing_velocity must be positive"),
 ])
