@@ -43,7 +43,6 @@ __all__ = [
     "check_broadcast",
     "check_choice",
     "check_fields",
-    "check_finite",
     "check_nonnegative",
     "check_number",
     "check_per_joint",
@@ -138,18 +137,20 @@ def check_number(name: str, value, domain: str = "finite", *, unit: str | None =
 
 
 def check_positive(name: str, value, *, unit: str | None = None, owner: str | None = None) -> float:
-    """Returns ``value`` as a float, or raises if it is not a finite real > 0 (see :func:`check_number`)."""
+    """Returns ``value`` as a float, or raises if it is not a finite real > 0 (see :func:`check_number`).
+
+    Args:
+        name: The argument's name, used in the message.
+        value: The value to check.
+        unit: The argument's unit, shown in the message.
+        owner: What the argument belongs to, prefixed to ``name``.
+    """
     return check_number(name, value, "positive", unit=unit, owner=owner)
 
 
 def check_nonnegative(name: str, value, *, unit: str | None = None, owner: str | None = None) -> float:
-    """Returns ``value`` as a float, or raises if it is not a finite real >= 0 (see :func:`check_number`)."""
+    """As :func:`check_positive` (same ``name``, ``value``, ``unit``, ``owner``), for a finite real >= 0."""
     return check_number(name, value, "nonnegative", unit=unit, owner=owner)
-
-
-def check_finite(name: str, value, *, unit: str | None = None, owner: str | None = None) -> float:
-    """Returns ``value`` as a float, or raises if it is not a finite real (see :func:`check_number`)."""
-    return check_number(name, value, "finite", unit=unit, owner=owner)
 
 
 def check_array(name: str, value, domain: str = "finite", *, unit: str | None = None,

@@ -13,7 +13,6 @@ from drake_manip._checks import (
     check_broadcast,
     check_choice,
     check_fields,
-    check_finite,
     check_nonnegative,
     check_number,
     check_per_joint,
@@ -28,7 +27,7 @@ from drake_manip.design import unit_mass_gains
 def test_scalars_come_back_as_floats():
     assert check_positive("omega", 2) == 2.0 and type(check_positive("omega", 2)) is float
     assert check_nonnegative("zeta", 0) == 0.0
-    assert check_finite("x0", -3.5) == -3.5
+    assert check_number("x0", -3.5) == -3.5
     assert check_number("m", np.float32(1.5), "positive") == 1.5
     assert check_number("m", np.array(4.0), "positive") == 4.0
 
@@ -38,7 +37,7 @@ def test_scalars_come_back_as_floats():
     (lambda: check_positive("omega", 0.0), r"^omega must be positive, got 0\.0$"),
     (lambda: check_nonnegative("zeta", -0.5), r"^zeta must be non-negative, got -0\.5$"),
     (lambda: check_positive("omega", math.nan, unit="rad/s"), r"^omega must be finite \(rad/s\), got nan$"),
-    (lambda: check_finite("x0", math.inf), r"^x0 must be finite, got inf$"),
+    (lambda: check_number("x0", math.inf), r"^x0 must be finite, got inf$"),
     (lambda: check_positive("m1", 0.0, unit="kg", owner="TwoLinkParams"),
      r"^TwoLinkParams\.m1 must be positive \(kg\), got 0\.0$"),
     (lambda: check_number("m", [1.0, 2.0], "positive"), r"^m must be a scalar, got an array of shape \(2,\)$"),

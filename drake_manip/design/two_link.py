@@ -161,7 +161,13 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
 
 def two_link_potential_energy(q, params: TwoLinkParams | None = None, *,
                               gravity: float = STANDARD_GRAVITY) -> float:
-    """V_gravity(q) [J], zero with the arm horizontal (g(q) = dV/dq)."""
+    """V_gravity(q) [J], zero with the arm horizontal (g(q) = dV/dq).
+
+    Args:
+        q: Joint angles (q1, q2) [rad].
+        params: The arm's parameters (default: the model's defaults).
+        gravity: Magnitude of gravity [m/s^2] (used in the vertical plane).
+    """
     p = _params(params)
     if p.plane != "vertical":
         return 0.0
@@ -174,6 +180,10 @@ def two_link_position(q, params: TwoLinkParams | None = None) -> np.ndarray:
     """End-effector position f(q) in the arm's plane, (l1 c1 + l2 c12, l1 s1 + l2 s12) [m].
 
     In the vertical plane these are world (x, z); in the horizontal plane (x, y).
+
+    Args:
+        q: Joint angles (q1, q2) [rad].
+        params: The arm's parameters (default: the model's defaults).
     """
     p = _params(params)
     q1, q2 = np.asarray(q, dtype=float)
@@ -182,7 +192,12 @@ def two_link_position(q, params: TwoLinkParams | None = None) -> np.ndarray:
 
 
 def two_link_jacobian(q, params: TwoLinkParams | None = None) -> np.ndarray:
-    """The 2x2 Jacobian of :func:`two_link_position`; det J = l1 l2 sin q2."""
+    """The 2x2 Jacobian of :func:`two_link_position`; det J = l1 l2 sin q2.
+
+    Args:
+        q: Joint angles (q1, q2) [rad].
+        params: The arm's parameters (default: the model's defaults).
+    """
     p = _params(params)
     q1, q2 = np.asarray(q, dtype=float)
     s1, c1 = np.sin(q1), np.cos(q1)

@@ -1,30 +1,29 @@
 # Force sensing from a simulated plant: a wrist force/torque sensor (weld reaction) and summed contact forces.
 """Measured forces for force control (Fig 7.28).
 
-A hybrid position/force controller closes its force loop on a measured
-force.  A real arm measures it with a force/torque sensor between the wrist
-and the tool; in simulation MultibodyPlant gives the same quantity two ways:
+A hybrid position/force controller closes its force loop on a measured force.
+MultibodyPlant gives it two ways:
 
-- :class:`WristForceSensor`: the reaction of the weld joint that holds the
-  tool at the wrist (``get_reaction_forces_output_port``), i.e. the wrench
-  the wrist applies on the tool, which is what the sensor between them
-  reads.  For a massless tool it equals, at every instant, the wrench the
-  tool applies on what it touches; a tool with mass adds its weight and
-  inertial forces, as on a real sensor.
+- :class:`WristForceSensor`: the reaction of the weld joint holding the tool
+  at the wrist (``get_reaction_forces_output_port``), what a force/torque
+  sensor between wrist and tool reads (a tool with mass adds its weight and
+  inertial forces, as on a real sensor);
 - :class:`ContactForceSensor`: the sum of the contact forces a body applies
   on every body it touches (``get_contact_results_output_port``), point
   contact and hydroelastic.
 
-Both report a wrench [torque; force] (Drake's spatial-vector order) about
-the sensed frame's origin, expressed in the world (``F_W``); the wrist
-sensor also reports it in its own frame (``F_S``), as the hardware does.
-Sign: it is the wrench the robot applies on its environment, so pressing on
-a wall along +x reads a positive x force.
+Both report a wrench [torque; force] (Drake's spatial-vector order) about the
+sensed frame's origin in the world (``F_W``); the wrist sensor also reports it
+in its own frame (``F_S``). Sign: the wrench the robot applies on its
+environment, so pressing on a wall along +x reads a positive x force. On a
+discrete plant these ports are sampled, so a controller reading them is not in
+an algebraic loop with the contact solver.
 
-On a discrete plant these ports are sampled (``use_sampled_output_ports``,
-the default): the force measured at step k is the one the plant computed in
-the step that ended there, so a controller reading it is not in an
-algebraic loop with the contact solver.
+Example::
+
+    sensor = builder.AddSystem(WristForceSensor(plant, "wrist"))
+    builder.Connect(plant.get_reaction_forces_output_port(), sensor.get_input_port_reaction_forces())
+    builder.Connect(plant.get_body_poses_output_port(), sensor.get_input_port_body_poses())
 """
 
 from __future__ import annotations

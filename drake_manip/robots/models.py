@@ -123,7 +123,11 @@ def model_path(name: str) -> Path:
 
 
 def default_params(name: str) -> ModelParams:
-    """Return a model's default parameters (those its file holds)."""
+    """Return a model's default parameters (those its file holds).
+
+    Args:
+        name: One of :func:`model_names`.
+    """
     return _params_type(name)()
 
 
