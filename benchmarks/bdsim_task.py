@@ -28,7 +28,7 @@ import time
 
 import numpy as np
 
-from drake_manip.robots.models import TwoLinkParams, default_params
+from drake_manip.robots import TwoLinkParams, default_params
 
 from .tasks import TrackingTask, desired_from_drake, make_arm_plant
 

@@ -712,3 +712,26 @@ def test_bad_arguments(call, match):
 def test_non_real_arguments_raise_type_error(value):
     with pytest.raises(TypeError, match=r"omega must be a real number"):
         unit_mass_gains(value)
+
+
+def test_design_imports_only_numpy_the_standard_library_and_the_checks():
+    # design is the lowest layer above _checks: no Drake, no other subpackage.
+    import ast
+    import pathlib
+    import sys
+
+    folder = pathlib.Path(gains.__file__).parent
+    allowed = {"numpy", "numpy.typing"} | set(sys.stdlib_module_names)
+    for path in folder.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module]
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level == 1 or node.module == "_checks", (path.name, node.module)
+                continue
+            else:
+                continue
+            for name in names:
+                assert name in allowed or name.split(".")[0] in allowed, (path.name, name)

@@ -103,18 +103,11 @@ def max_admissible_omega(
       "the frequency associated with the sampling rate" of the text, read like omega_delay: the
       rule admits omega T <= 1/5.
 
-    Why 1 / T and not 2 pi / T: with a zero-order hold on the command, the unit-mass PD loop
-    x'' = -k'v x' - k'p (x - x_d) sampled every T seconds maps (e, e') from one sample to the next
-    by A = [[1 - k'p T^2/2, T - k'v T^2/2], [-k'p T, 1 - k'v T]], which is stable if and only if
-    k'v T < 2 and k'v > k'p T / 2 (Jury), i.e. omega T < min(1 / zeta, 4 zeta). With zeta = 1 the
-    loop is unstable from omega T = 1 (an eigenvalue at z = -1). Reading omega_sampling as
-    2 pi / T would admit omega T up to 2 pi / 5 = 1.26, past that boundary (it is 0.80 of the
-    bound), and the response strays by more than 10 % of a step from the design (7.22) from
-    omega T = 0.47 (0.37 of that bound) on. With 1 / T the rule admits omega T <= 0.2, a factor
-    5 below the stability boundary: at the bound the zeta = 1 loop has its sample-to-sample poles
-    at |z| = 0.854 and its step response within 4 % of the step of the design (7.22). The rules stay
-    rules of thumb for a damping ratio near 1: the boundary min(1 / zeta, 4 zeta) falls to
-    omega T = 0.4 at zeta = 0.1 or 2.5, and to the bound itself at zeta = 0.05 or 5.
+    Why 1 / T and not 2 pi / T: the unit-mass PD loop sampled every T seconds through a
+    zero-order hold is stable if and only if omega T < min(1 / zeta, 4 zeta) (Jury), so with
+    zeta = 1 it goes unstable at omega T = 1. 2 pi / T would admit omega T up to 1.26, past that
+    boundary; 1 / T admits omega T <= 0.2, a factor 5 below it. The rules are rules of thumb for
+    a damping ratio near 1.
 
     Args:
         resonant_frequency: Lowest unmodeled resonant frequency in rad/s, > 0.
