@@ -51,6 +51,8 @@ from pydrake.multibody.tree import ModelInstanceIndex, PrismaticSpring, Revolute
 
 from .._checks import check_nonnegative, check_positive
 from .parameters import FlexibleJointParams, Iiwa14Params, ModelParams, PrismaticParams, RPParams, TwoLinkParams
+# The catalogue's constants and the resonance helper stay importable from this module too.
+from .parameters import DEFAULT_EFFORT_LIMIT, IIWA14_JOINTS, PLANES, flexible_joint_resonance  # noqa: F401
 from .urdf import END_EFFECTOR_FRAME, MODELS_DIR, PACKAGE_NAME, apply_params, base_link_to_weld, scale_inertias_in_urdf
 
 __all__ = [
