@@ -735,3 +735,17 @@ def test_design_imports_only_numpy_the_standard_library_and_the_checks():
                 continue
             for name in names:
                 assert name in allowed or name.split(".")[0] in allowed, (path.name, name)
+
+
+def test_overflowing_results_and_bad_joint_vectors_raise():
+    from drake_manip.design import two_link_position, two_link_terms
+
+    # 1 / 1e-320 = 1e320 is past the largest double (about 1.8e308).
+    with pytest.raises(ValueError, match=r"omega_delay must be finite, got inf from delay = 1e-320"):
+        max_admissible_omega(delay=1e-320)
+    with pytest.raises(ValueError, match=r"kp must be finite, got inf"):
+        physical_gains(1e300, 1e10)
+    with pytest.raises(ValueError, match=r"q must be finite \(rad\), got nan at index 1"):
+        two_link_terms([0.1, math.nan])
+    with pytest.raises(ValueError, match=r"q must be 2 numbers \(rad\), got shape \(3,\)"):
+        two_link_position([0.1, 0.2, 0.3])

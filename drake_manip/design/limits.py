@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import check_array, check_positive
+from .._checks import check_array, check_positive, check_result
 
 __all__ = [
     "GainLimit",
@@ -70,10 +70,11 @@ def _limits(resonant_frequency, delay, sampling_period) -> list[tuple[str, str, 
         rows.append(("resonant_frequency", "omega_resonant/2", w, "rad/s", w, 2))
     if delay is not None:
         d = check_positive("delay", delay, unit="s")
-        rows.append(("delay", "omega_delay/3", d, "s", 1.0 / d, 3))
+        rows.append(("delay", "omega_delay/3", d, "s", check_result("omega_delay", 1.0 / d, {"delay": d}), 3))
     if sampling_period is not None:
         ts = check_positive("sampling_period", sampling_period, unit="s")
-        rows.append(("sampling_period", "omega_sampling/5", ts, "s", 1.0 / ts, 5))
+        omega_sampling = check_result("omega_sampling", 1.0 / ts, {"sampling_period": ts})
+        rows.append(("sampling_period", "omega_sampling/5", ts, "s", omega_sampling, 5))
     if not rows:
         raise ValueError("give at least one of resonant_frequency, delay or sampling_period")
     return rows

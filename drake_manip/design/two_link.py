@@ -35,7 +35,7 @@ from typing import ClassVar, Union
 
 import numpy as np
 
-from .._checks import check_choice, check_fields
+from .._checks import check_array, check_choice, check_fields, check_nonnegative
 
 __all__ = ["DEFAULT_EFFORT_LIMIT", "PLANES", "STANDARD_GRAVITY", "TwoLinkParams", "TwoLinkTerms",
            "two_link_terms", "two_link_position", "two_link_jacobian", "two_link_potential_energy"]
@@ -119,6 +119,14 @@ class TwoLinkTerms:
     g: np.ndarray
 
 
+def _pair(name, value, unit):
+    """(q1, q2)-like argument: two finite numbers."""
+    arr = check_array(name, value, unit=unit)
+    if arr.shape != (2,):
+        raise ValueError(f"{name} must be 2 numbers ({unit}), got shape {arr.shape}")
+    return arr
+
+
 def _params(params):
     if params is None:
         return TwoLinkParams()
@@ -139,8 +147,9 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
         gravity: Magnitude of gravity [m/s^2] (used in the vertical plane).
     """
     p = _params(params)
-    q1, q2 = np.asarray(q, dtype=float)
-    w1, w2 = np.asarray(qdot, dtype=float)
+    q1, q2 = _pair("q", q, "rad")
+    w1, w2 = _pair("qdot", qdot, "rad/s")
+    gravity = check_nonnegative("gravity", gravity, unit="m/s^2")
     m1, m2, l1, l2 = p.m1, p.m2, p.l1, p.l2
     c2, s2 = np.cos(q2), np.sin(q2)
     rotor = np.asarray(p.gear_ratio) ** 2 * np.asarray(p.rotor_inertia)
@@ -169,9 +178,10 @@ def two_link_potential_energy(q, params: TwoLinkParams | None = None, *,
         gravity: Magnitude of gravity [m/s^2] (used in the vertical plane).
     """
     p = _params(params)
+    q1, q2 = _pair("q", q, "rad")
+    gravity = check_nonnegative("gravity", gravity, unit="m/s^2")
     if p.plane != "vertical":
         return 0.0
-    q1, q2 = np.asarray(q, dtype=float)
     return float(gravity * (p.m1 * p.l1 * np.sin(q1)
                             + p.m2 * (p.l1 * np.sin(q1) + p.l2 * np.sin(q1 + q2))))
 
@@ -186,7 +196,7 @@ def two_link_position(q, params: TwoLinkParams | None = None) -> np.ndarray:
         params: The arm's parameters (default: the model's defaults).
     """
     p = _params(params)
-    q1, q2 = np.asarray(q, dtype=float)
+    q1, q2 = _pair("q", q, "rad")
     return np.array([p.l1 * np.cos(q1) + p.l2 * np.cos(q1 + q2),
                      p.l1 * np.sin(q1) + p.l2 * np.sin(q1 + q2)])
 
@@ -199,7 +209,7 @@ def two_link_jacobian(q, params: TwoLinkParams | None = None) -> np.ndarray:
         params: The arm's parameters (default: the model's defaults).
     """
     p = _params(params)
-    q1, q2 = np.asarray(q, dtype=float)
+    q1, q2 = _pair("q", q, "rad")
     s1, c1 = np.sin(q1), np.cos(q1)
     s12, c12 = np.sin(q1 + q2), np.cos(q1 + q2)
     return np.array([[-p.l1 * s1 - p.l2 * s12, -p.l2 * s12],
