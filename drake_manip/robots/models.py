@@ -96,7 +96,6 @@ class LoadedModel:
         return plant.GetFrameByName(END_EFFECTOR_FRAME, self.instance)
 
 
-
 def model_names() -> tuple[str, ...]:
     """Return the names of the shipped models."""
     return tuple(_CATALOG)
