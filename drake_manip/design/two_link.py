@@ -1,10 +1,9 @@
 # Closed-form kinematics and dynamics of the chapter's two-link arm with point masses (Fig 7.16, 7.53-7.55).
 """The two-link arm of Fig 7.16 in closed form.
 
-The model ``two_link_arm`` (``drake_manip.robots``), whose parameters are
-:class:`TwoLinkParams`, has point masses m1 at
-the end of link 1 and m2 at the end of link 2, link lengths l1, l2, and q2
-measured from link 1.  Lagrange's equations give the chapter's (7.53):
+The model ``two_link_arm`` (:mod:`drake_manip.robots`), with parameters
+:class:`TwoLinkParams`, has point masses m1 at the end of link 1 and m2 at the
+end of link 2, link lengths l1, l2, and q2 measured from link 1.  Lagrange's equations give the chapter's (7.53):
 
 .. math::
 
@@ -25,6 +24,11 @@ with
 
 These are the chapter's formulas, written independently of Drake, for the
 predictions the figures and tests compare Drake's MultibodyPlant against.
+
+Example::
+
+    terms = two_link_terms(q=[0.3, 0.5], qdot=[0.0, 1.0], params=TwoLinkParams(m2=1.5))
+    tau = terms.M @ qddot + terms.v + terms.g                            # (7.53)
 """
 
 from __future__ import annotations
