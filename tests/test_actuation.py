@@ -19,7 +19,7 @@ from drake_manip.robots.actuation import (
     reflected_inertias,
 )
 from drake_manip.figures import gear_reduction
-from drake_manip.robots.models import make_plant
+from drake_manip.robots import make_plant
 
 
 def step_response(t, m, b, k, x_d):
@@ -112,7 +112,7 @@ def test_bad_arguments():
         GearReduction(plant, gear_ratio=(1.0, 2.0, 3.0))
     with pytest.raises(ValueError, match="plant must be a MultibodyPlant"):
         GearReduction(3)
-    with pytest.raises(ValueError, match=r"TwoLinkParams.gear_ratio\[1\] must be a positive"):
+    with pytest.raises(ValueError, match=r"TwoLinkParams.gear_ratio must be positive.*at index 1"):
         make_plant("two_link_arm", gear_ratio=(1.0, -2.0))
-    with pytest.raises(ValueError, match=r"TwoLinkParams.rotor_inertia\[0\] must be a non-negative"):
+    with pytest.raises(ValueError, match=r"TwoLinkParams.rotor_inertia must be non-negative.*at index 0"):
         make_plant("two_link_arm", rotor_inertia=(-1.0, 0.0))

@@ -1,5 +1,5 @@
-# Tests for drake_manip.design.gains: expected values from chapter 7's math or independent numerics.
-"""Tests for ``drake_manip.design.gains``.
+# Tests for drake_manip.design's gains, second_order and limits: expected values from chapter 7's math or independent numerics.
+"""Tests for ``drake_manip.design.gains``, ``.second_order`` and ``.limits``.
 
 Expected numbers come from the chapter (the worked example of 7.2.2, the gain formulas) or from
 computations independent of the module: an RK4 integration of m x'' + b x' + k x = 0, the matrix
@@ -16,8 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from drake_manip.design import gains
-from drake_manip.design.gains import (
+from drake_manip.design import (
     GainLimit,
     GainLimitError,
     GainLimitWarning,
@@ -27,18 +26,20 @@ from drake_manip.design.gains import (
     disturbance_steady_state_error,
     effective_damping,
     effective_inertia,
+    gains,
     geared_gains,
+    limits,
     max_admissible_omega,
-    motor_side_damping,
-    motor_side_inertia,
-    pd_closed_loop,
     physical_gains,
     pid_characteristic_roots,
     pid_is_stable,
-    pid_steady_state_error,
-    scale_gains,
+    second_order,
     unit_mass_gains,
 )
+from drake_manip.design.gains import motor_side_damping, motor_side_inertia, scale_gains
+from drake_manip.design.second_order import pd_closed_loop, pid_steady_state_error
+
+DESIGN_MODULES = (gains, second_order, limits)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -74,18 +75,20 @@ def expm_free_response(m, b, k, x0, v0, t):
 # ----------------------------------------------------------------------------------------------
 # Module surface
 # ----------------------------------------------------------------------------------------------
-def test_all_lists_public_names_and_they_exist():
-    assert gains.__all__, "__all__ must not be empty"
-    for name in gains.__all__:
-        assert hasattr(gains, name), name
+@pytest.mark.parametrize("module", DESIGN_MODULES, ids=lambda m: m.__name__)
+def test_all_lists_public_names_and_they_exist(module):
+    assert module.__all__, "__all__ must not be empty"
+    for name in module.__all__:
+        assert hasattr(module, name), name
         assert not name.startswith("_")
 
 
-def test_every_public_function_cites_a_chapter_equation():
+@pytest.mark.parametrize("module", DESIGN_MODULES, ids=lambda m: m.__name__)
+def test_every_public_function_cites_a_chapter_equation(module):
     import re
 
-    for name in gains.__all__:
-        obj = getattr(gains, name)
+    for name in module.__all__:
+        obj = getattr(module, name)
         if callable(obj) and not isinstance(obj, type):
             doc = obj.__doc__ or ""
             assert "Args:" in doc and "Returns:" in doc and "Raises:" in doc, name
@@ -637,17 +640,19 @@ def test_check_gain_limits_bad_mode():
 # ----------------------------------------------------------------------------------------------
 # Argument checking: every bad argument gives a ValueError naming it and the expected value
 # ----------------------------------------------------------------------------------------------
-POS = "must be positive and finite"
-NONNEG = "must be non-negative and finite"
+UNIT = r"(?: \(.+\))?"  # the argument's unit, where it has one
+POS = rf"must be positive{UNIT}"
+NONNEG = rf"must be non-negative{UNIT}"
+FIN = rf"must be finite{UNIT}"
 
 BAD_ARGS = [
     (lambda: unit_mass_gains(-1.0), rf"omega {POS}, got -1\.0"),
     (lambda: unit_mass_gains(0.0), rf"omega {POS}, got 0\.0"),
-    (lambda: unit_mass_gains(float("nan")), rf"omega {POS}, got nan"),
-    (lambda: unit_mass_gains(float("inf")), rf"omega {POS}, got inf"),
+    (lambda: unit_mass_gains(float("nan")), rf"omega {FIN}, got nan"),
+    (lambda: unit_mass_gains(float("inf")), rf"omega {FIN}, got inf"),
     (lambda: unit_mass_gains([1.0, -2.0]), rf"omega {POS}, got -2\.0 at index 1"),
     (lambda: unit_mass_gains(1.0, -0.1), rf"zeta {NONNEG}, got -0\.1"),
-    (lambda: unit_mass_gains(1.0, float("inf")), rf"zeta {NONNEG}, got inf"),
+    (lambda: unit_mass_gains(1.0, float("inf")), rf"zeta {FIN}, got inf"),
     (lambda: scale_gains(-1.0, 1.0, 1.0), rf"kp_prime {NONNEG}, got -1\.0"),
     (lambda: scale_gains(1.0, -1.0, 1.0), rf"kv_prime {NONNEG}, got -1\.0"),
     (lambda: scale_gains(1.0, 1.0, 0.0), rf"mass {POS}, got 0\.0"),
@@ -659,7 +664,7 @@ BAD_ARGS = [
     (lambda: effective_inertia(1.0, -1.0, 1.0), rf"motor_inertia {NONNEG}, got -1\.0"),
     (lambda: effective_inertia(1.0, 1.0, 0.0), rf"gear_ratio {POS}, got 0\.0"),
     (lambda: effective_damping(-1.0, 1.0, 1.0), rf"link_damping {NONNEG}, got -1\.0"),
-    (lambda: effective_damping(1.0, float("nan"), 1.0), rf"motor_damping {NONNEG}, got nan"),
+    (lambda: effective_damping(1.0, float("nan"), 1.0), rf"motor_damping {FIN}, got nan"),
     (lambda: motor_side_inertia(1.0, 1.0, -3.0), rf"gear_ratio {POS}, got -3\.0"),
     (lambda: motor_side_damping(1.0, -1.0, 2.0), rf"motor_damping {NONNEG}, got -1\.0"),
     (lambda: geared_gains(1.0, 1.0, 1.0, 0.0), rf"omega {POS}, got 0\.0"),
@@ -671,13 +676,13 @@ BAD_ARGS = [
     (lambda: analyze_second_order(1.0, -1.0, 1.0), rf"b {NONNEG}, got -1\.0"),
     (lambda: analyze_second_order(1.0, 1.0, 0.0), rf"k {POS}, got 0\.0: without a restoring force"),
     (lambda: analyze_second_order(1.0, 1.0, -4.0), rf"k {POS}, got -4\.0"),
-    (lambda: analyze_second_order(1.0, 1.0, float("nan")), rf"k {POS}, got nan"),
+    (lambda: analyze_second_order(1.0, 1.0, float("nan")), rf"k {FIN}, got nan"),
     (lambda: analyze_second_order([1.0, 2.0], 1.0, 1.0), r"m must be a scalar"),
-    (lambda: analyze_second_order(1.0, 1.0, 1.0).response(float("nan"), 1.0, 0.0), r"t must be finite, got nan"),
+    (lambda: analyze_second_order(1.0, 1.0, 1.0).response(float("nan"), 1.0, 0.0), rf"t {FIN}, got nan"),
     (lambda: analyze_second_order(1.0, 1.0, 1.0).response(1.0, float("inf"), 0.0), r"x0 must be finite, got inf"),
     (lambda: analyze_second_order(1.0, 1.0, 1.0).velocity(1.0, 0.0, float("nan")), r"v0 must be finite, got nan"),
     (lambda: analyze_second_order(1.0, 1.0, 1.0).response(1.0, 0.0, 0.0, float("inf")), r"x_eq must be finite"),
-    (lambda: disturbance_steady_state_error(float("nan"), 1.0), r"f_dist must be finite, got nan"),
+    (lambda: disturbance_steady_state_error(float("nan"), 1.0), rf"f_dist {FIN}, got nan"),
     (lambda: disturbance_steady_state_error(1.0, 0.0), rf"kp {POS}, got 0\.0"),
     (lambda: disturbance_steady_state_error(1.0, mass=-1.0, kp_prime=1.0), rf"mass {POS}, got -1\.0"),
     (lambda: disturbance_steady_state_error(1.0, mass=1.0, kp_prime=0.0), rf"kp_prime {POS}, got 0\.0"),
@@ -686,10 +691,10 @@ BAD_ARGS = [
     (lambda: pid_characteristic_roots(-1.0, 1.0, 1.0), rf"kp_prime {NONNEG}, got -1\.0"),
     (lambda: pid_characteristic_roots(1.0, -1.0, 1.0), rf"kv_prime {NONNEG}, got -1\.0"),
     (lambda: pid_is_stable(1.0, 1.0, -1.0), rf"ki_prime {NONNEG}, got -1\.0"),
-    (lambda: pid_is_stable(1.0, float("inf"), 1.0), rf"kv_prime {NONNEG}, got inf"),
+    (lambda: pid_is_stable(1.0, float("inf"), 1.0), rf"kv_prime {FIN}, got inf"),
     (lambda: max_admissible_omega(resonant_frequency=0.0), rf"resonant_frequency {POS}, got 0\.0"),
     (lambda: max_admissible_omega(delay=-0.1), rf"delay {POS}, got -0\.1"),
-    (lambda: max_admissible_omega(sampling_period=float("nan")), rf"sampling_period {POS}, got nan"),
+    (lambda: max_admissible_omega(sampling_period=float("nan")), rf"sampling_period {FIN}, got nan"),
     (lambda: check_gain_limits(-1.0, delay=0.1), rf"omega {POS}, got -1\.0"),
     (lambda: check_gain_limits(1.0, sampling_period=0.0), rf"sampling_period {POS}, got 0\.0"),
 ]
@@ -707,3 +712,40 @@ def test_bad_arguments(call, match):
 def test_non_real_arguments_raise_type_error(value):
     with pytest.raises(TypeError, match=r"omega must be a real number"):
         unit_mass_gains(value)
+
+
+def test_design_imports_only_numpy_the_standard_library_and_the_checks():
+    # design is the lowest layer above _checks: no Drake, no other subpackage.
+    import ast
+    import pathlib
+    import sys
+
+    folder = pathlib.Path(gains.__file__).parent
+    allowed = {"numpy", "numpy.typing"} | set(sys.stdlib_module_names)
+    for path in folder.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module]
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level == 1 or node.module == "_checks", (path.name, node.module)
+                continue
+            else:
+                continue
+            for name in names:
+                assert name in allowed or name.split(".")[0] in allowed, (path.name, name)
+
+
+def test_overflowing_results_and_bad_joint_vectors_raise():
+    from drake_manip.design import two_link_position, two_link_terms
+
+    # 1 / 1e-320 = 1e320 is past the largest double (about 1.8e308).
+    with pytest.raises(ValueError, match=r"omega_delay must be finite, got inf from delay = 1e-320"):
+        max_admissible_omega(delay=1e-320)
+    with pytest.raises(ValueError, match=r"kp must be finite, got inf"):
+        physical_gains(1e300, 1e10)
+    with pytest.raises(ValueError, match=r"q must be finite \(rad\), got nan at index 1"):
+        two_link_terms([0.1, math.nan])
+    with pytest.raises(ValueError, match=r"q must be 2 numbers \(rad\), got shape \(3,\)"):
+        two_link_position([0.1, 0.2, 0.3])
