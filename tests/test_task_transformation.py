@@ -19,8 +19,8 @@ from drake_manip.figures.task_space_commands import (
     path_error,
     simulate_task_loop,
     singular_line,
-    straight_line,
 )
+from drake_manip.loops import straight_line
 from drake_manip.robots.models import END_EFFECTOR_FRAME, make_plant
 from drake_manip.control.task_transformation import (
     InverseKinematicsTransformation,
@@ -160,7 +160,7 @@ def straight_runs():
     params = make_plant("two_link_arm")[1].params
     q0 = np.array([-0.2, 1.6])
     p0, p1 = f(q0), np.array([1.5, 0.9])
-    path = straight_line([p0[0], 0.0, p0[1]], [p1[0], 0.0, p1[1]], 2.0)
+    path = straight_line(0.0, 2.0, [p0[0], 0.0, p0[1]], [p1[0], 0.0, p1[1]])
     runs = {}
     for method in METHODS:
         result, _ = simulate_task_loop(build_task_loop(method, path, q_start=q0), 2.6)
@@ -234,4 +234,4 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="sampling_period must be positive"):
         InverseKinematicsTransformation(plant, frame, sampling_period=0.0)
     with pytest.raises(ValueError, match="method must be one of"):
-        build_task_loop("jacobian_transpose", straight_line([1, 0, 0], [1, 0, 1], 1.0))
+        build_task_loop("jacobian_transpose", straight_line(0.0, 1.0, [1, 0, 0], [1, 0, 1]))

@@ -29,7 +29,7 @@ import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource, Gain
 
 from ..robots.actuation import GearReduction, reflected_inertias
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order, effective_inertia, geared_gains, physical_gains, unit_mass_gains
 from ..analysis.measurements import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
 from ..robots.models import make_plant
 from ..control.pd import PDController
@@ -80,15 +80,14 @@ def _design(omega, zeta):
     return omega_option(omega, 8.0), zeta_option(zeta, 0.5)
 
 
-def _effective_inertia() -> float:
-    """I_L + eta^2 I_m [kg] (7.50)."""
-    return LINK_INERTIA + GEAR_RATIO**2 * ROTOR_INERTIA
+def _geared_gains(omega: float, zeta: float):
+    """(k_p, k_v) from the effective inertia I_L + eta^2 I_m (7.51, 7.52)."""
+    return geared_gains(LINK_INERTIA, ROTOR_INERTIA, GEAR_RATIO, omega, zeta)
 
 
 def _effective_design(omega: float, zeta: float):
     """The loop with gains from the effective inertia (7.51, 7.52)."""
-    i_eff = _effective_inertia()
-    return build(i_eff * omega**2, i_eff * 2 * zeta * omega, name="Fig 7.15 gains from I_L + eta^2 I_m")
+    return build(*_geared_gains(omega, zeta), name="Fig 7.15 gains from I_L + eta^2 I_m")
 
 
 def diagram(omega=None, zeta=None):
@@ -131,13 +130,12 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """Runs the three designs of Fig 7.15 and compares them with (7.50-7.52)."""
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)
-    i_eff = _effective_inertia()  # (7.50)
+    i_eff = effective_inertia(LINK_INERTIA, ROTOR_INERTIA, GEAR_RATIO)  # (7.50)
     designs = {
         "effective": _effective_design(omega, zeta),  # (7.51, 7.52)
-        "link_only": build(LINK_INERTIA * omega**2, LINK_INERTIA * 2 * zeta * omega,
+        "link_only": build(*physical_gains(LINK_INERTIA, omega, zeta),  # (7.25, 7.26) with I_L
                            name="Fig 7.15 gains from I_L alone"),
-        "motor_damping": build(i_eff * omega**2, i_eff * 2 * zeta * omega,
-                               motor_damping=MOTOR_DAMPING,
+        "motor_damping": build(*_geared_gains(omega, zeta), motor_damping=MOTOR_DAMPING,
                                name="Fig 7.15 gains from I_eff, motor damping"),
     }
     results, predicted = {}, {}
@@ -149,7 +147,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                                       loop.info["kv"] + loop.info["effective_damping"],
                                       loop.info["kp"])
         predicted[key] = (closed, closed.response(s.time, 0.0, 0.0, x_eq=STEP))
-    designed = analyze_second_order(1.0, 2 * zeta * omega, omega**2)
+    kp_unit, kv_unit = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
+    designed = analyze_second_order(1.0, kv_unit, kp_unit)
     s_eff, s_link, s_damp = (results[k]["state"] for k in designs)
     x_designed = designed.response(s_eff.time, 0.0, 0.0, x_eq=STEP)
     plant = designs["effective"].plant

@@ -36,6 +36,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.trajectories import PiecewisePolynomial
 
 from ..robots.force_sensing import ContactForceSensor, WristForceSensor
+from ..design import unit_mass_gains
 from ..control.hybrid_force import (ForceServo, HybridTask, contact_task_force, steady_normal_force,
                             steady_tangential_error)
 from ..robots.models import make_plant
@@ -141,7 +142,8 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     loop.log("contact", contact_sum.get_output_port_F_W(), wrench)
     loop.log("pose", kinematics.get_output_port_X_WE(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
     loop.log("desired", source.get_output_port_X_WE_desired(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
-    return loop.build(plant, model=model, scene=scene, kp=omega**2, kf=kf, ki=ki)
+    kp, _ = unit_mass_gains(omega, zeta)  # (7.27)
+    return loop.build(plant, model=model, scene=scene, kp=kp, kf=kf, ki=ki)
 
 
 def predictions(model, q, *, desired_force=DESIRED_FORCE, kf=KF, kp=OMEGA**2, friction=FRICTION,
@@ -218,7 +220,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         e_t = result["pose"]["z"] - result["desired"]["z"]
         q = result["state"].values[:, :2]
         in_window = _window(t, window, settle)
-        F_pred, e_steady = predictions(loop.info["model"], q[in_window], kp=omega**2,
+        F_pred, e_steady = predictions(loop.info["model"], q[in_window], kp=loop.info["kp"],
                                        integral=ki > 0)
         # A slowly changing disturbance is followed with the servo's ramp lag k'_v / k'_p.
         e_pred = e_steady - (2.0 * zeta / omega) * np.gradient(e_steady, t[in_window])

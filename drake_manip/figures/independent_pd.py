@@ -26,7 +26,7 @@ import numpy as np
 from pydrake.systems.primitives import Linearize
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order, unit_mass_gains
 from ..loops.joint_loops import build_independent_pd_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment
@@ -175,7 +175,8 @@ def run_7_17(duration=None, omega=None, zeta=None) -> FigureRun:
                    float(np.max(np.abs(sr.final[:2] - RP_GOAL))), 1e-4, "=", "7.59-7.62"),
     ]
 
-    unit = analyze_second_order(1.0, 2 * zeta * omega, omega**2)
+    kp_unit, kv_unit = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
+    unit = analyze_second_order(1.0, kv_unit, kp_unit)
 
     def plot(fig):
         ax = fig.add_subplot(2, 2, 1)

@@ -31,7 +31,7 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order, unit_mass_gains
 from ..loops.joint_loops import build_computed_torque_loop, build_independent_pd_loop
 from ..robots.models import make_plant
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
@@ -90,7 +90,8 @@ def _design(omega, zeta):
 
 def _gains(omega, zeta):
     """k'_p = omega^2, k'_v = 2 zeta omega on each joint (7.27, 7.28)."""
-    return np.full(2, omega**2), np.full(2, 2 * zeta * omega)
+    kp_unit, kv_unit = unit_mass_gains(omega, zeta)
+    return np.full(2, kp_unit), np.full(2, kv_unit)
 
 
 def _trajectory():
@@ -148,7 +149,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 
     s = results["perfect"]["state"]
     e = _error(results["perfect"])
-    unit = analyze_second_order(1.0, 2 * zeta * omega, omega**2)
+    kp_unit, kv_unit = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
+    unit = analyze_second_order(1.0, kv_unit, kp_unit)
     e_pred = np.column_stack([unit.response(s.time, E0[i], 0.0) for i in range(2)])  # (7.68)
 
     context = perfect.create_context(positions=Q_START, velocities=[0.0, 0.0])

@@ -38,7 +38,7 @@ from ..output.replay import REPLAY_FILE, Replay
 from ..loops.simulation import LoopBuilder
 from ..control.task_space import OperationalTask, TaskKinematics, TaskSpaceServo
 from ..loops.task_trajectories import TaskTrajectorySource, circle, straight_line
-from ..design.two_link import two_link_position
+from ..design import two_link_position, unit_mass_gains
 from . import Comparison, Figure, FigureRun, register
 from ._options import duration_or_default, omega_option, zeta_option
 
@@ -208,7 +208,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)
-    kp, kv = omega**2, 2 * zeta * omega
+    kp, kv = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
     loop = build_two_link(omega, zeta)
     path, p0 = loop.info["path"], loop.info["p0"]
     results, comparisons = {}, []

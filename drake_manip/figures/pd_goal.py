@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order, physical_gains
 from ..analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                             extrema)
 from ..loops.one_dof import build_one_dof_loop
@@ -42,7 +42,7 @@ X0 = 0.0  # m
 def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, spring_only=False):
     """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16)."""
     if spring_only:
-        kp = mass * omega**2  # (7.25)
+        kp, _ = physical_gains(mass, omega, zeta)  # (7.25)
         return build_one_dof_loop(name="Fig 7.9 spring only (7.16)", controller="pd",
                                   plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal)
     return build_one_dof_loop(name="Fig 7.9 simple goal control", controller="pd",

@@ -41,14 +41,15 @@ from ..control.task_transformation import (
     PositionToPose,
     ResolvedMotionRateTransformation,
 )
-from ..loops.trajectories import DesiredTrajectorySource, quintic_segment
+from ..loops import straight_line
+from ..loops.trajectories import DesiredTrajectorySource
 from ..design.two_link import two_link_jacobian, two_link_position
 from . import Comparison, Figure, FigureRun, register
 from ._options import duration_or_default, omega_option, zeta_option
 
 __all__ = ["FIGURE_7_3", "FIGURE_7_4", "METHODS", "build_task_loop", "diagram_7_3", "diagram_7_4",
            "dls_gain_bound", "path_error", "run_7_3", "run_7_4", "simulate_task_loop",
-           "singular_commands", "singular_line", "straight_line"]
+           "singular_commands", "singular_line"]
 
 METHODS = ("inverse_kinematics", "resolved_rate", "drake_diff_ik")
 """Task transformations :func:`build_task_loop` builds."""
@@ -65,11 +66,6 @@ PRECISE = dict(integrator="runge_kutta3", accuracy=1e-8)
 def _world(p_plane):
     """(x, z) in the arm's plane to world (x, 0, z)."""
     return np.array([p_plane[0], 0.0, p_plane[1]])
-
-
-def straight_line(p0, p1, t_move: float, t0: float = 0.0) -> PiecewisePolynomial:
-    """x_d(t): p0 to p1 (world, 3-vectors) on a straight line with quintic timing, at rest at both ends."""
-    return quintic_segment(t0, t0 + t_move, p0, p1)
 
 
 def path_error(points, p0, p1) -> np.ndarray:
@@ -198,7 +194,7 @@ def _line():
     """The figures' straight line: ``(params, p0, p1, path)``, p0 and p1 in the arm's plane."""
     params = make_plant("two_link_arm")[1].params
     p0, p1 = _start_and_end(params)
-    return params, p0, p1, straight_line(_world(p0), _world(p1), T_MOVE)
+    return params, p0, p1, straight_line(0.0, T_MOVE, _world(p0), _world(p1))
 
 
 def diagram_7_3(omega=None, zeta=None):
@@ -320,7 +316,7 @@ def singular_line(params, *, overreach=1.15, angle=0.3, t_move=1.5):
     q_start = np.array([angle, 0.9])
     start = two_link_position(q_start, params)
     end = overreach * reach * np.array([math.cos(angle), math.sin(angle)])
-    return straight_line(_world(start), _world(end), t_move), q_start
+    return straight_line(0.0, t_move, _world(start), _world(end)), q_start
 
 
 def singular_commands(result, params, *, damping, threshold):
