@@ -1,4 +1,4 @@
-# Measuring a logged response: crossings, extrema, damped frequency, damping ratio, overshoot, ISE.
+# Measuring a logged response: crossings, extrema, damped frequency, damping ratio, overshoot.
 """What the chapter's figures measure on a simulated response.
 
 The functions take sampled signals (times and values, as logged by a
@@ -13,7 +13,7 @@ gives crossing times and peak values accurate to far below the log period.
   of the rest position) of x = c exp(-zeta omega_n t) cos(omega_d t + phi) (7.14);
 - :func:`damping_ratio_from_extrema`: zeta from the logarithmic decrement of
   successive extrema;
-- :func:`overshoot` and :func:`integral_squared_error`.
+- :func:`overshoot`: the largest excursion past a step's target.
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ __all__ = [
     "damped_frequency",
     "damping_ratio_from_extrema",
     "extrema",
-    "integral_squared_error",
     "interpolate_cubic",
     "overshoot",
 ]
@@ -178,12 +177,3 @@ def overshoot(y, start: float, target: float) -> float:
         raise ValueError("target must differ from start")
     return max(0.0, float(np.max((y - target) / step)))
 
-
-def integral_squared_error(t, e) -> float:
-    """ISE = integral of e(t)^2 dt by the trapezoidal rule."""
-    t = np.asarray(t, dtype=float)
-    e = np.asarray(e, dtype=float)
-    if t.shape != e.shape or t.ndim != 1:
-        raise ValueError(f"t and e must be 1-D arrays of the same length, got {t.shape} and {e.shape}")
-    sq = e * e
-    return float(np.sum(0.5 * (sq[1:] + sq[:-1]) * np.diff(t)))
