@@ -58,7 +58,16 @@ def _local_cubic(t, y, i):
 
 
 def interpolate_cubic(t, y, tq) -> np.ndarray:
-    """Values of ``y`` at times ``tq`` from the cubic through the four nearest samples."""
+    """Values of ``y`` at times ``tq`` from the cubic through the four nearest samples.
+
+    Args:
+        t: Sample times [s], strictly increasing (at least 4).
+        y: Samples.
+        tq: Query times [s], a scalar or an array.
+
+    Returns:
+        The interpolated values, one per query time.
+    """
     t, y = _series(t, y)
     tq = np.atleast_1d(np.asarray(tq, dtype=float))
     out = np.empty_like(tq)
@@ -170,7 +179,20 @@ def damping_ratio_from_extrema(values, rest: float = 0.0) -> float:
 
 
 def overshoot(y, start: float, target: float) -> float:
-    """Largest excursion past ``target``, as a fraction of the step target - start."""
+    """Largest excursion past ``target``, as a fraction of the step target - start.
+
+    Args:
+        y: The response's samples.
+        start: The value the step starts from.
+        target: The value it goes to.
+
+    Returns:
+        max((y - target) / (target - start)), or 0 if y never passes the target.
+
+    Example::
+
+        overshoot([0.0, 0.8, 1.2, 0.95, 1.0], 0.0, 1.0)  # 0.2
+    """
     y = np.asarray(y, dtype=float)
     step = float(target) - float(start)
     if step == 0.0:

@@ -41,7 +41,17 @@ __all__ = ["build_computed_torque_loop", "build_independent_pd_loop", "joint_lab
 
 
 def joint_labels(n: int, prefix: str, suffix: str = "") -> tuple[str, ...]:
-    """("q1", "q2", ...) style column labels."""
+    """Column labels ``prefix`` 1 ``suffix``, ..., ``prefix`` n ``suffix``.
+
+    Args:
+        n: Number of labels.
+        prefix: Text before the joint's number (e.g. "q").
+        suffix: Text after it (e.g. "dot").
+
+    Example::
+
+        joint_labels(2, "q", "dot")  # ("q1dot", "q2dot")
+    """
     return tuple(f"{prefix}{i + 1}{suffix}" for i in range(n))
 
 

@@ -32,7 +32,13 @@ __all__ = ["ControlLoop", "LoopBuilder", "Signal", "SimulationDiverged", "Simula
 
 @dataclass(frozen=True)
 class Signal:
-    """One logged signal: sample times and values, one column per label."""
+    """One logged signal: sample times and values, one column per label.
+
+    Args:
+        time: Sample times [s], shape (num_samples,).
+        values: Samples, shape (num_samples, num_columns).
+        labels: One name per column.
+    """
 
     time: np.ndarray
     values: np.ndarray  # shape (num_samples, num_columns)
@@ -53,12 +59,24 @@ class Signal:
 
     @property
     def final(self) -> np.ndarray:
+        """The last sample (a copy)."""
         return self.values[-1].copy()
 
 
 @dataclass
 class SimulationResult:
-    """Named signals of one simulation run."""
+    """Named signals of one simulation run.
+
+    Args:
+        signals: ``{name: Signal}``, as :meth:`LoopBuilder.log` named them.
+        final_time: The time the run ended at [s].
+
+    Example::
+
+        result = loop.simulate(2.0, positions=[0.0])
+        result["state"]["x"]          # one column of one signal
+        result.save_npz("out/run")    # and SimulationResult.load_npz("out/run.npz")
+    """
 
     signals: dict[str, Signal] = field(default_factory=dict)
     final_time: float = 0.0
@@ -74,6 +92,7 @@ class SimulationResult:
 
     @property
     def names(self) -> list[str]:
+        """The signals' names."""
         return list(self.signals)
 
     def save_npz(self, path) -> Path:
@@ -131,7 +150,8 @@ class SimulationResult:
 class SimulationDiverged(RuntimeError):
     """A simulation left the finite range or passed its divergence limit.
 
-    Attributes:
+    Args:
+        message: What diverged, when (the exception's text).
         time: Simulation time [s] at which the divergence was detected.
         signal: Name of the offending signal.
         value: Its value then.
@@ -148,6 +168,16 @@ class LoopBuilder:
 
     Args:
         name: The Diagram's name (shown at the top of its Graphviz picture).
+
+    Example::
+
+        loop = LoopBuilder("PD on a slide")
+        plant = loop.add("plant", make_plant("prismatic_1dof")[0])
+        pd = loop.add("PD", PDController(16.0, 8.0, num_dofs=1))
+        loop.connect(plant.get_state_output_port(), pd.get_input_port_estimated_state())
+        ...
+        loop.log("state", plant.get_state_output_port(), ("x", "xdot"))
+        result = loop.build(plant).simulate(2.0, positions=[0.1])
     """
 
     def __init__(self, name: str):
@@ -162,6 +192,7 @@ class LoopBuilder:
         return self.builder.AddNamedSystem(name, system)
 
     def connect(self, src, dst):
+        """Connects output port ``src`` to input port ``dst``."""
         self.builder.Connect(src, dst)
 
     def log(self, name: str, port, labels=None, *, publish_period: float | None = None):
@@ -203,7 +234,14 @@ class LoopBuilder:
 
 @dataclass
 class ControlLoop:
-    """A built closed-loop Diagram, its simulated plant and its logs."""
+    """A built closed-loop Diagram, its simulated plant and its logs (made by :meth:`LoopBuilder.build`).
+
+    Args:
+        diagram: The built Diagram.
+        plant: Its MultibodyPlant, whose state is set and watched.
+        logs: ``{name: (VectorLogSink, labels)}``.
+        info: What the builder kept beside the diagram (gains, predictions).
+    """
 
     diagram: object
     plant: object

@@ -71,7 +71,14 @@ def export_figure_diagram(figure, path, *, fmt: str | None = None, max_depth: in
 
 
 def figure_picture(figure, fmt: str, *, max_depth: int | None = 1, **options) -> bytes:
-    """The picture of ``figure``'s Diagram as bytes: DOT text (UTF-8), SVG or PNG."""
+    """The picture of ``figure``'s Diagram as bytes: DOT text (UTF-8), SVG or PNG.
+
+    Args:
+        figure: A :class:`~drake_manip.figures.Figure`.
+        fmt: "dot", "svg" or "png".
+        max_depth: Levels of nested Diagrams drawn open (None: all).
+        **options: The figure's options (omega, zeta, ...), as :func:`figure_diagram` takes them.
+    """
     if fmt not in ("dot", "svg", "png"):
         raise ValueError(f"fmt must be 'dot', 'svg' or 'png', got {fmt!r}")
     dot = diagram_dot(figure_diagram(figure, **options), max_depth=max_depth)

@@ -211,7 +211,13 @@ def _overview(summaries) -> str:
 
 def gallery_html(out_dir, *, names=None,
                  title: str = "Manipulator Control (CS223A chapter 7) in Drake") -> str:
-    """The gallery page for the figures under ``out_dir`` (see :func:`load_summaries`)."""
+    """The gallery page (HTML) for the figures under ``out_dir``.
+
+    Args:
+        out_dir: The directory the figures were written to (see :func:`load_summaries`).
+        names: The figures to show, in order (default: every figure found).
+        title: The page's title.
+    """
     from .._version import __version__
 
     out = Path(out_dir)

@@ -45,7 +45,15 @@ def _has_subsystem(diagram, name: str) -> bool:
 
 
 def render_dot(dot: str, fmt: str) -> bytes:
-    """Renders DOT text to ``fmt`` ("svg" or "png") with pygraphviz."""
+    """Renders DOT text with pygraphviz's ``dot``.
+
+    Args:
+        dot: Graphviz DOT text (e.g. from :func:`diagram_dot`).
+        fmt: "svg" or "png".
+
+    Returns:
+        The picture's bytes.
+    """
     if fmt not in ("svg", "png"):
         raise ValueError(f"fmt must be 'svg' or 'png', got {fmt!r}")
     import pygraphviz  # heavy; only when a picture is wanted

@@ -20,13 +20,29 @@ time_label = "time t [s]"
 
 
 def plot_simulated(ax, t, y, label, **style):
-    """Draws a simulated signal (solid) and returns its line."""
+    """Draws a simulated signal (solid) and returns its line.
+
+    Args:
+        ax: The matplotlib Axes.
+        t: Sample times [s].
+        y: Values, one per time.
+        label: The legend's text.
+        **style: Matplotlib line options.
+    """
     (line,) = ax.plot(np.asarray(t), np.asarray(y), linewidth=1.8, label=label, **style)
     return line
 
 
 def plot_prediction(ax, t, y, label="prediction", **style):
-    """Draws a prediction (dashed black unless ``style`` says otherwise) and returns its line."""
+    """Draws a prediction (dashed black unless ``style`` says otherwise) and returns its line.
+
+    Args:
+        ax: The matplotlib Axes.
+        t: Times [s].
+        y: Predicted values, one per time.
+        label: The legend's text.
+        **style: Matplotlib line options over :data:`PREDICTED_STYLE`.
+    """
     merged = dict(PREDICTED_STYLE)
     merged.update(style)
     (line,) = ax.plot(np.asarray(t), np.asarray(y), label=label, **merged)
@@ -34,7 +50,16 @@ def plot_prediction(ax, t, y, label="prediction", **style):
 
 
 def finish_axes(ax, ylabel, xlabel=time_label, *, legend=True, title=None, **legend_options):
-    """Labels, grid and legend."""
+    """Labels, grid and legend.
+
+    Args:
+        ax: The matplotlib Axes.
+        ylabel: The y axis' label.
+        xlabel: The x axis' label (default: time [s]).
+        legend: Draw the legend.
+        title: The axes' title, if any.
+        **legend_options: Options of ``ax.legend`` (fontsize, loc, ...).
+    """
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
