@@ -1,6 +1,7 @@
 # Small plants built in code for the unit tests: a mass on a slide, two revolute joints.
 """Plants the unit tests build without a model file, so that each test file does not build its own,
-and the two-link arm's dynamics (7.53) derived by hand, the independent answer the tests compare with.
+and the two-link arm's kinematics and dynamics (7.53) derived by hand, the independent answer the
+tests compare with.
 
 Each function takes an unfinalized MultibodyPlant (standalone or already added to a builder),
 adds the bodies, joints and actuators, finalizes it and returns it.
@@ -11,7 +12,8 @@ import math
 import numpy as np
 from pydrake.multibody.tree import PrismaticJoint, RevoluteJoint, SpatialInertia, UnitInertia
 
-__all__ = ["STANDARD_GRAVITY", "add_prismatic_mass", "add_two_revolute", "two_link_hand_terms"]
+__all__ = ["STANDARD_GRAVITY", "add_prismatic_mass", "add_two_revolute", "two_link_hand_terms",
+           "two_link_points", "two_link_tip", "two_link_tip_jacobian", "two_link_tip_jacobian_dot"]
 
 STANDARD_GRAVITY = 9.81  # m/s^2, MultibodyPlant's default
 
@@ -58,3 +60,31 @@ def two_link_hand_terms(q, w, m1, m2, l1=1.0, l2=1.0, vertical=True):
     else:
         g = np.zeros(2)
     return M, v, g
+
+
+def two_link_points(q, l1=1.0, l2=1.0):
+    """The elbow's and the tip's (x, z) in the arm's plane, q measured from the horizontal."""
+    q12 = q[0] + q[1]
+    p1 = np.array([l1 * math.cos(q[0]), l1 * math.sin(q[0])])
+    return p1, p1 + np.array([l2 * math.cos(q12), l2 * math.sin(q12)])
+
+
+def two_link_tip(q, l1=1.0, l2=1.0):
+    """The tip's (x, z): (l1 c1 + l2 c12, l1 s1 + l2 s12)."""
+    return two_link_points(q, l1, l2)[1]
+
+
+def two_link_tip_jacobian(q, l1=1.0, l2=1.0):
+    """d(x, z)/dq of the tip."""
+    s1, c1 = math.sin(q[0]), math.cos(q[0])
+    s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
+    return np.array([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]])
+
+
+def two_link_tip_jacobian_dot(q, w, l1=1.0, l2=1.0):
+    """dJ/dt of the tip's Jacobian at joint velocities w."""
+    s1, c1 = math.sin(q[0]), math.cos(q[0])
+    s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
+    w12 = w[0] + w[1]
+    return np.array([[-l1 * c1 * w[0] - l2 * c12 * w12, -l2 * c12 * w12],
+                     [-l1 * s1 * w[0] - l2 * s12 * w12, -l2 * s12 * w12]])

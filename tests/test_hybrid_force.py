@@ -26,20 +26,13 @@ from drake_manip.control.hybrid_force import (ForceServo, HybridForceMotionContr
 from drake_manip.robots.models import add_model, make_plant
 from drake_manip.robots.scenes import ContactParams, add_tool, add_wall, make_wall_scene
 from drake_manip.design.two_link import two_link_terms
+from plants import two_link_tip_jacobian as jacobian, two_link_tip_jacobian_dot
 
 WALL_TASK = HybridTask.surface(normal=[1.0, 0.0, 0.0], tangents=[[0.0, 0.0, 1.0]])
 
 
-def jacobian(q):  # d(x, z)/dq of the vertical two-link arm, rows (x, z)
-    s1, c1, s12, c12 = np.sin(q[0]), np.cos(q[0]), np.sin(q[0] + q[1]), np.cos(q[0] + q[1])
-    return np.array([[-s1 - s12, -s12], [c1 + c12, c12]])
-
-
 def jacobian_dot_v(q, w):
-    c1, c12 = np.cos(q[0]), np.cos(q[0] + q[1])
-    s1, s12 = np.sin(q[0]), np.sin(q[0] + q[1])
-    w1, w12 = w[0], w[0] + w[1]
-    return np.array([-c1 * w1**2 - c12 * w12**2, -s1 * w1**2 - s12 * w12**2])
+    return two_link_tip_jacobian_dot(q, w) @ w
 
 
 # ----------------------------------------------------------------------------- the selection

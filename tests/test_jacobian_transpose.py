@@ -17,25 +17,12 @@ from drake_manip.control.jacobian_transpose import JacobianTransposeController
 from drake_manip.robots.models import make_control_model, make_plant
 from drake_manip.loops.simulation import LoopBuilder
 from drake_manip.control.task_space import OperationalTask
+from plants import two_link_points as fk, two_link_tip_jacobian as jacobian
 
 G0 = 9.81
 M1, M2 = 2.0, 1.0
 PLANE_TASK = OperationalTask(axes=("x", "z"))
 IDENTITY_POSE = np.array([1.0, 0.0, 0.0, 0.0])
-
-
-def fk(q):
-    """Point-mass positions (x, z) of the vertical two-link arm."""
-    q1, q12 = q[0], q[0] + q[1]
-    p1 = np.array([math.cos(q1), math.sin(q1)])
-    return p1, p1 + np.array([math.cos(q12), math.sin(q12)])
-
-
-def jacobian(q):
-    """d p2 / dq in (x, z)."""
-    s1, c1 = math.sin(q[0]), math.cos(q[0])
-    s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-    return np.array([[-s1 - s12, -s12], [c1 + c12, c12]])
 
 
 def energies(q, v, goal, kp):

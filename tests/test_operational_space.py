@@ -29,41 +29,18 @@ from drake_manip.control.operational_space import (
 from drake_manip.loops.simulation import LoopBuilder
 from drake_manip.control.task_space import OperationalTask, TaskKinematics, TaskSpaceServo
 from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle, straight_line
+from plants import (two_link_hand_terms, two_link_tip as fk, two_link_tip_jacobian as jacobian,
+                    two_link_tip_jacobian_dot as jacobian_dot)
 
-G0 = 9.81
 M1, M2 = 2.0, 1.0
 PLANE = OperationalTask(axes=("x", "z"))
 IDENTITY = np.array([1.0, 0.0, 0.0, 0.0])
 
 
 # ----------------------------------------------------------------------------- closed forms
-def fk(q):
-    q12 = q[0] + q[1]
-    return np.array([math.cos(q[0]) + math.cos(q12), math.sin(q[0]) + math.sin(q12)])
-
-
-def jacobian(q):
-    s1, c1 = math.sin(q[0]), math.cos(q[0])
-    s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-    return np.array([[-s1 - s12, -s12], [c1 + c12, c12]])
-
-
-def jacobian_dot(q, w):
-    s1, c1 = math.sin(q[0]), math.cos(q[0])
-    s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-    w12 = w[0] + w[1]
-    return np.array([[-c1 * w[0] - c12 * w12, -c12 * w12], [-s1 * w[0] - s12 * w12, -s12 * w12]])
-
-
 def dynamics(q, w):
     """M, v (Coriolis and centrifugal), g of 7.53 for the vertical arm."""
-    c2, s2 = math.cos(q[1]), math.sin(q[1])
-    M = np.array([[M1 + M2 * (2 + 2 * c2), M2 * (1 + c2)], [M2 * (1 + c2), M2]])
-    h = M2 * s2
-    v = np.array([-2 * h * w[0] * w[1] - h * w[1] ** 2, h * w[0] ** 2])
-    g = G0 * np.array([(M1 + M2) * math.cos(q[0]) + M2 * math.cos(q[0] + q[1]),
-                       M2 * math.cos(q[0] + q[1])])
-    return M, v, g
+    return two_link_hand_terms(q, w, M1, M2)
 
 
 def closed_form_error(t, e0, de0, kp, kv):

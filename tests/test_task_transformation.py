@@ -21,6 +21,7 @@ from drake_manip.figures.task_space_commands import (
     singular_line,
 )
 from drake_manip.loops import straight_line
+from plants import two_link_tip, two_link_tip_jacobian
 from drake_manip.robots.models import END_EFFECTOR_FRAME, make_plant
 from drake_manip.control.task_transformation import (
     InverseKinematicsTransformation,
@@ -34,13 +35,11 @@ L1 = L2 = 1.0
 
 
 def f(q):
-    return np.array([L1 * math.cos(q[0]) + L2 * math.cos(q[0] + q[1]),
-                     L1 * math.sin(q[0]) + L2 * math.sin(q[0] + q[1])])
+    return two_link_tip(q, L1, L2)
 
 
 def jacobian(q):
-    s1, c1, s12, c12 = math.sin(q[0]), math.cos(q[0]), math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-    return np.array([[-L1 * s1 - L2 * s12, -L2 * s12], [L1 * c1 + L2 * c12, L2 * c12]])
+    return two_link_tip_jacobian(q, L1, L2)
 
 
 def test_forward_kinematics_closed_form_matches_the_plant():
