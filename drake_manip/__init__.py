@@ -14,6 +14,16 @@ those before it: :mod:`~drake_manip.design` (gain design, numpy only),
 (closed loops and their simulation), :mod:`~drake_manip.analysis`,
 :mod:`~drake_manip.output` (pictures, plots, replays) and
 :mod:`~drake_manip.figures` (the chapter's figures).
+
+Example::
+
+    from drake_manip import build_one_dof_loop, get_figure, physical_gains
+
+    kp, kv = physical_gains(mass=2.0, omega=4.0, zeta=0.5)    # (7.25, 7.26): 32 N/m, 8 N s/m
+    loop = build_one_dof_loop(controller="pd", plant_params=dict(mass=2.0), kp=kp, kv=kv,
+                              desired=1.0)
+    result = loop.simulate(6.0, positions=[0.0])              # result["state"]["x"]
+    run = get_figure("fig7_09").run()                         # Fig 7.9 against (7.22)
 """
 
 from ._version import __version__
@@ -25,10 +35,13 @@ from .control import (ComputedTorqueController, CooperatingArm, CooperativeContr
                       OperationalSpaceDecoupling, OperationalTask, PDController,
                       ResolvedMotionRateTransformation, TaskKinematics, TaskSpaceServo,
                       UnitMassServo, independent_joint_gains, servo_gains)
+from .design import (analyze_second_order, check_gain_limits, effective_inertia, geared_gains,
+                     max_admissible_omega, physical_gains, unit_mass_gains)
+from .figures import all_figures, get_figure
 from .loops import (ControlLoop, DesiredTrajectorySource, LoopBuilder, Signal,
                     SimulationDiverged, SimulationResult, TaskTrajectorySource,
-                    build_one_dof_loop, connect_actuation, connect_applied_forces, cubic_segment,
-                    quintic_segment, set_point, via_points)
+                    build_one_dof_loop, circle, connect_actuation, connect_applied_forces,
+                    cubic_segment, quintic_segment, set_point, straight_line, via_points)
 from .output import diagram_dot, save_diagram
 from .robots import (Constant, ContactForceSensor, DisturbanceSource, FrictionModel,
                      GearReduction, JointFriction, Noise, Sinusoid, Step, WristForceSensor,
@@ -78,18 +91,29 @@ __all__ = [
     "WristForceSensor",
     "add_model_to_builder",
     "add_user_robot",
+    "all_figures",
+    "analyze_second_order",
     "build_one_dof_loop",
+    "check_gain_limits",
+    "circle",
     "connect_actuation",
     "connect_applied_forces",
     "cubic_segment",
     "diagram_dot",
+    "effective_inertia",
+    "geared_gains",
+    "get_figure",
     "independent_joint_gains",
     "make_control_model",
     "make_plant",
     "make_user_plant",
+    "max_admissible_omega",
+    "physical_gains",
     "quintic_segment",
     "save_diagram",
     "servo_gains",
     "set_point",
+    "straight_line",
+    "unit_mass_gains",
     "via_points",
 ]

@@ -11,6 +11,8 @@ never registered globally: tests put it into the registry with ``monkeypatch``.
 
 from __future__ import annotations
 
+from pydrake.systems.framework import Diagram
+
 from drake_manip import (DesiredTrajectorySource, LoopBuilder, MassFrictionCompensation,
                          UnitMassServo, connect_actuation, set_point)
 from drake_manip.figures import Comparison, Figure, FigureRun
@@ -83,4 +85,21 @@ def pd_goal_figure(name="test_pd_goal", number="7.9", *, title="Test: PD goal co
                   options=("omega", "zeta", "period"), default_duration=default_duration)
 
 
-__all__ = ["BLOCKS", "GOAL", "MASS", "build_pd_goal", "pd_goal_figure", "predicted_position"]
+__all__ = ["BLOCKS", "GOAL", "MASS", "build_pd_goal", "leaf_system_names", "pd_goal_figure", "predicted_position",
+           "subsystem_names"]
+
+
+def subsystem_names(diagram) -> list[str]:
+    """Names of the systems directly inside ``diagram`` (its blocks at depth 1)."""
+    return [s.get_name() for s in diagram.GetSystems()]
+
+
+def leaf_system_names(diagram) -> list[str]:
+    """Names of every leaf system inside ``diagram``, at any depth of nesting."""
+    names = []
+    for system in diagram.GetSystems():
+        if isinstance(system, Diagram):
+            names.extend(leaf_system_names(system))
+        else:
+            names.append(system.get_name())
+    return names

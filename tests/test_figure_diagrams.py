@@ -15,7 +15,8 @@ import pytest
 from pydrake.systems.framework import Diagram
 
 from drake_manip import figures as registry
-from drake_manip.output.export import figure_diagram, leaf_system_names
+from drake_manip.output.export import figure_diagram
+from figure_fixtures import leaf_system_names
 from drake_manip.loops.simulation import ControlLoop
 
 FIGURES = registry.all_figures()

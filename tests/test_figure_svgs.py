@@ -8,10 +8,9 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain
 
 from drake_manip import figures as registry
 from drake_manip.figures import Figure
-from drake_manip.output.export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram,
-                                leaf_system_names, subsystem_names)
+from drake_manip.output.export import PREVIEW_DURATION, export_figure_diagram, figure_diagram
 from drake_manip.output.graphviz import diagram_dot, render_dot
-from figure_fixtures import BLOCKS, build_pd_goal, pd_goal_figure
+from figure_fixtures import BLOCKS, build_pd_goal, leaf_system_names, pd_goal_figure, subsystem_names
 
 FIGURES = registry.all_figures()
 

@@ -5,11 +5,11 @@ LoopBuilder and SimulationResult, the 1-DOF and joint-space loop builders, joint
 trajectories, and the wiring of controllers to a plant.
 """
 
-from .joint_loops import (build_computed_torque_loop, build_independent_pd_loop, joint_labels)
+from .joint_loops import (build_computed_torque_loop, build_independent_pd_loop)
 from .one_dof import (CONTROLLERS, ONE_DOF_MODELS, build_one_dof_loop, controlled_inertia)
 from .simulation import (ControlLoop, LoopBuilder, Signal, SimulationDiverged, SimulationResult)
 from .task_trajectories import (TaskTrajectorySource, TaskTrajectorySource_, circle, straight_line)
 from .trajectories import (DesiredTrajectorySource, DesiredTrajectorySource_, cubic_segment, quintic_segment, set_point, via_points)
 from .wiring import (connect_actuation, connect_applied_forces)
 
-__all__ = ['CONTROLLERS', 'ControlLoop', 'DesiredTrajectorySource', 'DesiredTrajectorySource_', 'LoopBuilder', 'ONE_DOF_MODELS', 'Signal', 'SimulationDiverged', 'SimulationResult', 'TaskTrajectorySource', 'TaskTrajectorySource_', 'build_computed_torque_loop', 'build_independent_pd_loop', 'build_one_dof_loop', 'circle', 'connect_actuation', 'connect_applied_forces', 'controlled_inertia', 'cubic_segment', 'joint_labels', 'quintic_segment', 'set_point', 'straight_line', 'via_points']
+__all__ = ['CONTROLLERS', 'ControlLoop', 'DesiredTrajectorySource', 'DesiredTrajectorySource_', 'LoopBuilder', 'ONE_DOF_MODELS', 'Signal', 'SimulationDiverged', 'SimulationResult', 'TaskTrajectorySource', 'TaskTrajectorySource_', 'build_computed_torque_loop', 'build_independent_pd_loop', 'build_one_dof_loop', 'circle', 'connect_actuation', 'connect_applied_forces', 'controlled_inertia', 'cubic_segment', 'quintic_segment', 'set_point', 'straight_line', 'via_points']

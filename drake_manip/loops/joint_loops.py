@@ -37,7 +37,7 @@ from .simulation import ControlLoop, LoopBuilder
 from .trajectories import DesiredTrajectorySource, set_point
 from .wiring import connect_actuation
 
-__all__ = ["build_computed_torque_loop", "build_independent_pd_loop", "joint_labels"]
+__all__ = ["build_computed_torque_loop", "build_independent_pd_loop"]
 
 
 def joint_labels(n: int, prefix: str, suffix: str = "") -> tuple[str, ...]:

@@ -6,7 +6,7 @@
 duration: through the figure's ``diagram(**options)`` when it has one, else from
 a run of :data:`PREVIEW_DURATION` seconds.  :func:`export_figure_diagram`
 writes it as DOT, SVG or PNG with :mod:`drake_manip.output.graphviz`, and
-:func:`leaf_system_names` lists the blocks a picture of it must show.
+:func:`figure_picture` returns the picture's bytes.
 """
 
 from __future__ import annotations
@@ -15,8 +15,7 @@ from pathlib import Path
 
 from .graphviz import diagram_dot, render_dot
 
-__all__ = ["PREVIEW_DURATION", "export_figure_diagram", "figure_diagram", "figure_picture",
-           "leaf_system_names", "subsystem_names"]
+__all__ = ["PREVIEW_DURATION", "export_figure_diagram", "figure_diagram", "figure_picture"]
 
 PREVIEW_DURATION = 0.01
 """Simulated time [s] of the run that yields a figure's Diagram when it has no ``build``."""
@@ -83,21 +82,3 @@ def figure_picture(figure, fmt: str, *, max_depth: int | None = 1, **options) ->
         raise ValueError(f"fmt must be 'dot', 'svg' or 'png', got {fmt!r}")
     dot = diagram_dot(figure_diagram(figure, **options), max_depth=max_depth)
     return dot.encode() if fmt == "dot" else render_dot(dot, fmt)
-
-
-def subsystem_names(diagram) -> list[str]:
-    """Names of the systems directly inside ``diagram`` (its blocks at depth 1)."""
-    return [s.get_name() for s in diagram.GetSystems()]
-
-
-def leaf_system_names(diagram) -> list[str]:
-    """Names of every leaf system inside ``diagram``, at any depth of nesting."""
-    from pydrake.systems.framework import Diagram
-
-    names = []
-    for system in diagram.GetSystems():
-        if isinstance(system, Diagram):
-            names.extend(leaf_system_names(system))
-        else:
-            names.append(system.get_name())
-    return names
