@@ -26,9 +26,60 @@ for _module in (cpp_template, scalar_conversion):
         _module._get_module_from_stack = _module_from_stack
 
 
-# Test ids ("file::test", without parameters) of the tests that take seconds each: whole-figure
-# runs and long closed-loop simulations. A test of a listed file that is not there fails collection.
-SLOW = frozenset()
+# "file::test" (parameters left out) of the tests that take seconds each: whole-figure runs, long
+# closed-loop simulations, subprocesses and notebooks; and "file::fixture" of the module fixtures
+# that simulate for seconds: every test using one is slow. A name that is not in its file fails
+# collection.
+SLOW = frozenset([
+    "test_actuation.py::test_motor_damping_is_reflected_as_eta_squared_b_m",
+    "test_cli.py::test_python_dash_m_and_the_console_script",
+    "test_diagram_scripts.py::test_a_script_runs_its_figure",
+    "test_energy.py::test_pd_without_gravity_compensation_rests_where_kp_balances_gravity",
+    "test_energy.py::test_total_energy_never_increases_under_pd",
+    "test_fig_disturbance.py::test_disturbance_is_its_own_signal_not_the_actuation",
+    "test_fig_disturbance.py::test_figure_runs_agree_and_name_their_blocks",
+    "test_fig_disturbance.py::test_pd_steady_state_error_is_f_dist_over_kp",
+    "test_fig_disturbance.py::test_physical_pd_rests_at_x_d_plus_f_dist_over_kp",
+    "test_fig_disturbance.py::test_pid_steady_state_error_is_zero",
+    "test_fig_independent_pd.py::test_figure_predictions_agree_and_files_are_written",
+    "test_fig_joint_space.py::test_figure_predictions_agree_and_files_are_written",
+    "test_fig_limits.py::test_flexible_link_rings_near_the_resonance_but_not_below",
+    "test_fig_limits.py::test_limit_figures_agree_and_name_their_blocks",
+    "test_fig_nonlinear.py::test_figure_run_agrees_and_names_its_blocks",
+    "test_fig_nonlinear.py::test_friction_compensated_mass_behaves_as_the_unit_mass",
+    "test_fig_nonlinear.py::test_without_beta_the_loop_follows_733_not_the_unit_mass",
+    "test_fig_passive.py::test_figure_run_agrees_and_writes_its_files",
+    "test_fig_pd.py::test_figure_run_agrees",
+    "test_fig_pd.py::test_pd_response_equals_closed_form_722",
+    "test_fig_task_space.py::test_figure_predictions_agree_and_files_are_written",
+    "test_fig_tracking.py::test_initial_error_decays_as_737",
+    "test_fig_tracking.py::test_mass_error_and_missing_friction_match_765",
+    "test_fig_tracking.py::test_perfect_model_tracks_with_zero_error",
+    "test_figure_diagrams.py::test_the_diagram_names_the_systems_of_the_run_diagram",
+    "test_figure_registry.py::test_run_figure_writes_its_files",
+    "test_friction.py::test_viscous_friction_decays_velocity_exponentially",
+    "test_gains.py::test_gain_design_round_trip",
+    "test_gains.py::test_pid_is_stable_agrees_with_roots",
+    "test_hybrid_force.py::test_sensors_read_the_static_push",
+    "test_jacobian_transpose.py::test_seven_dof_energy_never_increases",
+    "test_jacobian_transpose.py::test_two_link_energy_decreases_by_the_dissipated_power",
+    "test_notebooks.py::test_the_notebook_runs",
+    "test_operational_space.py::test_each_task_axis_follows_its_own_error_dynamics",
+    "test_operational_space.py::test_end_effector_moves_on_a_straight_line",
+    "test_operational_space.py::test_posture_target_leaves_the_task_error_unchanged",
+    "test_operational_space.py::test_torques_stay_bounded_through_a_singularity",
+    "test_readme.py::test_the_python_blocks_run",
+    "test_task_transformation.py::test_damped_resolved_rate_stays_bounded_into_the_singularity",
+])
+SLOW_FIXTURES = frozenset([
+    "test_benchmarks.py::tiny_run",
+    "test_cooperative.py::regulation",
+    "test_fig_force_and_cooperation.py::written",
+    "test_fig_operational_space.py::written",
+    "test_gallery.py::out",
+    "test_hybrid_force.py::slides",
+    "test_task_transformation.py::straight_runs",
+])
 
 
 def pytest_collection_modifyitems(config, items):
@@ -36,10 +87,13 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         file = item.nodeid.split("::", 1)[0].rsplit("/", 1)[-1]
         modules[file] = getattr(item, "module", None)
-        if f"{file}::{getattr(item, 'originalname', item.name)}" in SLOW:
+        name = getattr(item, "originalname", item.name)
+        fixtures = {f"{file}::{f}" for f in getattr(item, "fixturenames", ())}
+        if f"{file}::{name}" in SLOW or fixtures & SLOW_FIXTURES:
             item.add_marker(pytest.mark.slow)
-    stale = sorted(test_id for test_id in SLOW
-                   if (file_test := test_id.split("::", 1))[0] in modules
-                   and not hasattr(modules[file_test[0]], file_test[1]))
+    stale = sorted(test_id for test_id in SLOW | SLOW_FIXTURES
+                   if (file_name := test_id.split("::", 1))[0] in modules
+                   and not hasattr(modules[file_name[0]], file_name[1]))
     if stale:
-        raise pytest.UsageError("tests/conftest.py SLOW names tests that do not exist: " + ", ".join(stale))
+        raise pytest.UsageError("tests/conftest.py names tests or fixtures that do not exist: "
+                                + ", ".join(stale))
