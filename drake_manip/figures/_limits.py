@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..design import analyze_second_order
 from ..loops import SimulationDiverged
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ._options import zeta_option
@@ -38,9 +39,15 @@ def simulate_to_divergence(loop, duration, **kwargs):
 
 
 
-def plot_limit(fig, runs, design, sweep, *, limit_label, variable, title, ylabel="position x [m]",
+def plot_limit(fig, runs, zeta, sweep, *, limit_label, variable, title, ylabel="position x [m]",
                 stable_up_to=None, normalized=True):
-    """The responses against the design (left) and the deviation against omega / limit (right)."""
+    """The responses against the design (7.22) with damping ratio ``zeta`` (left) and the deviation
+    against omega / limit (right)."""
+    unit = analyze_second_order(1.0, 2 * zeta, 1.0)  # the design in normalized time omega t
+
+    def design(tau):
+        return unit.response(tau, 0.0, 0.0, x_eq=GOAL)
+
     ax = fig.add_subplot(1, 2, 1)
     if normalized:  # one design curve for every omega
         tau = np.linspace(0.0, 12.0, 600)

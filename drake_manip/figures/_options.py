@@ -12,7 +12,8 @@ import numpy as np
 
 from .._checks import check_nonnegative, check_positive
 
-__all__ = ["PRECISE", "duration_or_default", "integrate_rk4", "omega_option", "zeta_option"]
+__all__ = ["PRECISE", "design_options", "duration_or_default", "integrate_rk4", "omega_option",
+           "zeta_option"]
 
 PRECISE = dict(integrator="runge_kutta5", accuracy=1e-10)
 """Keyword arguments of :meth:`ControlLoop.simulate` for the figures' runs."""
@@ -31,6 +32,19 @@ def omega_option(omega, default: float) -> float:
 def zeta_option(zeta, default: float) -> float:
     """The damping-ratio option."""
     return default if zeta is None else check_nonnegative("zeta", zeta)
+
+
+def design_options(omega_default: float, zeta_default: float):
+    """A function ``(omega, zeta) -> (omega, zeta)``: each option checked, or its default when None.
+
+    Args:
+        omega_default: The figure's closed-loop frequency [rad/s].
+        zeta_default: The figure's damping ratio.
+    """
+    def options(omega=None, zeta=None):
+        return omega_option(omega, omega_default), zeta_option(zeta, zeta_default)
+
+    return options
 
 
 def integrate_rk4(rate, x0, t_end: float, step: float, *, breaks=()):

@@ -173,9 +173,6 @@ def run(duration=None, omega=None) -> FigureRun:
     Args:
         duration: Simulated time of each run [s] (default 1.5).
         omega: The bar's closed-loop frequency [rad/s] (default 10).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega = omega_option(omega, OMEGA)

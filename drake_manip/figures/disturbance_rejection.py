@@ -31,7 +31,7 @@ from ..design.gains import (analyze_second_order, disturbance_steady_state_error
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import PRECISE, design_options, duration_or_default, integrate_rk4
 
 __all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_servo", "diagram_fig7_13",
            "diagram_fig7_14", "pid_gains", "run_fig7_13", "run_fig7_14"]
@@ -71,9 +71,7 @@ def build_pid(omega: float, zeta: float, step_time: float, *, f_dist: float = F_
         kp=kp1, kv=kv1, ki=ki1, desired=GOAL, disturbance=(Step(step_time, f_dist),))
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figures' 8 rad/s and 1."""
-    return omega_option(omega, 8.0), zeta_option(zeta, 1.0)
+_design = design_options(8.0, 1.0)  # omega [rad/s], zeta
 
 
 def _step_time_7_13(duration: float) -> float:
@@ -87,32 +85,19 @@ def _step_time_7_14(duration: float) -> float:
 
 
 def diagram_fig7_13(omega=None, zeta=None):
-    """The Diagram :func:`run_fig7_13` returns, built without simulating it.
+    """The Diagram of the loop designed for omega, its step at the default duration's time, not
+    simulated.
 
-    Args:
-        omega, zeta: As :func:`run_fig7_13`.
-
-    Returns:
-        The Diagram of the loop designed for omega, its step at the default duration's time.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run_fig7_13`.
     """
     omega, zeta = _design(omega, zeta)
     return build_servo(omega, zeta, _step_time_7_13(FIGURE_7_13.default_duration)).diagram
 
 
 def diagram_fig7_14(omega=None, zeta=None):
-    """The Diagram :func:`run_fig7_14` returns, built without simulating it.
+    """The Diagram of the PID loop, its step at the default duration's time, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run_fig7_14`.
-
-    Returns:
-        The Diagram of the PID loop, its step at the default duration's time.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run_fig7_14`.
     """
     omega, zeta = _design(omega, zeta)
     return build_pid(omega, zeta, _step_time_7_14(FIGURE_7_14.default_duration)).diagram
@@ -130,9 +115,6 @@ def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default 4 s; the step comes at min(1 s, duration / 3)).
         omega: Designed closed-loop frequency [rad/s] of the first run (default 8).
         zeta: Designed damping ratio (default 1).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration or omega, a negative zeta.
@@ -193,9 +175,6 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default 4 s; the step comes at min(0.5 s, duration / 4)).
         omega: Designed closed-loop frequency [rad/s] (default 8).
         zeta: Designed damping ratio (default 1).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration or omega, a negative zeta.

@@ -136,16 +136,10 @@ def _delayed_loop(omega: float, zeta: float):
 
 
 def diagram_sampling(zeta=None, period=None):
-    """The Diagram :func:`run_sampling` returns, built without simulating it.
+    """The Diagram of the sampled servo at the first ratio of :data:`SAMPLING_RATIOS`, not
+    simulated.
 
-    Args:
-        zeta, period: As :func:`run_sampling`.
-
-    Returns:
-        The Diagram of the sampled servo at the first ratio of :data:`SAMPLING_RATIOS`.
-
-    Raises:
-        ValueError: A non-positive period, a negative zeta.
+    ``zeta``, ``period`` as in :func:`run_sampling`.
     """
     zeta, T = zeta_or_one(zeta), _sampling_period(period)
     omega_max, _ = max_admissible_omega(sampling_period=T)
@@ -154,16 +148,10 @@ def diagram_sampling(zeta=None, period=None):
 
 
 def diagram_delay(zeta=None):
-    """The Diagram :func:`run_delay` returns, built without simulating it.
+    """The Diagram of the delayed servo at the first ratio of :data:`DELAY_RATIOS`, not
+    simulated.
 
-    Args:
-        zeta: As :func:`run_delay`.
-
-    Returns:
-        The Diagram of the delayed servo at the first ratio of :data:`DELAY_RATIOS`.
-
-    Raises:
-        ValueError: A negative zeta.
+    ``zeta`` as in :func:`run_delay`.
     """
     omega_max, _ = max_admissible_omega(delay=DELAY)
     return _delayed_loop(DELAY_RATIOS[0] * omega_max, zeta_or_one(zeta)).diagram
@@ -242,8 +230,7 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
         lambda r: np.max(np.abs(_held_poles(*unit_mass_gains(r * omega_max, zeta), T))) < 1.0, 0.01, 20.0)
 
     def plot(fig):
-        unit = analyze_second_order(1.0, 2 * zeta, 1.0)
-        plot_limit(fig, runs, lambda tau: unit.response(tau, 0.0, 0.0, x_eq=GOAL),
+        plot_limit(fig, runs, zeta,
                     (ratios, np.minimum(sweep, 10.0)),
                     limit_label=f"omega_s/5 = 1/(5T) = {omega_max:.3g} rad/s", variable="held command",
                     title=f"servo sampled every T = {T:g} s, zeta = {zeta:g}", stable_up_to=boundary)
@@ -312,8 +299,7 @@ def run_delay(duration=None, zeta=None) -> FigureRun:
         0.01, 10.0)
 
     def plot(fig):
-        unit = analyze_second_order(1.0, 2 * zeta, 1.0)
-        plot_limit(fig, runs, lambda tau: unit.response(tau, 0.0, 0.0, x_eq=GOAL),
+        plot_limit(fig, runs, zeta,
                     (ratios, np.minimum(sweep, 10.0)),
                     limit_label=f"omega_delay/3 = {omega_max:.3g} rad/s", variable="delayed command",
                     title=f"actuation delayed by {DELAY:g} s, zeta = {zeta:g}", stable_up_to=boundary)

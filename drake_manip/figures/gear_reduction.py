@@ -36,7 +36,7 @@ from ..control.pd import PDController
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.simulation import LoopBuilder
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, duration_or_default, omega_option, zeta_option
+from ._options import PRECISE, design_options, duration_or_default
 
 __all__ = ["FIGURE", "GEAR_RATIO", "build", "diagram", "run"]
 
@@ -75,9 +75,7 @@ def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 
     return loop.build(plant, kp=kp, kv=kv, effective_inertia=i_eff, effective_damping=b_eff)
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 8 rad/s and 0.5."""
-    return omega_option(omega, 8.0), zeta_option(zeta, 0.5)
+_design = design_options(8.0, 0.5)  # omega [rad/s], zeta
 
 
 def _geared_gains(omega: float, zeta: float):
@@ -91,16 +89,9 @@ def _effective_design(omega: float, zeta: float):
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of the loop with gains from I_L + eta^2 I_m (7.51, 7.52), not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of the loop with gains from I_L + eta^2 I_m (7.51, 7.52).
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return _effective_design(*_design(omega, zeta)).diagram
 

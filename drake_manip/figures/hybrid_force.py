@@ -43,6 +43,7 @@ from ..robots.models import make_plant
 from ..control.operational_space import OperationalSpaceDecoupling, operational_space_terms
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..robots.scenes import ContactParams, make_wall_scene
+from ..loops import connect_task_space_servo
 from ..loops.simulation import LoopBuilder
 from ..control.task_space import TaskKinematics, TaskSpaceServo
 from ..loops.task_trajectories import TaskTrajectorySource
@@ -119,12 +120,7 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     wrist = loop.add("wrist force sensor F_m", WristForceSensor(plant, scene.wrist))
     contact_sum = loop.add("contact results", ContactForceSensor(plant, scene.tool))
     state = plant.get_state_output_port()
-    loop.connect(state, kinematics.get_input_port_estimated_state())
-    loop.connect(state, decoupling.get_input_port_estimated_state())
-    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
-        loop.connect(source.GetOutputPort(name), servo.GetInputPort(name))
-    loop.connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
-    loop.connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
+    connect_task_space_servo(loop.builder, plant, source, kinematics, servo, decoupling)
     loop.connect(kinematics.get_output_port_V_WE(), force.get_input_port_V_WE())
     loop.connect(goal.get_output_port(), force.get_input_port_desired_force())
     loop.connect(plant.get_reaction_forces_output_port(), wrist.get_input_port_reaction_forces())
@@ -132,8 +128,6 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     loop.connect(plant.get_contact_results_output_port(), contact_sum.get_input_port_contact_results())
     loop.connect(plant.get_body_poses_output_port(), contact_sum.get_input_port_body_poses())
     loop.connect(wrist.get_output_port_F_W(), force.get_input_port_measured_force())
-    loop.connect(servo.get_output_port_commanded_acceleration(),
-                 decoupling.get_input_port_commanded_acceleration())
     loop.connect(force.get_output_port_commanded_force(), decoupling.get_input_port_desired_force())
     loop.connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
     wrench = ["mx", "my", "mz", "fx", "fy", "fz"]
@@ -188,9 +182,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default: the slide and 0.3 s at rest).
         omega: Motion servo frequency [rad/s] (default 20).
         zeta: Its damping ratio (default 1).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A duration too short to contain steady sliding, a

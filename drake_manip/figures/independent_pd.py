@@ -32,7 +32,7 @@ from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment
 from ..design.two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
-from ._options import duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import design_options, duration_or_default, integrate_rk4
 
 __all__ = ["FIGURE_7_17", "FIGURE_7_18", "coupled_poles", "design_poles", "diagram_7_17",
            "diagram_7_18", "rest_point", "run_7_17", "run_7_18"]
@@ -105,22 +105,13 @@ def _two_link_loop_7_17(omega, zeta):
         name="Fig 7.17 independent joint PD, two-link arm")
 
 
-def _design_7_17(omega, zeta):
-    """The options omega [rad/s] and zeta of Fig 7.17, checked, or 4 rad/s and 0.7."""
-    return omega_option(omega, 4.0), zeta_option(zeta, 0.7)
+_design_7_17 = design_options(4.0, 0.7)  # omega [rad/s], zeta
 
 
 def diagram_7_17(omega=None, zeta=None):
-    """The Diagram :func:`run_7_17` returns, built without simulating it.
+    """The Diagram of independent joint PD on the horizontal two-link arm, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run_7_17`.
-
-    Returns:
-        The Diagram of independent joint PD on the horizontal two-link arm.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run_7_17`.
     """
     return _two_link_loop_7_17(*_design_7_17(omega, zeta)).diagram
 
@@ -227,22 +218,13 @@ def _tracking_loop_7_18(omega, zeta):
                                      desired=trajectory, name="Fig 7.18 coupled n-DOF control")
 
 
-def _design_7_18(omega, zeta):
-    """The options omega [rad/s] and zeta of Fig 7.18, checked, or 6 rad/s and 1."""
-    return omega_option(omega, 6.0), zeta_option(zeta, 1.0)
+_design_7_18 = design_options(6.0, 1.0)  # omega [rad/s], zeta
 
 
 def diagram_7_18(omega=None, zeta=None):
-    """The Diagram :func:`run_7_18` returns, built without simulating it.
+    """The Diagram of the tracking loop whose coupling torques the figure shows, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run_7_18`.
-
-    Returns:
-        The Diagram of the tracking loop whose coupling torques the figure shows.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run_7_18`.
     """
     return _tracking_loop_7_18(*_design_7_18(omega, zeta)).diagram
 

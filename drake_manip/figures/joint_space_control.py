@@ -38,7 +38,7 @@ from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment
 from ..design.two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
-from ._options import duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import design_options, duration_or_default, integrate_rk4
 
 __all__ = ["FIGURE", "diagram", "predict_7_65", "run"]
 
@@ -83,9 +83,7 @@ def _error(result):
     return result["state"].values[:, :2] - result["desired"].values[:, :2]
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 6 rad/s and 0.7."""
-    return omega_option(omega, 6.0), zeta_option(zeta, 0.7)
+_design = design_options(6.0, 0.7)  # omega [rad/s], zeta
 
 
 def _gains(omega, zeta):
@@ -106,16 +104,9 @@ def _perfect_loop(kp, kv, trajectory):
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of computed torque with a perfect model, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of computed torque with a perfect model.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return _perfect_loop(*_gains(*_design(omega, zeta)), _trajectory()).diagram
 

@@ -23,7 +23,7 @@ from ..design.gains import analyze_second_order, unit_mass_gains
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import PRECISE, design_options, duration_or_default, integrate_rk4
 
 __all__ = ["FIGURE", "FRICTION", "build", "diagram", "run"]
 
@@ -43,22 +43,13 @@ def build(omega: float, zeta: float, *, compensate_friction: bool = True):
         friction_estimate=FRICTION if compensate_friction else None, desired=GOAL)
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 4 rad/s and 0.7."""
-    return omega_option(omega, 4.0), zeta_option(zeta, 0.7)
+_design = design_options(4.0, 0.7)  # omega [rad/s], zeta
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of the friction-compensated loop, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of the friction-compensated loop.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return build(*_design(omega, zeta)).diagram
 
@@ -70,9 +61,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default 4 s).
         omega: Designed closed-loop frequency [rad/s] (default 4).
         zeta: Designed damping ratio (default 0.7).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration or omega, a negative zeta.

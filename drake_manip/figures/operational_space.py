@@ -35,6 +35,7 @@ from ..robots.models import add_model_to_builder, make_plant
 from ..control.operational_space import OperationalSpaceController, OperationalSpaceDecoupling
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..output.replay import REPLAY_FILE, Replay
+from ..loops import connect_task_space_servo
 from ..loops.simulation import LoopBuilder
 from ..control.task_space import OperationalTask, TaskKinematics, TaskSpaceServo
 from ..loops.task_trajectories import TaskTrajectorySource, circle, straight_line
@@ -82,17 +83,9 @@ def build_two_link(omega, zeta):
                      TaskSpaceServo(PLANE_TASK, omega=omega, zeta=zeta))
     decoupling = loop.add("F = Lambda^ F' + mu^ + p^, tau = J^T F (7.83)",
                           OperationalSpaceDecoupling(model, PLANE_TASK, torque_limits=None))
-    state = plant.get_state_output_port()
-    loop.connect(state, kinematics.get_input_port_estimated_state())
-    loop.connect(state, decoupling.get_input_port_estimated_state())
-    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
-        loop.connect(source.GetOutputPort(name), servo.GetInputPort(name))
-    loop.connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
-    loop.connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
-    loop.connect(servo.get_output_port_commanded_acceleration(),
-                 decoupling.get_input_port_commanded_acceleration())
+    connect_task_space_servo(loop.builder, plant, source, kinematics, servo, decoupling)
     loop.connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
-    loop.log("state", state, ["q1", "q2", "q1dot", "q2dot"])
+    loop.log("state", plant.get_state_output_port(), ["q1", "q2", "q1dot", "q2dot"])
     loop.log("desired", source.get_output_port_X_WE_desired(),
              ["qw", "qx", "qy", "qz", "x", "y", "z"])
     loop.log("tau", decoupling.get_output_port_generalized_force(), ["tau1", "tau2"])
@@ -145,16 +138,9 @@ def _design(omega, zeta):
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of Fig 7.21 on the vertical two-link arm, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of Fig 7.21 on the vertical two-link arm.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return build_two_link(*_design(omega, zeta)).diagram
 
@@ -202,9 +188,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time of the two-link runs and the 7-DOF circle [s] (default 2).
         omega: Task-space frequency of the x axis [rad/s] (default 8; z gets 1.5 omega).
         zeta: Task-space damping ratio (default 0.5).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)

@@ -30,7 +30,7 @@ from ..analysis.measurements import (crossing_times, damped_frequency, damping_r
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, duration_or_default, omega_option, zeta_option
+from ._options import PRECISE, design_options, duration_or_default
 
 __all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "diagram", "run"]
 
@@ -63,22 +63,13 @@ def design_poles(omega: float, zeta: float) -> np.ndarray:
     return np.sort_complex(np.array([-zeta * omega + omega * root, -zeta * omega - omega * root]))
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 4 rad/s and 0.5."""
-    return omega_option(omega, 4.0), zeta_option(zeta, 0.5)
+_design = design_options(4.0, 0.5)  # omega [rad/s], zeta
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of the PD goal loop, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of the PD goal loop.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return build(*_design(omega, zeta)).diagram
 
@@ -90,9 +81,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default 6 s).
         omega: Designed closed-loop frequency [rad/s] (default 4).
         zeta: Designed damping ratio (default 0.5).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration or omega, a negative zeta.

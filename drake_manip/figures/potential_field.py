@@ -138,9 +138,6 @@ def run(duration=None) -> FigureRun:
     Args:
         duration: Simulated time of the two-link runs [s] (default 6); the
             7-DOF run lasts half as long.
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     results, comparisons, series = {}, [], {}

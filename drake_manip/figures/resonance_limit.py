@@ -76,16 +76,10 @@ def _resonance_limit(params: FlexibleJointParams):
 
 
 def diagram_resonance(zeta=None):
-    """The Diagram :func:`run_resonance` returns, built without simulating it.
+    """The Diagram of the flexible joint at the last ratio of :data:`RESONANCE_RATIOS`, not
+    simulated.
 
-    Args:
-        zeta: As :func:`run_resonance`.
-
-    Returns:
-        The Diagram of the flexible joint at the last ratio of :data:`RESONANCE_RATIOS`.
-
-    Raises:
-        ValueError: A negative zeta.
+    ``zeta`` as in :func:`run_resonance`.
     """
     _, _, omega_max = _resonance_limit(FlexibleJointParams())
     return _flexible_loop(max(RESONANCE_RATIOS) * omega_max, zeta_or_one(zeta)).diagram
@@ -99,9 +93,6 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] of each run (default 6 s; the ringing is measured on its
             second half).
         zeta: Designed damping ratio (default 1).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration, a negative zeta.
@@ -172,8 +163,7 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
         sweep.append(deviation(GOAL + y[:, 0] + y[:, 1], design))
 
     def plot(fig):
-        unit = analyze_second_order(1.0, 2 * zeta, 1.0)
-        plot_limit(fig, runs, lambda tau: unit.response(tau, 0.0, 0.0, x_eq=GOAL),
+        plot_limit(fig, runs, zeta,
                     (ratios, np.minimum(sweep, 10.0)),
                     limit_label=f"omega_res/2 = {omega_max:.3g} rad/s", variable="linear flexible model",
                     title=f"flexible joint, design on I_m + I_L = {inertia:g} kg m^2",

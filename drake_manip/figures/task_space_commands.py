@@ -198,32 +198,18 @@ def _line():
 
 
 def diagram_7_3(omega=None, zeta=None):
-    """The Diagram :func:`run_7_3` returns, built without simulating it.
+    """The Diagram of control with inverse kinematics along the straight line, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run_7_3`.
-
-    Returns:
-        The Diagram of control with inverse kinematics along the straight line.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run_7_3`.
     """
     omega, zeta = _design(omega, zeta)
     return build_task_loop("inverse_kinematics", _line()[3], omega=omega, zeta=zeta).diagram
 
 
 def diagram_7_4(omega=None, zeta=None):
-    """The Diagram :func:`run_7_4` returns, built without simulating it.
+    """The Diagram of resolved motion rate control along the straight line, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run_7_4`.
-
-    Returns:
-        The Diagram of resolved motion rate control along the straight line.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run_7_4`.
     """
     omega, zeta = _design(omega, zeta)
     return build_task_loop("resolved_rate", _line()[3], omega=omega, zeta=zeta).diagram

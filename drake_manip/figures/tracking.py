@@ -28,7 +28,7 @@ from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import PRECISE, design_options, duration_or_default, integrate_rk4
 
 __all__ = ["FIGURE", "build", "diagram", "quintic_acceleration", "run"]
 
@@ -61,22 +61,13 @@ def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bo
         feedforward=feedforward)
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 6 rad/s and 1."""
-    return omega_option(omega, 6.0), zeta_option(zeta, 1.0)
+_design = design_options(6.0, 1.0)  # omega [rad/s], zeta
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of tracking with a perfect model, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of tracking with a perfect model.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return build(*_design(omega, zeta)).diagram
 
@@ -88,9 +79,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default 4 s; the quintic ends at 2 s).
         omega: Designed closed-loop frequency [rad/s] (default 6).
         zeta: Designed damping ratio (default 1).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration or omega, a negative zeta.

@@ -6,6 +6,8 @@ chapter's diagrams feed it a disturbance (7.38) and, for the nonlinear
 systems of 7.3.1, friction; :func:`connect_applied_forces` sums them with an
 ``Adder``.  :func:`connect_actuation` takes a generalized force tau to the
 plant's ``actuation`` input u = B^+ tau, directly when B is the identity.
+:func:`connect_task_space_servo` wires the task-space servo of (7.85) between its trajectory,
+the arm's kinematics and a decoupling.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pydrake.systems.primitives import Adder, MatrixGain
 
 from ..robots.control_model import actuation_pseudoinverse
 
-__all__ = ["connect_actuation", "connect_applied_forces"]
+__all__ = ["connect_actuation", "connect_applied_forces", "connect_task_space_servo"]
 
 
 def connect_actuation(builder, plant, generalized_force_port, *, name="actuation map"):
@@ -74,3 +76,31 @@ def connect_applied_forces(builder, plant, ports, *, name="applied forces"):
         builder.Connect(p, adder.get_input_port(i))
     builder.Connect(adder.get_output_port(), target)
     return adder
+
+
+def connect_task_space_servo(builder, plant, source, kinematics, servo, decoupling):
+    """Wires the task-space servo F' = x''_d - k'_v e' - k'_p e (7.85) to a decoupling.
+
+    The plant's state goes to ``kinematics`` (x = f(q), x' = J q') and to ``decoupling``; the
+    trajectory's ``X_WE_desired``, ``V_WE_desired``, ``A_WE_desired`` and the kinematics' ``X_WE``,
+    ``V_WE`` go to ``servo``, whose commanded acceleration F' goes to ``decoupling``. The
+    decoupling's output is left to the caller.
+
+    Args:
+        builder: The DiagramBuilder holding every system.
+        plant: The simulated MultibodyPlant.
+        source: A :class:`~drake_manip.loops.TaskTrajectorySource` (or any system with its ports).
+        kinematics: A :class:`~drake_manip.control.task_space.TaskKinematics`.
+        servo: A :class:`~drake_manip.control.task_space.TaskSpaceServo`.
+        decoupling: A system with ``estimated_state`` and ``commanded_acceleration`` inputs, e.g.
+            :class:`~drake_manip.control.operational_space.OperationalSpaceDecoupling`.
+    """
+    state = plant.get_state_output_port()
+    builder.Connect(state, kinematics.get_input_port_estimated_state())
+    builder.Connect(state, decoupling.get_input_port_estimated_state())
+    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
+        builder.Connect(source.GetOutputPort(name), servo.GetInputPort(name))
+    builder.Connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
+    builder.Connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
+    builder.Connect(servo.get_output_port_commanded_acceleration(),
+                    decoupling.get_input_port_commanded_acceleration())
