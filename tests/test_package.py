@@ -62,3 +62,28 @@ def test_library_never_star_imports_pydrake_all():
     for path in PACKAGE.rglob("*.py"):
         text = path.read_text()
         assert "pydrake.all" not in text, f"{path.relative_to(PACKAGE.parent)} imports pydrake.all"
+
+
+SUBPACKAGES = sorted(name for _, name, is_package in pkgutil.walk_packages([str(PACKAGE)], "drake_manip.")
+                     if is_package)
+
+
+@pytest.mark.parametrize("name", SUBPACKAGES)
+def test_a_subpackage_exports_what_its_modules_export(name):
+    package = importlib.import_module(name)
+    assert package.__all__, f"{name} exports nothing"
+    from_modules = {attr for attr in package.__all__  # defined in the package's __init__ itself
+                    if getattr(getattr(package, attr), "__module__", None) == name}
+    for _, module_name, _ in pkgutil.iter_modules(package.__path__, f"{name}."):
+        from_modules |= set(getattr(importlib.import_module(module_name), "__all__", ()))
+    assert set(package.__all__) <= from_modules, \
+        f"{name}.__all__ names what none of its modules exports: {sorted(set(package.__all__) - from_modules)}"
+
+
+def test_the_top_level_exports_names_of_the_subpackages():
+    exported = {}
+    for name in SUBPACKAGES:
+        package = importlib.import_module(name)
+        exported.update({attr: getattr(package, attr) for attr in package.__all__})
+    loose = [n for n in drake_manip.__all__ if exported.get(n) is not getattr(drake_manip, n)]
+    assert not loose, f"top-level names that no subpackage exports: {loose}"
