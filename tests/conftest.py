@@ -43,6 +43,7 @@ SLOW = frozenset([
     "test_fig_disturbance.py::test_pid_steady_state_error_is_zero",
     "test_fig_independent_pd.py::test_figure_predictions_agree_and_files_are_written",
     "test_fig_joint_space.py::test_figure_predictions_agree_and_files_are_written",
+    "test_fig_joint_space.py::test_gear_reduction_numbers_by_hand",
     "test_fig_limits.py::test_flexible_link_rings_near_the_resonance_but_not_below",
     "test_fig_limits.py::test_limit_figures_agree_and_name_their_blocks",
     "test_fig_nonlinear.py::test_figure_run_agrees_and_names_its_blocks",
@@ -52,6 +53,7 @@ SLOW = frozenset([
     "test_fig_pd.py::test_figure_run_agrees",
     "test_fig_pd.py::test_pd_response_equals_closed_form_722",
     "test_fig_task_space.py::test_figure_predictions_agree_and_files_are_written",
+    "test_fig_tracking.py::test_figure_run_agrees_and_names_its_blocks",
     "test_fig_tracking.py::test_initial_error_decays_as_737",
     "test_fig_tracking.py::test_mass_error_and_missing_friction_match_765",
     "test_fig_tracking.py::test_perfect_model_tracks_with_zero_error",
@@ -69,6 +71,7 @@ SLOW = frozenset([
     "test_operational_space.py::test_posture_target_leaves_the_task_error_unchanged",
     "test_operational_space.py::test_torques_stay_bounded_through_a_singularity",
     "test_readme.py::test_the_python_blocks_run",
+    "test_readme.py::test_the_shell_commands_run",
     "test_task_transformation.py::test_damped_resolved_rate_stays_bounded_into_the_singularity",
 ])
 SLOW_FIXTURES = frozenset([
