@@ -19,8 +19,9 @@ from drake_manip.figures.task_space_commands import (
     path_error,
     simulate_task_loop,
     singular_line,
-    straight_line,
 )
+from drake_manip.loops import straight_line
+from plants import two_link_tip, two_link_tip_jacobian
 from drake_manip.robots.models import END_EFFECTOR_FRAME, make_plant
 from drake_manip.control.task_transformation import (
     InverseKinematicsTransformation,
@@ -34,13 +35,11 @@ L1 = L2 = 1.0
 
 
 def f(q):
-    return np.array([L1 * math.cos(q[0]) + L2 * math.cos(q[0] + q[1]),
-                     L1 * math.sin(q[0]) + L2 * math.sin(q[0] + q[1])])
+    return two_link_tip(q, L1, L2)
 
 
 def jacobian(q):
-    s1, c1, s12, c12 = math.sin(q[0]), math.cos(q[0]), math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-    return np.array([[-L1 * s1 - L2 * s12, -L2 * s12], [L1 * c1 + L2 * c12, L2 * c12]])
+    return two_link_tip_jacobian(q, L1, L2)
 
 
 def test_forward_kinematics_closed_form_matches_the_plant():
@@ -178,7 +177,7 @@ def straight_runs():
     params = make_plant("two_link_arm")[1].params
     q0 = np.array([-0.2, 1.6])
     p0, p1 = f(q0), np.array([1.5, 0.9])
-    path = straight_line([p0[0], 0.0, p0[1]], [p1[0], 0.0, p1[1]], 2.0)
+    path = straight_line(0.0, 2.0, [p0[0], 0.0, p0[1]], [p1[0], 0.0, p1[1]])
     runs = {}
     for method in METHODS:
         result, _ = simulate_task_loop(build_task_loop(method, path, q_start=q0), 2.6)
@@ -252,4 +251,4 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="sampling_period must be positive"):
         InverseKinematicsTransformation(plant, frame, sampling_period=0.0)
     with pytest.raises(ValueError, match="method must be one of"):
-        build_task_loop("jacobian_transpose", straight_line([1, 0, 0], [1, 0, 1], 1.0))
+        build_task_loop("jacobian_transpose", straight_line(0.0, 1.0, [1, 0, 0], [1, 0, 1]))

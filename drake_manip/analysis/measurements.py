@@ -1,4 +1,4 @@
-# Measuring a logged response: crossings, extrema, damped frequency, damping ratio, overshoot, ISE.
+# Measuring a logged response: crossings, extrema, damped frequency, damping ratio, overshoot.
 """What the chapter's figures measure on a simulated response.
 
 The functions take sampled signals (times and values, as logged by a
@@ -13,7 +13,7 @@ gives crossing times and peak values accurate to far below the log period.
   of the rest position) of x = c exp(-zeta omega_n t) cos(omega_d t + phi) (7.14);
 - :func:`damping_ratio_from_extrema`: zeta from the logarithmic decrement of
   successive extrema;
-- :func:`overshoot` and :func:`integral_squared_error`.
+- :func:`overshoot`: the largest excursion past a step's target.
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ __all__ = [
     "damped_frequency",
     "damping_ratio_from_extrema",
     "extrema",
-    "integral_squared_error",
     "interpolate_cubic",
     "overshoot",
 ]
@@ -59,7 +58,16 @@ def _local_cubic(t, y, i):
 
 
 def interpolate_cubic(t, y, tq) -> np.ndarray:
-    """Values of ``y`` at times ``tq`` from the cubic through the four nearest samples."""
+    """Values of ``y`` at times ``tq`` from the cubic through the four nearest samples.
+
+    Args:
+        t: Sample times [s], strictly increasing (at least 4).
+        y: Samples.
+        tq: Query times [s], a scalar or an array.
+
+    Returns:
+        The interpolated values, one per query time.
+    """
     t, y = _series(t, y)
     tq = np.atleast_1d(np.asarray(tq, dtype=float))
     out = np.empty_like(tq)
@@ -171,19 +179,23 @@ def damping_ratio_from_extrema(values, rest: float = 0.0) -> float:
 
 
 def overshoot(y, start: float, target: float) -> float:
-    """Largest excursion past ``target``, as a fraction of the step target - start."""
+    """Largest excursion past ``target``, as a fraction of the step target - start.
+
+    Args:
+        y: The response's samples.
+        start: The value the step starts from.
+        target: The value it goes to.
+
+    Returns:
+        max((y - target) / (target - start)), or 0 if y never passes the target.
+
+    Example::
+
+        overshoot([0.0, 0.8, 1.2, 0.95, 1.0], 0.0, 1.0)  # 0.2
+    """
     y = np.asarray(y, dtype=float)
     step = float(target) - float(start)
     if step == 0.0:
         raise ValueError("target must differ from start")
     return max(0.0, float(np.max((y - target) / step)))
 
-
-def integral_squared_error(t, e) -> float:
-    """ISE = integral of e(t)^2 dt by the trapezoidal rule."""
-    t = np.asarray(t, dtype=float)
-    e = np.asarray(e, dtype=float)
-    if t.shape != e.shape or t.ndim != 1:
-        raise ValueError(f"t and e must be 1-D arrays of the same length, got {t.shape} and {e.shape}")
-    sq = e * e
-    return float(np.sum(0.5 * (sq[1:] + sq[:-1]) * np.diff(t)))

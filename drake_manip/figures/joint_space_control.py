@@ -31,14 +31,14 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..design import analyze_second_order
+from ..design import analyze_second_order, unit_mass_gains
 from ..loops.joint_loops import build_computed_torque_loop, build_independent_pd_loop
 from ..robots.models import make_plant
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment
 from ..design.two_link import two_link_terms
 from . import Comparison, Figure, FigureRun, register
-from ._options import duration_or_default, integrate_rk4, omega_option, zeta_option
+from ._options import design_options, duration_or_default, integrate_rk4
 
 __all__ = ["FIGURE", "diagram", "predict_7_65", "run"]
 
@@ -83,14 +83,13 @@ def _error(result):
     return result["state"].values[:, :2] - result["desired"].values[:, :2]
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 6 rad/s and 0.7."""
-    return omega_option(omega, 6.0), zeta_option(zeta, 0.7)
+_design = design_options(6.0, 0.7)  # omega [rad/s], zeta
 
 
 def _gains(omega, zeta):
     """k'_p = omega^2, k'_v = 2 zeta omega on each joint (7.27, 7.28)."""
-    return np.full(2, omega**2), np.full(2, 2 * zeta * omega)
+    kp_unit, kv_unit = unit_mass_gains(omega, zeta)
+    return np.full(2, kp_unit), np.full(2, kv_unit)
 
 
 def _trajectory():
@@ -105,16 +104,9 @@ def _perfect_loop(kp, kv, trajectory):
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of computed torque with a perfect model, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of computed torque with a perfect model.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return _perfect_loop(*_gains(*_design(omega, zeta)), _trajectory()).diagram
 
@@ -148,7 +140,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 
     s = results["perfect"]["state"]
     e = _error(results["perfect"])
-    unit = analyze_second_order(1.0, 2 * zeta * omega, omega**2)
+    kp_unit, kv_unit = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
+    unit = analyze_second_order(1.0, kv_unit, kp_unit)
     e_pred = np.column_stack([unit.response(s.time, E0[i], 0.0) for i in range(2)])  # (7.68)
 
     context = perfect.create_context(positions=Q_START, velocities=[0.0, 0.0])
