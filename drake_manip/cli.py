@@ -9,8 +9,9 @@ Commands:
     Builds and simulates one figure, writes ``DIR/FIG/`` (diagram.dot,
     diagram.svg, response.png, the logs as .npz, summary.json) and prints the
     chapter's predictions against the measurements.
-``drake-manip diagram FIG [--format svg|png|dot] [--depth N|all] [--out PATH]``
-    The figure's control structure alone, as a picture.
+``drake-manip diagram FIG [--format svg|png|pdf|dot|mermaid] [--depth N|all] [--show logs,scene,wiring] [--style control|drake] [--out PATH]``
+    The figure's control structure alone, as a picture (the format from
+    ``--format``, else from the suffix of ``--out``, else SVG).
 ``drake-manip demo [FIG ...] [--out DIR]``
     Every figure (or the ones named), with a progress bar on stderr, then the
     summary table and the gallery ``DIR/index.html``.
@@ -98,6 +99,17 @@ def _depth(text: str):
     return value
 
 
+def _show(text: str):
+    from .output.diagram_topology import SHOWABLE
+
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    unknown = [n for n in names if n not in SHOWABLE]
+    if unknown:
+        raise argparse.ArgumentTypeError(
+            f"some of {', '.join(SHOWABLE)} expected, got {', '.join(unknown)}")
+    return names
+
+
 def _add_figure_options(parser):
     group = parser.add_argument_group("figure options (where the figure takes them)")
     group.add_argument("--omega", type=_positive("rad/s"), metavar="W",
@@ -139,10 +151,14 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("diagram", help="the figure's control structure alone, as a picture")
     p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
-    p.add_argument("--format", choices=("svg", "png", "dot"), default="svg",
-                   help="picture format (default: svg)")
+    p.add_argument("--format", choices=("svg", "png", "pdf", "dot", "mermaid"),
+                   help="picture format (default: from the --out suffix, else svg)")
     p.add_argument("--depth", type=_depth, default=1, metavar="N",
                    help="levels of nested diagrams to expand, or 'all' (default: 1)")
+    p.add_argument("--show", type=_show, default=(), metavar="WHAT",
+                   help="hidden blocks to draw, comma-separated: logs, scene, wiring")
+    p.add_argument("--style", choices=("control", "drake"), default="control",
+                   help="'control': the control structure (default); 'drake': Drake's own picture")
     p.add_argument("--out", metavar="PATH",
                    help="output file, '-' for stdout (default: FIG.<format> here)")
     _add_figure_options(p)
@@ -264,24 +280,37 @@ def _cmd_run(args) -> int:
 
 def _cmd_diagram(args) -> int:
     from .output.export import figure_picture
+    from .output.graphviz import format_of
 
     figure = _figure(args.figure)
-    data = figure_picture(figure, args.format, max_depth=args.depth, **_options(args))
+    fmt, path = args.format, None
+    if args.out != "-":
+        path = Path(args.out) if args.out else Path(f"{figure.name}{_suffix(fmt or 'svg')}")
+        if path.is_dir():
+            path = path / f"{figure.name}{_suffix(fmt or 'svg')}"
+        try:
+            fmt = format_of(path, fmt)
+        except ValueError as err:
+            raise CommandError(f"--out: {err}") from None
+    fmt = fmt or "svg"
+    data = figure_picture(figure, fmt, style=args.style, depth=args.depth, show=args.show,
+                          **_options(args))
     if args.out == "-":
         sys.stdout.flush()
         sys.stdout.buffer.write(data)
         sys.stdout.buffer.flush()
         return EXIT_OK
-    path = Path(args.out) if args.out else Path(f"{figure.name}.{args.format}")
-    if path.is_dir():
-        path = path / f"{figure.name}.{args.format}"
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(data)
     except OSError as err:
         raise CommandError(f"cannot write {str(path)!r}: {err.strerror or err}") from None
-    print(f"wrote {path}")
+    print(f"wrote {path} ({fmt})")
     return EXIT_OK
+
+
+def _suffix(fmt: str) -> str:
+    return ".mmd" if fmt == "mermaid" else f".{fmt}"
 
 
 class _Progress:

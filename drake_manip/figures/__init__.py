@@ -102,6 +102,9 @@ class Figure:
         diagram: ``diagram(**options) -> Diagram``, the figure's Diagram built
             without simulating it (optional: without it the picture comes from
             a short run).
+        blocks: The names of the blocks its control-structure picture draws,
+            read off the chapter's figure (references, controllers, actuator,
+            plant; logs and wiring are not blocks of the chapter's figure).
     """
 
     name: str
@@ -113,10 +116,13 @@ class Figure:
     options: tuple = ()
     default_duration: float = 5.0
     diagram: Callable | None = None
+    blocks: tuple = ()
 
     def __post_init__(self):
         if not re.fullmatch(r"[a-z0-9_]+", self.name):
             raise ValueError(f"name must be lower-case letters, digits and '_', got {self.name!r}")
+        if isinstance(self.blocks, str) or not all(isinstance(b, str) for b in self.blocks):
+            raise TypeError(f"blocks must be a tuple of block names, got {self.blocks!r}")
         unknown = set(self.options) - set(OPTION_NAMES)
         if unknown:
             raise ValueError(f"options must be among {OPTION_NAMES}, got {sorted(unknown)}")

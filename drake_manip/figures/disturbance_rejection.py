@@ -270,9 +270,11 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE_7_13 = register(Figure(
     name="fig7_13", number="7.13", title="Disturbance rejection: steady-state error f_dist / k_p",
     section="7.4", equations=("7.38", "7.39", "7.40", "7.41"),
-    run=run_fig7_13, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_13))
+    run=run_fig7_13, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_13,
+    blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
 
 FIGURE_7_14 = register(Figure(
     name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID",
     section="7.4.2", equations=("7.41", "7.42", "7.43", "7.44", "7.45"),
-    run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_14))
+    run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_14,
+    blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))

@@ -579,15 +579,18 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
 FIGURE_SAMPLING = register(Figure(
     name="limit_sampling", number="7.4.1", title="Gain limit: a sampled servo, omega against omega_s / 5",
     section="7.4.1", equations=("7.22",), run=run_sampling, options=("zeta", "period"),
-    default_duration=2.0, diagram=diagram_sampling))
+    default_duration=2.0, diagram=diagram_sampling,
+    blocks=("goal x_d", "servo", "model-based portion", "plant")))
 
 FIGURE_DELAY = register(Figure(
     name="limit_delay", number="7.4.1", title="Gain limit: a time delay, omega against omega_delay / 3",
     section="7.4.1", equations=("7.22",), run=run_delay, options=("zeta",), default_duration=4.0,
-    diagram=diagram_delay))
+    diagram=diagram_delay,
+    blocks=("goal x_d", "servo", "model-based portion", "time delay", "plant")))
 
 FIGURE_RESONANCE = register(Figure(
     name="limit_resonance", number="7.4.1",
     title="Gain limit: a flexible joint, omega against omega_res / 2",
     section="7.4.1", equations=("7.22",), run=run_resonance, options=("zeta",), default_duration=6.0,
-    diagram=diagram_resonance))
+    diagram=diagram_resonance,
+    blocks=("goal x_d", "servo", "model-based portion", "plant", "motor encoder", "link angle")))

@@ -166,4 +166,5 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_09", number="7.9", title="Simple goal control with PD (passive behaviour)",
     section="7.3", equations=("7.15", "7.16", "7.20", "7.21", "7.22", "7.23", "7.24", "7.25", "7.26"),
-    run=run, options=("omega", "zeta"), default_duration=6.0, diagram=diagram))
+    run=run, options=("omega", "zeta"), default_duration=6.0, diagram=diagram,
+    blocks=("goal x_d", "PD controller", "plant")))

@@ -1,7 +1,8 @@
 # Running a figure and writing its files: DOT, SVG, plot, logs, summary.
 """Writes a figure's outputs under ``<out>/<figure name>/``:
 
-- ``diagram.dot`` and ``diagram.svg``: the control structure;
+- ``diagram.dot`` and ``diagram.svg``: the control structure
+  (:func:`~drake_manip.output.control_diagram.control_diagram`);
 - ``response.png``: the simulated response against the chapter's prediction;
 - ``<run>.npz``: the logged signals of every run;
 - ``summary.json``: the prediction-against-measurement table;
@@ -17,14 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..output.graphviz import diagram_dot, render_dot
+from ..output.control_diagram import control_diagram
 from . import Figure, FigureRun
 
 __all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]
 
-#: Nesting depth of the written diagram: the top level and the insides of the
-#: composite controllers (servo and decoupling of computed torque, for instance).
-DIAGRAM_DEPTH = 2
+#: Nesting depth of the written diagram: the composite controllers drawn with
+#: their inside (servo and decoupling of computed torque, for instance).
+DIAGRAM_DEPTH = 1
 
 
 @dataclass
@@ -64,11 +65,11 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
 
     folder.mkdir(parents=True, exist_ok=True)
     files = {}
-    dot = diagram_dot(run.diagram, max_depth=DIAGRAM_DEPTH)
+    picture = control_diagram(run.diagram, depth=DIAGRAM_DEPTH)
     files["dot"] = folder / "diagram.dot"
-    files["dot"].write_text(dot)
+    files["dot"].write_text(picture.string())
     files["svg"] = folder / "diagram.svg"
-    files["svg"].write_bytes(render_dot(dot, "svg"))
+    files["svg"].write_bytes(picture.draw(format="svg", prog="dot"))
 
     fig = PlotFigure(figsize=(8, 5))
     run.plot(fig)

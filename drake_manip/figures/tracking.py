@@ -169,4 +169,5 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_12", number="7.12", title="Trajectory tracking with acceleration feed-forward",
     section="7.3.2", equations=("7.35", "7.36", "7.37", "7.65"),
-    run=run, options=("omega", "zeta"), default_duration=4.0, diagram=diagram))
+    run=run, options=("omega", "zeta"), default_duration=4.0, diagram=diagram,
+    blocks=("desired trajectory", "servo", "model-based portion", "plant")))

@@ -4,8 +4,9 @@
 
 from .export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram, figure_picture, leaf_system_names, subsystem_names)
 from .gallery import (GALLERY_FILE, gallery_html, load_summaries, write_gallery)
-from .graphviz import (diagram_dot, render_dot, save_diagram)
+from .control_diagram import (control_diagram, mermaid)
+from .graphviz import (diagram_dot, diagram_picture, render_dot, save_diagram)
 from .plotting import (PREDICTED_STYLE, finish_axes, plot_prediction, plot_simulated, time_label)
 from .replay import (REPLAY_FILE, Replay, shared_meshcat)
 
-__all__ = ['GALLERY_FILE', 'PREDICTED_STYLE', 'PREVIEW_DURATION', 'REPLAY_FILE', 'Replay', 'diagram_dot', 'export_figure_diagram', 'figure_diagram', 'figure_picture', 'finish_axes', 'gallery_html', 'leaf_system_names', 'load_summaries', 'plot_prediction', 'plot_simulated', 'render_dot', 'save_diagram', 'shared_meshcat', 'subsystem_names', 'time_label', 'write_gallery']
+__all__ = ['GALLERY_FILE', 'PREDICTED_STYLE', 'PREVIEW_DURATION', 'REPLAY_FILE', 'Replay', 'control_diagram', 'diagram_dot', 'diagram_picture', 'export_figure_diagram', 'figure_diagram', 'figure_picture', 'finish_axes', 'gallery_html', 'leaf_system_names', 'load_summaries', 'mermaid', 'plot_prediction', 'plot_simulated', 'render_dot', 'save_diagram', 'shared_meshcat', 'subsystem_names', 'time_label', 'write_gallery']

@@ -5,7 +5,8 @@
 :class:`~drake_manip.figures.Figure` without simulating it for its full
 duration: through the figure's ``diagram(**options)`` when it has one, else from
 a run of :data:`PREVIEW_DURATION` seconds.  :func:`export_figure_diagram`
-writes it as DOT, SVG or PNG with :mod:`drake_manip.output.graphviz`, and
+writes its picture (SVG, PNG, PDF, DOT or Mermaid) with
+:mod:`drake_manip.output.graphviz`, and
 :func:`leaf_system_names` lists the blocks a picture of it must show.
 """
 
@@ -13,7 +14,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .graphviz import diagram_dot, render_dot
+from .graphviz import diagram_picture, format_of
 
 __all__ = ["PREVIEW_DURATION", "export_figure_diagram", "figure_diagram", "figure_picture",
            "leaf_system_names", "subsystem_names"]
@@ -43,39 +44,40 @@ def figure_diagram(figure, **options):
     return figure.run(duration=duration, **given).diagram
 
 
-def export_figure_diagram(figure, path, *, fmt: str | None = None, max_depth: int | None = 1,
-                          **options) -> Path:
+def export_figure_diagram(figure, path, *, fmt: str | None = None, style: str = "control",
+                          depth: int | None = 1, show=(), **options) -> Path:
     """Writes the picture of ``figure``'s Diagram to ``path``.
 
     Args:
         figure: A :class:`~drake_manip.figures.Figure`.
-        path: Output file; its suffix gives the format unless ``fmt`` does.
-        fmt: "dot", "svg" or "png".
-        max_depth: Levels of nested diagrams to expand (None: all).
+        path: Output file; its suffix (.svg, .png, .pdf, .dot, .mmd) gives the
+            format unless ``fmt`` does.
+        fmt: "svg", "png", "pdf", "dot" or "mermaid".
+        style: "control" (the control structure) or "drake" (Drake's own picture).
+        depth: Levels of nested Diagrams expanded (None: all).
+        show: Hidden kinds to draw: some of "logs", "scene", "wiring".
         **options: As :func:`figure_diagram`.
 
     Returns:
         The written path.
 
     Raises:
-        ValueError: An unknown format or a bad option.
+        ValueError: An unknown format or suffix (nothing is written), or a bad option.
     """
     path = Path(path)
-    fmt = (fmt or path.suffix.lstrip(".")).lower()
-    if fmt not in ("dot", "svg", "png"):
-        raise ValueError(f"fmt must be 'dot', 'svg' or 'png' (or a path with that suffix), got {fmt!r}")
-    data = figure_picture(figure, fmt, max_depth=max_depth, **options)
+    data = figure_picture(figure, format_of(path, fmt), style=style, depth=depth, show=show,
+                          **options)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_bytes(data)
     return path
 
 
-def figure_picture(figure, fmt: str, *, max_depth: int | None = 1, **options) -> bytes:
-    """The picture of ``figure``'s Diagram as bytes: DOT text (UTF-8), SVG or PNG."""
-    if fmt not in ("dot", "svg", "png"):
-        raise ValueError(f"fmt must be 'dot', 'svg' or 'png', got {fmt!r}")
-    dot = diagram_dot(figure_diagram(figure, **options), max_depth=max_depth)
-    return dot.encode() if fmt == "dot" else render_dot(dot, fmt)
+def figure_picture(figure, fmt: str, *, style: str = "control", depth: int | None = 1, show=(),
+                   **options) -> bytes:
+    """The picture of ``figure``'s Diagram as bytes (see :func:`~drake_manip.output.graphviz.diagram_picture`)."""
+    format_of(None, fmt)
+    return diagram_picture(figure_diagram(figure, **options), fmt, style=style, depth=depth,
+                           show=show)
 
 
 def subsystem_names(diagram) -> list[str]:

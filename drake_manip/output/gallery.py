@@ -183,7 +183,7 @@ def _section(out: Path, s: dict) -> str:
     files = s.get("files") or {}
     name, number, title = s.get("name", folder.name), s.get("number", ""), s.get("title", "")
     diagram = _picture(out, folder, files, "svg", "diagram.svg", f"Block diagram of Fig {number}",
-                       "Block diagram: the Drake Diagram as Graphviz draws it")
+                       "Block diagram: the control structure, with the feedback drawn back")
     plot = _picture(out, folder, files, "plot", "response.png", f"Response of Fig {number}",
                     "Response: the simulation against the chapter's prediction")
     return (f'<section class="figure" id="{_e(name)}">'
