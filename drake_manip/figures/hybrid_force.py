@@ -299,8 +299,8 @@ FIGURE = register(Figure(
     run=run, options=("omega", "zeta"), default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
     diagram=diagram,
     blocks=("x_d(t): slide along the wall", "F_d",
-            "motion servo F" = x""_d - k"_v e" - k"_p e (7.85)",
+            "motion servo F' = x''_d - k'_v e' - k'_p e (7.85)",
             "F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) - k_vf x'",
             "F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^, tau = J^T F",
             "two-link arm, tool and wall (contact)", "wrist force sensor F_m",
-            "x = f(q), x" = J q"", "contact results")))
+            "x = f(q), x' = J q'", "contact results")))

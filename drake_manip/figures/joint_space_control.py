@@ -212,5 +212,5 @@ FIGURE = register(Figure(
     name="fig7_19", number="7.19", title="Joint-space dynamic control (computed torque)",
     section="7.6", equations=("7.63", "7.64", "7.65", "7.66", "7.67", "7.68"),
     run=run, options=("omega", "zeta"), default_duration=3.0, diagram=diagram,
-    blocks=("desired trajectory q_d(t)", "servo tau" = q""_d - k"_v e" - k"_p e (7.67)",
+    blocks=("desired trajectory q_d(t)", "servo tau' = q''_d - k'_v e' - k'_p e (7.67)",
             "decoupling M^ tau' + v^ + g^ (7.64)", "plant")))

@@ -109,7 +109,7 @@ def _symbol_of(system) -> str | None:
 
     ``"motor command tau_m = tau_L / eta"`` makes ``tau_m``, a short name such
     as ``"F_d"`` is its own signal; a bundle (Multiplexer) and a long name without
-    an equation name nothing.
+    an equation give None.
     """
     title = system.get_name()
     if " = " in title:
@@ -160,8 +160,9 @@ def signal_name(port) -> str:
             symbol = "f"
     elif _GENERIC.match(name):
         symbol = _symbol_of(system)
-        if symbol is None:
+        if symbol is None and class_name(system) in ("Multiplexer", "Demultiplexer"):
             return f"[{port.size()}]" if port.size() > 1 else ""
+        symbol = symbol or name
     else:
         symbol = name
     if port.get_data_type() == PortDataType.kAbstractValued or port.size() <= 1:
