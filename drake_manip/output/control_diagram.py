@@ -175,7 +175,7 @@ def _block_label(block) -> str:
             if plant:
                 port = (block.system.get_input_port(index) if side == "i"
                         else block.system.get_output_port(index))
-                text = f'<FONT POINT-SIZE="9" COLOR="#555555">{escape(port.get_name())}</FONT>'
+                text = f'<FONT POINT-SIZE="9" COLOR="#555555">{escape(port.get_name(), quote=False)}</FONT>'
             rows.append(f'<TR><TD PORT="{side}{index}" HEIGHT="18" ALIGN="{"LEFT" if side == "i" else "RIGHT"}">'
                         f"{text}</TD></TR>")
         cells.append('<TD><TABLE BORDER="0" CELLBORDER="0" CELLSPACING="0" CELLPADDING="1">'
@@ -195,10 +195,10 @@ def _law_in_name(block) -> bool:
 
 
 def _title_cell(title, law, bold) -> str:
-    text = escape(title)
+    text = escape(title, quote=False)
     text = f"<B>{text}</B>" if bold else text
     if law:
-        text += f'<BR/><FONT POINT-SIZE="9" COLOR="#333333">{escape(law)}</FONT>'
+        text += f'<BR/><FONT POINT-SIZE="9" COLOR="#333333">{escape(law, quote=False)}</FONT>'
     return f'<TD CELLPADDING="6">{text}</TD>'
 
 
@@ -213,9 +213,9 @@ def _bar_label(block) -> str:
 
 
 def _html_label(title, law, size) -> str:
-    text = f'<FONT POINT-SIZE="{size}">{escape(title)}</FONT>'
+    text = f'<FONT POINT-SIZE="{size}">{escape(title, quote=False)}</FONT>'
     if law:
-        text += f'<BR/><FONT POINT-SIZE="9">{escape(law)}</FONT>'
+        text += f'<BR/><FONT POINT-SIZE="9">{escape(law, quote=False)}</FONT>'
     return f"<{text}>"
 
 
