@@ -199,30 +199,54 @@ def test_help_and_version(capsys):
 
 # --- diagram ---------------------------------------------------------------------------------
 
-def test_diagram_writes_svg_png_and_dot(toys, tmp_path, capsys, monkeypatch):
+def test_diagram_writes_svg_png_pdf_dot_and_mermaid(toys, tmp_path, capsys, monkeypatch):
     toys(pd_goal_figure())
     monkeypatch.chdir(tmp_path)
     assert cli.main(["diagram", "test_pd_goal"]) == 0
-    assert "wrote test_pd_goal.svg" in capsys.readouterr().out
+    assert "wrote test_pd_goal.svg (svg)" in capsys.readouterr().out
     text = svg_text((tmp_path / "test_pd_goal.svg").read_bytes())
-    for block in BLOCKS + ("plant", "scene_graph"):
+    for block in BLOCKS + ("plant",):
         assert block in text
+    assert "scene_graph" not in text and "log x" not in text
     assert cli.main(["diagram", "test_pd_goal", "--format", "png", "--out", "pics/d.png"]) == 0
     assert (tmp_path / "pics" / "d.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert cli.main(["diagram", "test_pd_goal", "--out", "pics/d.pdf"]) == 0
+    assert "wrote pics/d.pdf (pdf)" in capsys.readouterr().out
+    assert (tmp_path / "pics" / "d.pdf").read_bytes()[:5] == b"%PDF-"
     assert cli.main(["diagram", "test_pd_goal", "--format", "dot", "--out", "pics"]) == 0
-    dot = (tmp_path / "pics" / "test_pd_goal.dot").read_text()
+    dot = html.unescape((tmp_path / "pics" / "test_pd_goal.dot").read_text())
     assert dot.startswith("digraph")
     for block in BLOCKS:
-        assert f"name={block}" in html.unescape(dot)
+        assert f"title=\"{block}\"" in dot or f"title={block}" in dot
+    assert cli.main(["diagram", "test_pd_goal", "--format", "mermaid", "--out", "pics"]) == 0
+    assert "flowchart LR" in (tmp_path / "pics" / "test_pd_goal.mmd").read_text()
+    assert cli.main(["diagram", "test_pd_goal", "--show", "logs,scene", "--out", "all.svg"]) == 0
+    text = svg_text((tmp_path / "all.svg").read_bytes())
+    assert "scene_graph" in text and "log x" in text
+
+
+def test_diagram_never_writes_a_file_in_the_wrong_format(toys, tmp_path, capsys, monkeypatch):
+    toys(pd_goal_figure())
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["diagram", "test_pd_goal", "--out", "fig.jpg"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot tell the picture format of 'fig.jpg'" in err[0]
+    assert cli.main(["diagram", "test_pd_goal", "--format", "png", "--out", "fig.pdf"]) == 2
+    assert "fmt 'png' contradicts the suffix of 'fig.pdf'" in capsys.readouterr().err
+    assert cli.main(["diagram", "test_pd_goal", "--show", "bogus"]) == 2
+    assert "--show: some of logs, scene, wiring expected, got bogus" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_diagram_depth_zero_is_one_block(toys, capsysbinary):
     toys(pd_goal_figure())
-    assert cli.main(["diagram", "test_pd_goal", "--format", "dot", "--depth", "0", "--out", "-"]) == 0
+    assert cli.main(["diagram", "test_pd_goal", "--style", "drake", "--format", "dot", "--depth", "0",
+                     "--out", "-"]) == 0
     dot = capsysbinary.readouterr().out.decode()
     assert "name=test PD goal control" in dot
     assert "goal x_d" not in dot
-    assert cli.main(["diagram", "test_pd_goal", "--format", "dot", "--depth", "all", "--out", "-"]) == 0
+    assert cli.main(["diagram", "test_pd_goal", "--style", "drake", "--format", "dot", "--depth",
+                     "all", "--out", "-"]) == 0
     assert "goal x_d" in capsysbinary.readouterr().out.decode()
 
 

@@ -182,7 +182,7 @@ def test_run_figure_writes_its_files(registry, tmp_path):
     assert out.files == {"dot": folder / "diagram.dot", "svg": folder / "diagram.svg",
                          "plot": folder / "response.png", "log:main": folder / "main.npz",
                          "summary": folder / "summary.json"}
-    assert "name=tiny figure" in out.files["dot"].read_text()
+    assert "tiny figure</FONT>" in out.files["dot"].read_text()  # the control picture's title
     assert b"<svg" in out.files["svg"].read_bytes()
     assert out.files["plot"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     loaded = SimulationResult.load_npz(out.files["log:main"])

@@ -9,7 +9,7 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain
 from drake_manip import figures as registry
 from drake_manip.figures import Figure
 from drake_manip.output.export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram,
-                                leaf_system_names, subsystem_names)
+                                       figure_picture, leaf_system_names, subsystem_names)
 from drake_manip.output.graphviz import diagram_dot, render_dot
 from figure_fixtures import BLOCKS, build_pd_goal, pd_goal_figure
 
@@ -28,22 +28,40 @@ def test_the_registry_holds_figures():
     assert FIGURES, "no figure is registered in drake_manip.figures"
 
 
+HIDDEN = ("VectorLogSink", "SceneGraph", "PassThrough")
+
+
+def _leaves(diagram):
+    """The leaf systems of ``diagram`` at any depth (a MultibodyPlant is a leaf)."""
+    from pydrake.systems.framework import Diagram
+
+    for system in diagram.GetSystems():
+        if isinstance(system, Diagram):
+            yield from _leaves(system)
+        else:
+            yield system
+
+
 @pytest.mark.parametrize("figure", FIGURES, ids=[f.name for f in FIGURES])
 def test_the_svg_of_every_figure_names_its_blocks(figure):
     diagram = figure_diagram(figure)
-    blocks = subsystem_names(diagram)
     leaves = leaf_system_names(diagram)
     unnamed = [n for n in leaves if DEFAULT_NAME.search(n)]
     assert not unnamed, f"{figure.name}: systems without a name: {unnamed}"
-    # The picture the runner writes (one level) shows every block of the Diagram ...
-    text = svg_text(render_dot(diagram_dot(diagram, max_depth=1), "svg"))
+    # The picture the runner writes shows the blocks of the chapter's figure ...
+    text = svg_text(figure_picture(figure, "svg"))
     assert diagram.get_name() in text
-    missing = [n for n in blocks if n not in text]
+    missing = [n for n in figure.blocks if n not in text]
     assert not missing, f"{figure.name}: blocks missing from the SVG: {missing}"
-    # ... and the fully expanded one every leaf system inside nested diagrams.
-    text = svg_text(render_dot(diagram_dot(diagram, max_depth=None), "svg"))
-    missing = [n for n in leaves if n not in text]
+    # ... the fully expanded one every leaf system but the logs, the scene and pass-throughs ...
+    text = svg_text(figure_picture(figure, "svg", depth=None))
+    shown = [s.get_name() for s in _leaves(diagram) if type(s).__name__ not in HIDDEN]
+    missing = [n for n in shown if n not in text]
     assert not missing, f"{figure.name}: systems missing from the expanded SVG: {missing}"
+    # ... and Drake's own picture every leaf system.
+    text = svg_text(figure_picture(figure, "svg", style="drake", depth=None))
+    missing = [n for n in leaves if n not in text]
+    assert not missing, f"{figure.name}: systems missing from Drake's SVG: {missing}"
 
 
 # --- drake_manip.output.export on test-only figures -------------------------------------------------
@@ -110,7 +128,12 @@ def test_export_figure_diagram_writes_each_format(tmp_path):
     assert all(b in svg_text(svg.read_bytes()) for b in BLOCKS)
     png = export_figure_diagram(figure, tmp_path / "d.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    dot = export_figure_diagram(figure, tmp_path / "picture", fmt="dot", max_depth=0)
+    pdf = export_figure_diagram(figure, tmp_path / "d.pdf")
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+    mmd = export_figure_diagram(figure, tmp_path / "d.mmd")
+    assert "flowchart LR" in mmd.read_text() and all(b in mmd.read_text() for b in BLOCKS)
+    dot = export_figure_diagram(figure, tmp_path / "picture", fmt="dot", depth=0, style="drake")
     assert dot.read_text().startswith("digraph") and "goal x_d" not in dot.read_text()
-    with pytest.raises(ValueError, match="fmt must be 'dot', 'svg' or 'png'"):
+    with pytest.raises(ValueError, match="cannot tell the picture format of '.*d.jpg'"):
         export_figure_diagram(figure, tmp_path / "d.jpg")
+    assert not (tmp_path / "d.jpg").exists()
