@@ -1,5 +1,5 @@
 # The rules every control-structure picture obeys, checked on the pygraphviz graph object.
-"""Checks of a :func:`drake_manip.output.control_diagram.control_diagram` graph against its Diagram.
+"""Checks of a :func:`drake_manip.output.control_picture.control_diagram` graph against its Diagram.
 
 The expected connections are worked out here from the Diagram alone
 (``connection_map()`` of every Diagram drawn expanded, traced through the
@@ -42,7 +42,7 @@ def drawn_connections(graph) -> set:
                 branches.setdefault(junction, []).append(target)
     for junction, sources in trunks.items():
         assert len(sources) == 1, f"branch point {junction} has {len(sources)} trunks"
-        assert len(branches[junction]) >= 2
+        assert branches[junction], f"branch point {junction} leads nowhere"
         direct |= {(sources[0], t) for t in branches[junction]}
     return direct
 

@@ -1,5 +1,5 @@
 # The control-structure picture of every figure and of users' own Diagrams, checked on the graph object.
-"""Tests of :mod:`drake_manip.output.control_diagram`.
+"""Tests of :mod:`drake_manip.output.control_picture`.
 
 For every registered figure the drawn blocks are the figure's ``blocks``
 (read off the chapter's figure), the drawn edges are the Diagram's
@@ -20,7 +20,7 @@ from pydrake.systems.primitives import ConstantVectorSource, FirstOrderLowPassFi
 
 from diagram_rules import arrows, check_picture, drawn_blocks, drawn_connections, labels, reaches
 from drake_manip import figures as registry
-from drake_manip.output.control_diagram import control_diagram, mermaid, render
+from drake_manip.output.control_picture import control_diagram, mermaid, render
 from drake_manip.output.export import figure_diagram
 
 FIGURES = registry.all_figures()

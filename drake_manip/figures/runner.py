@@ -2,7 +2,7 @@
 """Writes a figure's outputs under ``<out>/<figure name>/``:
 
 - ``diagram.dot`` and ``diagram.svg``: the control structure
-  (:func:`~drake_manip.output.control_diagram.control_diagram`);
+  (:func:`~drake_manip.output.control_picture.control_diagram`);
 - ``response.png``: the simulated response against the chapter's prediction;
 - ``<run>.npz``: the logged signals of every run;
 - ``summary.json``: the prediction-against-measurement table;
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..output.control_diagram import control_diagram
+from ..output.control_picture import control_diagram
 from . import Figure, FigureRun
 
 __all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]

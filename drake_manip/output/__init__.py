@@ -4,7 +4,7 @@
 
 from .export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram, figure_picture, leaf_system_names, subsystem_names)
 from .gallery import (GALLERY_FILE, gallery_html, load_summaries, write_gallery)
-from .control_diagram import (control_diagram, mermaid)
+from .control_picture import (control_diagram, mermaid)
 from .graphviz import (diagram_dot, diagram_picture, render_dot, save_diagram)
 from .plotting import (PREDICTED_STYLE, finish_axes, plot_prediction, plot_simulated, time_label)
 from .replay import (REPLAY_FILE, Replay, shared_meshcat)

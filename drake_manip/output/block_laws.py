@@ -3,7 +3,7 @@
 
 :data:`LAWS` maps the class name of each of the library's systems to the law
 it computes, with the chapter's equation number: the second line of its
-block in :func:`drake_manip.output.control_diagram.control_diagram`.  A value
+block in :func:`drake_manip.output.control_picture.control_diagram`.  A value
 may be a function of the system when the law reads differently for one
 joint and for many (the PD law is (7.20) on a mass, (7.59) on an arm).
 

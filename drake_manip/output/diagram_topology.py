@@ -288,7 +288,9 @@ def feedback_path(blocks, signals) -> set:
     """The blocks on the feedback path: those whose every input comes from a plant or from them.
 
     A sensor, the forward kinematics of the measured state, an encoder: what
-    the plant's outputs go through before they reach a controller.
+    the plant's outputs go through before they reach a controller.  A block
+    that feeds a plant (friction b(x, x'), a contact model) is on the plant's
+    input side, not on its feedback path.
     """
     plants = {b.id for b in blocks if b.kind == "plant"}
     sources = {}
@@ -304,7 +306,7 @@ def feedback_path(blocks, signals) -> set:
                     and feeds <= plants | path):
                 path.add(block.id)
                 grown = True
-    return path
+    return path - {s.source for s in signals if s.target in plants}
 
 
 def _mark_feedback(blocks, signals):

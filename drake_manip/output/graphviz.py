@@ -4,7 +4,7 @@
 Two styles:
 
 - ``"control"`` (the default): the control structure as the chapter draws
-  it, from :mod:`drake_manip.output.control_diagram`: one block per system
+  it, from :mod:`drake_manip.output.control_picture`: one block per system
   with its law, signals named on the arrows, feedback drawn back.
 - ``"drake"``: Drake's own debugging picture (``GetGraphvizString``, every
   port of every system), for looking at the wiring itself.  Its plant is split
@@ -101,7 +101,7 @@ def diagram_picture(diagram, fmt: str, *, style: str = "control", depth: int | N
     Raises:
         ValueError: An unknown format or style, or a bad ``depth`` or ``show``.
     """
-    from .control_diagram import render
+    from .control_picture import render
 
     if style not in STYLES:
         raise ValueError(f"style must be one of {STYLES}, got {style!r}")

@@ -9,7 +9,8 @@ of a Diagram with pygraphviz, as control textbooks draw block diagrams:
   the MultibodyPlant is one block showing only its connected ports;
 - one arrow per connection, labelled with the signal's name and width
   (``x [4]``, ``tau [2]``, ``f'``); a signal that goes to several blocks
-  leaves its source once and branches at a point;
+  leaves its source once and branches at a point (a take-off point, also
+  where a feedback signal turns back);
 - references on the left, the plant on the right, and the feedback signals
   drawn as arrows running back, so that every loop of the Diagram is a loop
   of the picture;
@@ -104,7 +105,7 @@ def _add_signals(graph, topology, parents):
         fans.setdefault((signal.source, signal.source_port), []).append(signal)
     for (source, port), signals in fans.items():
         tail = _port(blocks[source], "o", port)
-        if len(signals) == 1:
+        if len(signals) == 1 and not signals[0].back:
             s = signals[0]
             _edge(graph, s.source, tail, s.target, _port(blocks[s.target], "i", s.target_port),
                   s.back, label=s.label, signal_from=f"{source}:{port}",
