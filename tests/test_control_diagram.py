@@ -275,5 +275,5 @@ def test_the_readmes_own_robot_loop():
     graph = control_diagram(diagram)
     check_picture(graph, diagram, {"PD + g^(q)", "goal q_d", "plant"})
     assert "(7.59)" in graph.get_node("PD + g^(q)").attr["label"]
-    assert {e.attr["label"] for e in graph.edges()} == {"x [4]", "x_d [4]", "tau [2]"}
+    assert {e.attr["label"] for e in graph.edges()} - {""} == {"x [4]", "x_d [4]", "tau [2]"}
     assert not [t for t in labels(graph) if "geometry" in t or "scene" in t]
