@@ -107,7 +107,7 @@ def _add_signals(graph, topology, parents):
         tail = _port(blocks[source], "o", port)
         if len(signals) == 1 and not signals[0].back:
             s = signals[0]
-            _edge(graph, s.source, tail, s.target, _port(blocks[s.target], "i", s.target_port),
+            _edge(graph, s.source, tail, s.target, _entry(blocks[s.target], s),
                   s.back, label=s.label, signal_from=f"{source}:{port}",
                   signal_to=f"{s.target}:{s.target_port}")
             continue
@@ -119,23 +119,31 @@ def _add_signals(graph, topology, parents):
         _edge(graph, source, tail, junction, "c", False, label=signals[0].label,
               signal_from=f"{source}:{port}", signal_to="", arrowhead="none")
         for s in signals:
-            _edge(graph, junction, "c", s.target, _port(blocks[s.target], "i", s.target_port),
+            _edge(graph, junction, "c", s.target, _entry(blocks[s.target], s),
                   s.back, signal_from="", signal_to=f"{s.target}:{s.target_port}",
                   tooltip=s.label)
 
 
 def _edge(graph, tail, tailport, head, headport, back, **attrs):
-    """Adds the edge tail -> head; a feedback edge is added head -> tail and drawn with dir=back."""
+    """Adds the edge tail -> head.
+
+    A feedback edge is added head -> tail and drawn with ``dir=back``, so that
+    the layout keeps the head left of the tail (its ``headport`` is :func:`_entry`).
+    """
+    key = f"{tail}>{head}:{attrs.get('signal_to')}"
     if back:
-        attrs.update(dir="back", arrowtail=attrs.pop("arrowhead", "normal"))
-        if attrs.get("arrowtail") == "none":
-            attrs["dir"] = "none"
-        graph.add_edge(head, tail, key=f"{tail}>{head}:{attrs.get('signal_to')}",
-                       tailport="s",
-                       headport=tailport or "e", **attrs)
+        graph.add_edge(head, tail, key=key, tailport=headport or "s", headport=tailport or "e", dir="back",
+                       **attrs)
     else:
-        graph.add_edge(tail, head, key=f"{tail}>{head}:{attrs.get('signal_to')}",
-                       tailport=tailport or "e", headport=headport or "w", **attrs)
+        graph.add_edge(tail, head, key=key, tailport=tailport or "e", headport=headport or "w",
+                       **attrs)
+
+
+def _entry(block, signal) -> str:
+    """Where ``signal`` enters ``block``: its input port, or from below when it runs back."""
+    if signal.back:
+        return "s"
+    return _port(block, "i", signal.target_port)
 
 
 def _port(block, side, index) -> str:
