@@ -53,8 +53,9 @@ def test_the_python_blocks_run(tmp_path, monkeypatch, capsys):
     by_hand = re.search(r"by hand: x\(1 s\) = ([\d.]+) m", out).group(1)
     assert by_hand == chapter
     svg = "\n".join(ET.parse(tmp_path / "by_hand.svg").getroot().itertext())
-    for block in ("goal x_d", "servo f'", "alpha = m^", "plant", "log x"):
+    for block in ("goal x_d", "servo f'", "alpha = m^", "plant"):
         assert block in svg
+    assert "log x" not in svg  # log sinks are not blocks of the chapter's figure
     assert (tmp_path / "pid.svg").is_file()
     assert (tmp_path / "logs" / "goal_control.npz").is_file()
     assert (tmp_path / "logs" / "csv" / "state.csv").read_text().startswith("time,x,xdot\n")

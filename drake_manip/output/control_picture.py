@@ -108,7 +108,7 @@ def _add_signals(graph, topology, parents):
         if len(signals) == 1 and not signals[0].back:
             s = signals[0]
             _edge(graph, s.source, tail, s.target, _entry(blocks[s.target], s),
-                  s.back, label=s.label, signal_from=f"{source}:{port}",
+                  s.back, label=s.label, tooltip=s.label, signal_from=f"{source}:{port}",
                   signal_to=f"{s.target}:{s.target_port}")
             continue
         junction = f"{source}:{port}:branch"
@@ -117,6 +117,7 @@ def _add_signals(graph, topology, parents):
         home.add_node(junction, kind="junction", shape="point", width="0.07", label="",
                       tooltip=signals[0].label)
         _edge(graph, source, tail, junction, "c", False, label=signals[0].label,
+              tooltip=signals[0].label,
               signal_from=f"{source}:{port}", signal_to="", arrowhead="none")
         for s in signals:
             _edge(graph, junction, "c", s.target, _entry(blocks[s.target], s),
