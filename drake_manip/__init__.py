@@ -16,6 +16,7 @@ those before it: :mod:`~drake_manip.design` (gain design, numpy only),
 :mod:`~drake_manip.figures` (the chapter's figures).
 """
 
+from . import _template_scope  # noqa: F401  (first: before any template system is defined)
 from ._version import __version__
 from .control import (ComputedTorqueController, CooperatingArm, CooperativeController,
                       EnergyMonitor, ForceServo, GraspedObject, HybridForceMotionController,

@@ -51,7 +51,8 @@ LAWS = {
     "MassFrictionCompensation": "f = m^ f' + b^(x, x')  (7.30)",
     "PDController": _pd_law,
     "ComputedTorqueController": "tau = M^(q) tau' + v^ + g^  (7.64)",
-    "JointDecoupling": "tau = M^(q) tau' + v^ + g^  (7.64)",
+    "JointSpaceDecoupling": "tau = M^(q) tau' + v^ + g^  (7.64)",
+    "LinearUnitMassServo": _servo_law,
     "JointCoupling": "d = coupling of the other joints  (7.53)",
     "EnergyMonitor": "K + V_gravity + V_d  (7.61)",
     # references, robot-side blocks
