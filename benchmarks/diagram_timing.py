@@ -17,6 +17,7 @@ Usage::
 
     python -m benchmarks.diagram_timing                       # 7 repetitions, RESULTS.md section
     python -m benchmarks.diagram_timing --repetitions 3 --out /tmp/bench
+    python -m benchmarks.diagram_timing --render-only          # the section again from its JSON
 
 Writes ``diagram_timing.json`` and the section between the
 ``<!-- diagram timing -->`` markers of ``RESULTS.md`` in the output directory.
@@ -151,7 +152,13 @@ def render_section(results: dict) -> str:
     lines += ["", f"Where the time of `drake-manip diagram {results['phases_figure']}` goes (one process):",
               "", "| phase | seconds |", "|---|---|"]
     lines += [f"| {k} | {v:.3f} |" for k, v in results["phases"].items()]
-    lines += ["", END]
+    lines += ["", "- **What is timed.** The wall time of each whole process, start-up of Python "
+              "included, as a user sees it; the SVG is written to a temporary folder.",
+              "- **Where it goes.** Importing drake_manip is mostly importing pydrake's modules "
+              "(systems, multibody, geometry); the picture itself (topology, Graphviz layout, "
+              "SVG) is a small part. drake_manip's template systems name their module through "
+              "`drake_manip._template_scope` (one frame, `sys._getframe`), not pydrake's "
+              "`inspect.stack()` walk.", "", END]
     return "\n".join(lines)
 
 
@@ -170,14 +177,20 @@ def main(argv=None) -> int:
     parser.add_argument("--repetitions", type=int, default=7)
     parser.add_argument("--figures", default=",".join(FIGURES))
     parser.add_argument("--out", default=str(HERE), help="folder of RESULTS.md (default: benchmarks/)")
+    parser.add_argument("--render-only", action="store_true",
+                        help="rewrite the RESULTS.md section from diagram_timing.json")
     args = parser.parse_args(argv)
+    out = Path(args.out)
+    if args.render_only:
+        results = json.loads((out / "diagram_timing.json").read_text())
+        _write_section(out / "RESULTS.md", render_section(results))
+        return 0
     figures = tuple(f for f in args.figures.split(",") if f)
     load_before = list(os.getloadavg())
     inside = "fig7_19" if "fig7_19" in figures else figures[0]
     results = dict(timing=measure(figures, args.repetitions), phases=phases(inside),
                    phases_figure=inside, load_before=load_before,
                    finished=time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()))
-    out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "diagram_timing.json").write_text(json.dumps(results, indent=2) + "\n")
     _write_section(out / "RESULTS.md", render_section(results))

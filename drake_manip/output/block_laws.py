@@ -109,15 +109,16 @@ def _symbol_of(system) -> str | None:
     """The signal a system with unnamed ports makes, read off its name.
 
     ``"motor command tau_m = tau_L / eta"`` makes ``tau_m``, a short name such
-    as ``"F_d"`` is its own signal; a bundle (Multiplexer) and a long name without
-    an equation give None.
+    as ``"F_d"`` is its own signal, and so is the part of ``"x_d (object pose)"``
+    before its comment; a bundle (Multiplexer) and a long name give None.
     """
     title = system.get_name()
     if " = " in title:
         return title.split(" = ", 1)[0].split()[-1]
-    if class_name(system) in ("Multiplexer", "Demultiplexer") or len(title) > 16:
+    if class_name(system) in ("Multiplexer", "Demultiplexer"):
         return None
-    return title
+    head = re.split(r" \(|: ", title, maxsplit=1)[0]
+    return head if len(head) <= 16 else None
 
 
 def class_name(system) -> str:

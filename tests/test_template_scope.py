@@ -1,0 +1,51 @@
+# pydrake's template classes record the module that defines them, found from one frame.
+import inspect
+import sys
+
+import pydrake.common.cpp_template as cpp_template
+import pydrake.systems.scalar_conversion as scalar_conversion
+
+import drake_manip  # noqa: F401  (installs the frame lookup)
+from drake_manip._template_scope import module_from_frame
+from drake_manip.control.pd import PDController_
+from drake_manip.control.servo import UnitMassServo_
+
+
+def _from_stack(frame=2):
+    """pydrake's own lookup, the reference."""
+    return inspect.getmodule(inspect.stack()[frame][0])
+
+
+def _both():
+    return _from_stack(), module_from_frame()
+
+
+def test_the_lookup_finds_the_module_inspect_stack_finds():
+    assert _both() == (sys.modules[__name__], sys.modules[__name__])
+    assert module_from_frame(1) is sys.modules[__name__]
+    assert cpp_template._get_module_from_stack is module_from_frame
+    assert scalar_conversion._get_module_from_stack is module_from_frame
+
+
+def test_library_templates_record_their_defining_module():
+    assert PDController_._scope is sys.modules["drake_manip.control.pd"]
+    assert UnitMassServo_._scope is sys.modules["drake_manip.control.servo"]
+
+
+def test_a_template_defined_here_records_this_module():
+    from pydrake.systems.framework import LeafSystem_
+    from pydrake.systems.scalar_conversion import TemplateSystem
+
+    @TemplateSystem.define("Here_")
+    def Here_(T):
+        class Impl(LeafSystem_[T]):
+            def _construct(self, converter=None):
+                LeafSystem_[T].__init__(self, converter)
+
+            def _construct_copy(self, other, converter=None):
+                Impl._construct(self, converter=converter)
+
+        return Impl
+
+    assert Here_._scope is sys.modules[__name__]
+    assert isinstance(Here_[float](), LeafSystem_[float])
