@@ -105,19 +105,27 @@ class Topology:
     clusters: list
 
     def block(self, block_id: str) -> Block:
-        return self._by_id()[block_id]
-
-    def _by_id(self):
-        return {b.id: b for b in self.blocks}
+        """The block with id ``block_id``."""
+        return {b.id: b for b in self.blocks}[block_id]
 
 
 def check_depth(depth):
+    """``depth`` checked: a non-negative integer or None (expand all).
+
+    Raises:
+        ValueError: Anything else, naming ``depth``.
+    """
     if depth is not None and (isinstance(depth, bool) or not isinstance(depth, int) or depth < 0):
         raise ValueError(f"depth must be a non-negative integer or None, got {depth!r}")
     return depth
 
 
 def check_show(show) -> frozenset:
+    """``show`` as a set of :data:`SHOWABLE` names (from a sequence or a comma-separated string).
+
+    Raises:
+        ValueError: A name that is not in :data:`SHOWABLE`, naming ``show``.
+    """
     if isinstance(show, str):
         show = [s for s in show.split(",") if s]
     show = frozenset(show)
