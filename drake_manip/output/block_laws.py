@@ -147,6 +147,7 @@ def signal_name(port) -> str:
 
     Returns:
         For instance ``x [4]``, ``f'``, ``tau [7]``; an abstract signal has no width.
+        A Demultiplexer named ``"p_d, v_d"`` names its outputs ``p_d`` and ``v_d``.
     """
     from pydrake.systems.framework import PortDataType
 
@@ -161,8 +162,11 @@ def signal_name(port) -> str:
         if symbol == "tau" and port.size() == 1:
             symbol = "f"
     elif _GENERIC.match(name):
+        parts = system.get_name().split(", ")
         symbol = _symbol_of(system)
-        if symbol is None and class_name(system) in ("Multiplexer", "Demultiplexer"):
+        if class_name(system) == "Demultiplexer" and len(parts) == system.num_output_ports():
+            symbol = parts[port.get_index()]
+        elif symbol is None and class_name(system) in ("Multiplexer", "Demultiplexer"):
             return f"[{port.size()}]" if port.size() > 1 else ""
         symbol = symbol or name
     else:
