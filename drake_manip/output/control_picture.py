@@ -149,14 +149,13 @@ def _entry(block, signal) -> str:
 
 def _port(block, side, index) -> str:
     """The port of ``block`` an edge attaches to: its cell when it has several on that side."""
+    compass = "w" if side == "i" else "e"
     if block.kind == "bar":
-        ports = block.inputs if side == "i" else block.outputs
-        many = (block.system.num_input_ports() if side == "i" else block.system.num_output_ports())
-        return f"{side}{index}:{'w' if side == 'i' else 'e'}" if many > 1 else ("w" if side == "i" else "e")
-    ports = block.inputs if side == "i" else block.outputs
-    if block.kind == "plant" or len(ports) > 1:
-        return f"{side}{index}:{'w' if side == 'i' else 'e'}"
-    return "w" if side == "i" else "e"
+        system = block.system
+        many = (system.num_input_ports() if side == "i" else system.num_output_ports()) > 1
+    else:
+        many = block.kind == "plant" or len(block.inputs if side == "i" else block.outputs) > 1
+    return f"{side}{index}:{compass}" if many else compass
 
 
 def _node_attrs(block) -> dict:

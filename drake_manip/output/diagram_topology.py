@@ -52,6 +52,7 @@ class Block:
         tooltip: Its class (``module.Class``).
         cluster: Id of the expanded sub-Diagram it is drawn in, or None.
         system: The Drake system (None for a terminal).
+        inputs, outputs: Indices of its drawn (connected) input and output ports.
     """
 
     id: str
@@ -161,13 +162,12 @@ def control_topology(diagram, *, depth: int | None = 1, show=()) -> Topology:
     else:
         walker.leaf(diagram, "", None)
     walker.bypass()
-    blocks = [b for b in walker.blocks.values() if not b.hidden]
+    blocks = [b for b in walker.blocks.values() if b.id not in walker.hidden]
     signals = walker.signals()
     _mark_feedback(blocks, signals)
     for block in blocks:
         block.inputs = sorted({s.target_port for s in signals if s.target == block.id})
         block.outputs = sorted({s.source_port for s in signals if s.source == block.id})
-        del block.hidden
     return Topology(diagram.get_name(), blocks, signals, walker.clusters)
 
 
@@ -176,7 +176,8 @@ class _Walker:
 
     def __init__(self, depth, hidden_kinds):
         self.depth, self.hidden_kinds = depth, hidden_kinds
-        self.blocks = {}        # id -> Block (with .hidden)
+        self.blocks = {}        # id -> Block
+        self.hidden = set()     # ids of blocks not drawn
         self.ids = {}           # id(system) -> block id, for drawn (not expanded) systems
         self.expanded = {}      # id(system) -> cluster id
         self.clusters = []
@@ -197,8 +198,8 @@ class _Walker:
         block = Block(block_id, system.get_name(), law_of(system),
                       "plant" if kind == "MultibodyPlant" else "bar" if kind in _BARS else "block",
                       type_path(system), cluster, system)
-        block.hidden = kind in self.hidden_kinds
-        block.bypass = kind == "PassThrough"
+        if kind in self.hidden_kinds:
+            self.hidden.add(block_id)
         self.blocks[block_id] = block
         self.ids[id(system)] = block_id
 
@@ -259,7 +260,8 @@ class _Walker:
 
     def bypass(self):
         """Replaces the connections through hidden pass-throughs by direct ones."""
-        for block in [b for b in self.blocks.values() if b.hidden and getattr(b, "bypass", False)]:
+        for block in [b for b in self.blocks.values() if b.id in self.hidden
+                      and class_name(b.system) == "PassThrough"]:
             into = [r for r in self.raw if r[2] == block.id]
             out = [r for r in self.raw if r[0] == block.id]
             self.raw = [r for r in self.raw if block.id not in (r[0], r[2])]
@@ -270,7 +272,7 @@ class _Walker:
 
         drawn = []
         for s_id, s_port, t_id, t_port, port in self.raw:
-            if self.blocks[s_id].hidden or self.blocks[t_id].hidden:
+            if s_id in self.hidden or t_id in self.hidden:
                 continue
             if port.get_data_type() == PortDataType.kVectorValued and port.size() == 0:
                 continue
@@ -280,9 +282,7 @@ class _Walker:
 
 
 def _terminal(tid, name):
-    block = Block(tid, name, None, "terminal", "exported port", None, None)
-    block.hidden = False
-    return block
+    return Block(tid, name, None, "terminal", "exported port", None, None)
 
 
 def _locate_output(diagram, index):
