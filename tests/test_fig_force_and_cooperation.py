@@ -9,10 +9,10 @@ replay) must be there, the block diagram must show the chapter's boxes, and
 the scripts must be thin wrappers around the library.
 """
 
-import html
 import json
 import re
 
+import pygraphviz
 import pytest
 
 from drake_manip import cli
@@ -68,9 +68,10 @@ def test_fig7_20_writes_an_offline_replay(written):
                  "x_d (object pose)", "two arms and the bar (weld + weld constraint)")),
 ])
 def test_diagrams_read_like_the_chapter(written, name, boxes):
-    dot = html.unescape(written[name].files["dot"].read_text())
+    graph = pygraphviz.AGraph(string=written[name].files["dot"].read_text())
+    titles = {n.attr["title"] for n in graph.nodes()}
     for box in boxes:
-        assert f"name={box}" in dot, box
+        assert box in titles, box
 
 
 def test_figures_are_in_the_demo_table():

@@ -61,7 +61,7 @@ def test_fig7_21_diagram_reads_like_the_chapter(written):
                 "servo F' = x''_d - k'_v e' - k'_p e (7.85)",
                 "F = Lambda^ F' + mu^ + p^, tau = J^T F (7.83)", "plant"):
         assert box in dot
-    assert "commanded_acceleration" in dot and "X_WE_desired" in dot
+    assert "label=\"F' [2]\"" in dot and "label=\"x_d [7]\"" in dot  # signals F' (7.85), x_d
 
 
 def test_fig7_02_diagram_and_notes(written):
