@@ -26,6 +26,7 @@ Example::
     run = get_figure("fig7_09").run()                         # Fig 7.9 against (7.22)
 """
 
+from . import _template_scope  # noqa: F401  (first: before any template system is defined)
 from ._version import __version__
 from .control import (ComputedTorqueController, CooperatingArm, CooperativeController,
                       EnergyMonitor, ForceServo, GraspedObject, HybridForceMotionController,

@@ -1,30 +1,13 @@
-# The test suite's set-up: Drake's template-module lookup made cheap, and the slow tier.
+# The test suite's set-up: the slow tier.
 """Test-suite configuration.
 
-- Each ``TemplateSystem`` instantiation names its module through
-  ``pydrake.common.cpp_template._get_module_from_stack``, which calls ``inspect.stack()``: it reads
-  every frame's source and scans ``sys.modules`` once per frame. Under pytest the stack is deep and
-  importing ``drake_manip`` spent seconds there; the lookup below returns the same module (the
-  one whose code runs ``frame`` levels up) from the frame's globals.
 - ``slow``: the long simulations (the figures' full runs, the 7-DOF loops), listed in
   :data:`SLOW` by test id. ``pytest -m "not slow"`` (``make test-fast``) leaves them out.
 """
 
-import sys
-
 import pytest
-from pydrake.common import cpp_template
-from pydrake.systems import scalar_conversion
 
-
-def _module_from_stack(frame=2):
-    return sys.modules.get(sys._getframe(frame).f_globals.get("__name__"))
-
-
-for _module in (cpp_template, scalar_conversion):
-    if hasattr(_module, "_get_module_from_stack"):
-        _module._get_module_from_stack = _module_from_stack
-
+import drake_manip  # noqa: F401  (installs the package's cheap template-module lookup first)
 
 # "file::test" (parameters left out) of the tests that take seconds each: whole-figure runs, long
 # closed-loop simulations, subprocesses and notebooks; and "file::fixture" of the module fixtures
