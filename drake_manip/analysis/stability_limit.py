@@ -1,0 +1,67 @@
+# The largest closed-loop frequency omega a loop admits: where its margins reach zero.
+"""The exact gain limit of a loop family, from its linear model.
+
+Section 7.4.1 bounds the designed closed-loop frequency omega by rules of thumb
+(a fifth of the sampling rate, a third of the delay's bandwidth, half the
+first resonance).  :func:`stability_limit` finds the exact bound of a loop
+built for each omega: the omega at which a closed-loop pole reaches the
+stability boundary (Re s = 0, or |z| = 1 for a sampled or delayed loop), which
+is where the loop's phase margin reaches zero (and its gain margin one).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import control
+import numpy as np
+from scipy.optimize import brentq
+
+from .._checks import check_positive
+from .linearization import closed_loop
+
+__all__ = ["spectral_abscissa", "stability_limit"]
+
+
+def spectral_abscissa(sys) -> float:
+    """max Re(s) over the poles of a continuous model, max |z| - 1 of a discrete one (< 0: stable)."""
+    poles = np.asarray(control.poles(sys), dtype=complex)
+    if sys.isdtime(strict=True):
+        return float(np.max(np.abs(poles))) - 1.0 if poles.size else -1.0
+    return float(np.max(poles.real)) if poles.size else -math.inf
+
+
+def stability_limit(build: Callable, lo: float, hi: float, *, at=None, pade: int | None = None,
+                    rtol: float = 1e-10) -> float:
+    """The omega in (lo, hi) at which ``build(omega)``'s closed loop reaches the stability boundary.
+
+    Args:
+        build: ``build(omega) -> ControlLoop or Diagram``, the loop designed for omega.
+        lo: An omega [rad/s] at which the loop is stable.
+        hi: A larger omega at which it is unstable.
+        at, pade: As :func:`~drake_manip.analysis.linearization.closed_loop`.
+        rtol: Relative tolerance on omega.
+
+    Returns:
+        The boundary omega [rad/s] (root of the spectral abscissa, by Brent's method).
+
+    Raises:
+        ValueError: lo >= hi, or the loop is not stable at lo and unstable at hi.
+
+    Example:
+        >>> stability_limit(lambda w: build_one_dof_loop(omega=w, zeta=1.0, sampling_period=0.02),
+        ...                 1.0, 100.0)  # 1 / T = 50 rad/s for zeta = 1
+    """
+    lo, hi = check_positive("lo", lo), check_positive("hi", hi)
+    if not lo < hi:
+        raise ValueError(f"lo must be below hi, got {lo} and {hi}")
+
+    def margin(omega):
+        return spectral_abscissa(closed_loop(build(omega), at, pade=pade))
+
+    f_lo, f_hi = margin(lo), margin(hi)
+    if not (f_lo < 0 < f_hi):
+        raise ValueError(f"the loop must be stable at lo = {lo:g} and unstable at hi = {hi:g} "
+                         f"(spectral abscissa {f_lo:.3g} and {f_hi:.3g})")
+    return float(brentq(margin, lo, hi, xtol=1e-14, rtol=max(rtol, 4 * np.finfo(float).eps)))
