@@ -11,6 +11,11 @@ Commands:
     chapter's predictions against the measurements.
 ``drake-manip diagram FIG [--format svg|png|dot] [--depth N|all] [--out PATH]``
     The figure's control structure alone, as a picture.
+``drake-manip analyze FIG [--at TIME] [--format text|json] [--out DIR] [--omega W] [--zeta Z] [--period S]``
+    The figure's loop linearized at the operating point: the closed-loop poles
+    as (omega_n, zeta) against the design, the gain, phase and delay margins
+    at the plant's actuation, and ``bode.png``, ``poles.png`` and
+    ``analysis.json`` in DIR.
 ``drake-manip demo [FIG ...] [--out DIR]``
     Every figure (or the ones named), with a progress bar on stderr, then the
     summary table and the gallery ``DIR/index.html``.
@@ -25,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import json
 import math
 import sys
 import tempfile
@@ -145,6 +151,17 @@ def _parser() -> argparse.ArgumentParser:
                    help="levels of nested diagrams to expand, or 'all' (default: 1)")
     p.add_argument("--out", metavar="PATH",
                    help="output file, '-' for stdout (default: FIG.<format> here)")
+    _add_figure_options(p)
+
+    p = sub.add_parser("analyze", help="the figure's loop linearized: poles against the design, "
+                       "margins, bode.png and poles.png")
+    p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
+    p.add_argument("--at", type=float, metavar="TIME",
+                   help="time [s] of the operating point (default 0: the goal at rest)")
+    p.add_argument("--format", choices=("text", "json"), default="text",
+                   help="plain text (default) or a JSON object")
+    p.add_argument("--out", default=".", metavar="DIR",
+                   help="folder for bode.png, poles.png, analysis.json (default: here)")
     _add_figure_options(p)
 
     p = sub.add_parser("demo", help="run every figure, print the summary table, write the gallery")
@@ -360,7 +377,26 @@ def _cmd_demo(args) -> int:
     return EXIT_OK if not failed and met == len(compared) else EXIT_FAILED
 
 
-_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "demo": _cmd_demo}
+def _cmd_analyze(args) -> int:
+    from .output.loop_report import report_text, write_loop_report
+
+    figure = _figure(args.figure)
+    if figure.diagram is None:
+        raise CommandError(f"figure {figure.name} builds no Diagram without simulating")
+    diagram = figure.diagram(**figure.given_options(_options(args)))
+    out = _writable_dir(args.out)
+    report = write_loop_report(diagram, out, at=args.at)
+    if args.format == "json":
+        print(json.dumps(dict(figure=figure.name, loops=[report]), indent=2))
+    else:
+        print(_heading(figure))
+        print(report_text(report))
+        print(f"wrote {out}/: {' '.join(report['files'])}")
+    return EXIT_OK
+
+
+_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "analyze": _cmd_analyze,
+             "demo": _cmd_demo}
 
 
 def main(argv=None) -> int:

@@ -143,11 +143,13 @@ class DesignCheck:
     """The measured closed-loop modes beside the design.
 
     Args:
-        poles: The measured closed-loop poles (continuous time).
+        poles: The measured closed-loop poles in continuous time (a discrete
+            pole z as ln(z) / T; z = 0, a held sample, has no mode and is left out).
         modes: Their :class:`Mode`, one per pole with Im >= 0.
         design: The :class:`Design` (None if unknown).
         matched: For each design pole, the nearest measured pole.
         dt: The model's period (0: continuous).
+        model_poles: The model's own poles (z-plane for a discrete model).
     """
 
     poles: np.ndarray
@@ -155,6 +157,7 @@ class DesignCheck:
     design: Design | None
     matched: list = field(default_factory=list)
     dt: float = 0.0
+    model_poles: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=complex))
 
     @property
     def max_error(self) -> float:
@@ -207,7 +210,7 @@ def design_check(loop, at=None, *, design: Design | None = None, pade: int | Non
         raise TypeError(f"design must be a Design or None, got {type(design).__name__}")
     dt = float(sys.dt) if sys.isdtime(strict=True) else 0.0
     z = np.asarray(control.poles(sys), dtype=complex)
-    modes_all = [mode_of(p, dt) for p in z]
+    modes_all = [mode_of(p, dt) for p in z if not (dt and abs(p) < 1e-12)]
     poles = np.array([m.pole for m in modes_all], dtype=complex)
     order = np.argsort([m.omega_n for m in modes_all], kind="stable")
     modes = [modes_all[i] for i in order if modes_all[i].pole.imag >= -1e-12]
@@ -219,4 +222,4 @@ def design_check(loop, at=None, *, design: Design | None = None, pade: int | Non
                 break
             i = int(np.argmin(np.abs(np.array(remaining) - d)))
             matched.append((complex(d), complex(remaining.pop(i))))
-    return DesignCheck(poles, modes, design, matched, dt)
+    return DesignCheck(poles, modes, design, matched, dt, z)

@@ -20,6 +20,7 @@ evaluated on the unit circle, up to the Nyquist frequency pi / T.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import asdict, dataclass
 
 import control
@@ -66,10 +67,21 @@ class Margins:
         return self.gain_margin > 1.0 and self.phase_margin_deg > 0.0
 
 
+def _closed_loop_stable(L) -> bool:
+    poles = np.asarray(control.poles(control.feedback(L, 1)), dtype=complex)
+    if L.isdtime(strict=True):
+        return bool(np.all(np.abs(poles) < 1.0))
+    return bool(np.all(poles.real < 0))
+
+
 def _siso_margins(L, channel=None) -> Margins:
     if L.ninputs != 1 or L.noutputs != 1:
         raise ValueError(f"L must be single-input single-output, got {L.noutputs} x {L.ninputs}")
-    gm, pm, _, wpc, wgc, _ = control.stability_margins(L, returnall=True)
+    with warnings.catch_warnings():
+        # A long delay line makes the polynomial method ill-conditioned; python-control then
+        # falls back to the frequency-response method and says so.
+        warnings.simplefilter("ignore")
+        gm, pm, _, wpc, wgc, _ = control.stability_margins(L, returnall=True)
     gm, pm, wpc, wgc = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (gm, pm, wpc, wgc))
     keep = np.isfinite(gm) & (gm > 1.0 / _INTEGRATOR_GAIN) & np.isfinite(wpc) & (wpc > 0)
     gm, wpc = gm[keep], wpc[keep]
@@ -88,8 +100,11 @@ def _siso_margins(L, channel=None) -> Margins:
     pm, wgc = pm[keep], wgc[keep]
     if not pm.size:
         return Margins(gain_margin, math.inf, math.inf, math.nan, phase_crossover, channel)
-    # Phase margins wrapped to (-180, 180]; the smallest one decides.
+    # Phase margins wrapped to (-180, 180]; in a stable loop a negative one is the lag still
+    # left before -180 deg (a collocated resonance lifts the phase above 0): add 360 deg.
     pm = (pm + 180.0) % 360.0 - 180.0
+    if _closed_loop_stable(L):
+        pm = np.where(pm < 0, pm + 360.0, pm)
     i = int(np.argmin(pm))
     delays = np.where(pm > 0, np.deg2rad(pm) / wgc, 0.0)
     return Margins(gain_margin, float(pm[i]), float(np.min(delays)), float(wgc[i]), phase_crossover,
