@@ -36,12 +36,14 @@ from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.trajectories import PiecewisePolynomial
 
 from ..robots.force_sensing import ContactForceSensor, WristForceSensor
+from ..design import unit_mass_gains
 from ..control.hybrid_force import (ForceServo, HybridTask, contact_task_force, steady_normal_force,
                             steady_tangential_error)
 from ..robots.models import make_plant
 from ..control.operational_space import OperationalSpaceDecoupling, operational_space_terms
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..robots.scenes import ContactParams, make_wall_scene
+from ..loops import connect_task_space_servo
 from ..loops.simulation import LoopBuilder
 from ..control.task_space import TaskKinematics, TaskSpaceServo
 from ..loops.task_trajectories import TaskTrajectorySource
@@ -118,12 +120,7 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     wrist = loop.add("wrist force sensor F_m", WristForceSensor(plant, scene.wrist))
     contact_sum = loop.add("contact results", ContactForceSensor(plant, scene.tool))
     state = plant.get_state_output_port()
-    loop.connect(state, kinematics.get_input_port_estimated_state())
-    loop.connect(state, decoupling.get_input_port_estimated_state())
-    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
-        loop.connect(source.GetOutputPort(name), servo.GetInputPort(name))
-    loop.connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
-    loop.connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
+    connect_task_space_servo(loop.builder, plant, source, kinematics, servo, decoupling)
     loop.connect(kinematics.get_output_port_V_WE(), force.get_input_port_V_WE())
     loop.connect(goal.get_output_port(), force.get_input_port_desired_force())
     loop.connect(plant.get_reaction_forces_output_port(), wrist.get_input_port_reaction_forces())
@@ -131,8 +128,6 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     loop.connect(plant.get_contact_results_output_port(), contact_sum.get_input_port_contact_results())
     loop.connect(plant.get_body_poses_output_port(), contact_sum.get_input_port_body_poses())
     loop.connect(wrist.get_output_port_F_W(), force.get_input_port_measured_force())
-    loop.connect(servo.get_output_port_commanded_acceleration(),
-                 decoupling.get_input_port_commanded_acceleration())
     loop.connect(force.get_output_port_commanded_force(), decoupling.get_input_port_desired_force())
     loop.connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
     wrench = ["mx", "my", "mz", "fx", "fy", "fz"]
@@ -141,7 +136,8 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     loop.log("contact", contact_sum.get_output_port_F_W(), wrench)
     loop.log("pose", kinematics.get_output_port_X_WE(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
     loop.log("desired", source.get_output_port_X_WE_desired(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
-    return loop.build(plant, model=model, scene=scene, kp=omega**2, kf=kf, ki=ki)
+    kp, _ = unit_mass_gains(omega, zeta)  # (7.27)
+    return loop.build(plant, model=model, scene=scene, kp=kp, kf=kf, ki=ki)
 
 
 def predictions(model, q, *, desired_force=DESIRED_FORCE, kf=KF, kp=OMEGA**2, friction=FRICTION,
@@ -187,9 +183,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         omega: Motion servo frequency [rad/s] (default 20).
         zeta: Its damping ratio (default 1).
 
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
-
     Raises:
         ValueError: A duration too short to contain steady sliding, a
             non-positive omega, a negative zeta.
@@ -218,7 +211,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         e_t = result["pose"]["z"] - result["desired"]["z"]
         q = result["state"].values[:, :2]
         in_window = _window(t, window, settle)
-        F_pred, e_steady = predictions(loop.info["model"], q[in_window], kp=omega**2,
+        F_pred, e_steady = predictions(loop.info["model"], q[in_window], kp=loop.info["kp"],
                                        integral=ki > 0)
         # A slowly changing disturbance is followed with the servo's ramp lag k'_v / k'_p.
         e_pred = e_steady - (2.0 * zeta / omega) * np.gradient(e_steady, t[in_window])

@@ -24,13 +24,13 @@ import numpy as np
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..design.gains import analyze_second_order
+from ..design import analyze_second_order, physical_gains
 from ..analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                             extrema)
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, duration_or_default, omega_option, zeta_option
+from ._options import PRECISE, design_options, duration_or_default
 
 __all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "diagram", "run"]
 
@@ -42,7 +42,7 @@ X0 = 0.0  # m
 def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, spring_only=False):
     """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16)."""
     if spring_only:
-        kp = mass * omega**2  # (7.25)
+        kp, _ = physical_gains(mass, omega, zeta)  # (7.25)
         return build_one_dof_loop(name="Fig 7.9 spring only (7.16)", controller="pd",
                                   plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal)
     return build_one_dof_loop(name="Fig 7.9 simple goal control", controller="pd",
@@ -63,22 +63,13 @@ def design_poles(omega: float, zeta: float) -> np.ndarray:
     return np.sort_complex(np.array([-zeta * omega + omega * root, -zeta * omega - omega * root]))
 
 
-def _design(omega, zeta):
-    """The options omega [rad/s] and zeta, checked, or the figure's 4 rad/s and 0.5."""
-    return omega_option(omega, 4.0), zeta_option(zeta, 0.5)
+_design = design_options(4.0, 0.5)  # omega [rad/s], zeta
 
 
 def diagram(omega=None, zeta=None):
-    """The Diagram :func:`run` returns, built without simulating it.
+    """The Diagram of the PD goal loop, not simulated.
 
-    Args:
-        omega, zeta: As :func:`run`.
-
-    Returns:
-        The Diagram of the PD goal loop.
-
-    Raises:
-        ValueError: A non-positive omega, a negative zeta.
+    ``omega``, ``zeta`` as in :func:`run`.
     """
     return build(*_design(omega, zeta)).diagram
 
@@ -90,9 +81,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         duration: Simulated time [s] (default 6 s).
         omega: Designed closed-loop frequency [rad/s] (default 4).
         zeta: Designed damping ratio (default 0.5).
-
-    Returns:
-        The :class:`~drake_manip.figures.FigureRun`.
 
     Raises:
         ValueError: A non-positive duration or omega, a negative zeta.
