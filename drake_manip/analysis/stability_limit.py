@@ -25,7 +25,11 @@ __all__ = ["spectral_abscissa", "stability_limit"]
 
 
 def spectral_abscissa(sys) -> float:
-    """max Re(s) over the poles of a continuous model, max |z| - 1 of a discrete one (< 0: stable)."""
+    """max Re(s) over the poles of a continuous model, max |z| - 1 of a discrete one (< 0: stable).
+
+    Args:
+        sys: A ``control`` LTI system.
+    """
     poles = np.asarray(control.poles(sys), dtype=complex)
     if sys.isdtime(strict=True):
         return float(np.max(np.abs(poles))) - 1.0 if poles.size else -1.0
