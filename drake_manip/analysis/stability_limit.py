@@ -20,8 +20,9 @@ from scipy.optimize import brentq
 
 from .._checks import check_positive
 from .linearization import closed_loop
+from .margins import margins
 
-__all__ = ["spectral_abscissa", "stability_limit"]
+__all__ = ["rule_against_exact", "spectral_abscissa", "stability_limit"]
 
 
 def spectral_abscissa(sys) -> float:
@@ -69,3 +70,35 @@ def stability_limit(build: Callable, lo: float, hi: float, *, at=None, pade: int
         raise ValueError(f"the loop must be stable at lo = {lo:g} and unstable at hi = {hi:g} "
                          f"(spectral abscissa {f_lo:.3g} and {f_hi:.3g})")
     return float(brentq(margin, lo, hi, xtol=1e-14, rtol=max(rtol, 4 * np.finfo(float).eps)))
+
+
+def rule_against_exact(build: Callable, rule_omega: float, *, hi_ratio: float = 20.0,
+                       lo_ratio: float = 0.1) -> dict:
+    """A rule of thumb's omega beside the exact limit of the loop family ``build``.
+
+    Args:
+        build: ``build(omega) -> ControlLoop or Diagram``.
+        rule_omega: The rule's largest admissible omega [rad/s].
+        hi_ratio: The search ends at ``hi_ratio * rule_omega``: a loop still stable
+            there is reported as having no limit below it.
+        lo_ratio: The search starts at ``lo_ratio * rule_omega`` (the loop must be stable there).
+
+    Returns:
+        ``rule_omega``; ``exact_omega`` (None when the loop is stable up to
+        ``hi_ratio * rule_omega``); ``exact_over_rule`` (how many times the
+        rule's omega the loop really admits, None likewise); ``margins_at_rule``,
+        the :class:`~drake_manip.analysis.margins.Margins` of the loop built
+        at the rule's omega, as a dict.
+    """
+    rule_omega = check_positive("rule_omega", rule_omega)
+    hi = check_positive("hi_ratio", hi_ratio) * rule_omega
+    lo = check_positive("lo_ratio", lo_ratio) * rule_omega
+    if spectral_abscissa(closed_loop(build(hi))) < 0:
+        exact = None
+    else:
+        exact = stability_limit(build, lo, hi)
+    at_rule = margins(build(rule_omega))
+    worst = min(at_rule, key=lambda m: m.phase_margin_deg)
+    return dict(rule_omega=rule_omega, exact_omega=exact,
+                exact_over_rule=None if exact is None else exact / rule_omega,
+                margins_at_rule=worst.as_dict())

@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from .._checks import check_positive
+from ..analysis import rule_against_exact
 from ..design import analyze_second_order, max_admissible_omega, unit_mass_gains
 from ..loops import build_one_dof_loop
 from . import Comparison, Figure, FigureRun, register
@@ -228,18 +229,22 @@ def run_sampling(duration=None, zeta=None, period=None) -> FigureRun:
         sweep.append(deviation(x, analyze_second_order(1.0, kv1, kp1).response(t_grid, 0, 0, x_eq=GOAL)))
     boundary = _stability_boundary(
         lambda r: np.max(np.abs(_held_poles(*unit_mass_gains(r * omega_max, zeta), T))) < 1.0, 0.01, 20.0)
+    # The rule beside the exact limit: where the margins of the Drake loop's linear model reach zero.
+    exact = rule_against_exact(lambda w: _sampled_loop(w, zeta, T), omega_max)
+    comparisons.append(_exact_limit_comparison(exact, boundary * omega_max))
 
     def plot(fig):
         plot_limit(fig, runs, zeta,
                     (ratios, np.minimum(sweep, 10.0)),
-                    limit_label=f"omega_s/5 = 1/(5T) = {omega_max:.3g} rad/s", variable="held command",
+                    limit_label=f"rule omega_s/5 = 1/(5T) = {omega_max:.3g} rad/s, "
+                                f"exact {exact['exact_omega']:.3g} rad/s", variable="held command",
                     title=f"servo sampled every T = {T:g} s, zeta = {zeta:g}", stable_up_to=boundary)
 
     return FigureRun(diagram=loop0.diagram, results=results, comparisons=comparisons, plot=plot,
                      notes=dict(sampling_period=T, omega_sampling=1 / T, omega_max=omega_max,
                                 zeta=zeta, ratios=SAMPLING_RATIOS,
                                 stable_up_to_ratio=boundary, stable_up_to_omega_T=boundary * omega_max * T,
-                                divergence_limit=SAMPLING_DIVERGENCE_LIMIT * abs(GOAL),
+                                divergence_limit=SAMPLING_DIVERGENCE_LIMIT * abs(GOAL), rule_vs_exact=exact,
                                 diverged={str(r): runs[r].get("diverged_at") for r in runs},
                                 **PRECISE))
 
@@ -297,18 +302,28 @@ def run_delay(duration=None, zeta=None) -> FigureRun:
     boundary = _stability_boundary(
         lambda r: np.max(np.abs(_held_poles(*unit_mass_gains(r * omega_max, zeta), h, DELAY_STEPS))) < 1.0,
         0.01, 10.0)
+    exact = rule_against_exact(lambda w: _delayed_loop(w, zeta), omega_max, hi_ratio=10.0)
+    comparisons.append(_exact_limit_comparison(exact, boundary * omega_max))
 
     def plot(fig):
         plot_limit(fig, runs, zeta,
                     (ratios, np.minimum(sweep, 10.0)),
-                    limit_label=f"omega_delay/3 = {omega_max:.3g} rad/s", variable="delayed command",
+                    limit_label=f"rule omega_delay/3 = {omega_max:.3g} rad/s, "
+                                f"exact {exact['exact_omega']:.3g} rad/s", variable="delayed command",
                     title=f"actuation delayed by {DELAY:g} s, zeta = {zeta:g}", stable_up_to=boundary)
 
     return FigureRun(diagram=loop0.diagram, results=results, comparisons=comparisons, plot=plot,
                      notes=dict(delay=DELAY, delay_steps=DELAY_STEPS, omega_delay=1 / DELAY,
                                 omega_max=omega_max, zeta=zeta, ratios=DELAY_RATIOS,
-                                stable_up_to_ratio=boundary,
+                                stable_up_to_ratio=boundary, rule_vs_exact=exact,
                                 **PRECISE))
+
+
+def _exact_limit_comparison(exact, omega_poles):
+    """The analysis' exact limit against the boundary of the exact sample-to-sample poles."""
+    return Comparison("exact limit omega [rad/s]: margins of the Diagram's linear model reach zero "
+                      f"({exact['exact_over_rule']:.3g} x the rule), against the exact poles",
+                      omega_poles, exact["exact_omega"], 1e-5 * omega_poles, "=", "7.4.1")
 
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..analysis import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema
+from ..analysis import crossing_times, damped_frequency, damping_ratio_from_extrema, extrema, rule_against_exact
 from ..design import analyze_second_order, max_admissible_omega, unit_mass_gains
 from ..loops import build_one_dof_loop
 from ..robots.models import FlexibleJointParams, flexible_joint_resonance
@@ -162,10 +162,21 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
         design = analyze_second_order(1.0, kv1, kp1).response(t_grid, 0.0, 0.0, x_eq=GOAL)
         sweep.append(deviation(GOAL + y[:, 0] + y[:, 1], design))
 
+    # The rule beside the analysis: the collocated motor loop keeps positive margins at every omega.
+    exact = rule_against_exact(lambda w: _flexible_loop(w, zeta), omega_max)
+    comparisons.append(Comparison(
+        "phase margin at the rule omega_res/2 [deg] (> 0; exact limit: "
+        + ("none, stable to 20 x the rule)" if exact["exact_omega"] is None
+           else f"{exact['exact_omega']:.3g} rad/s)"),
+        0.0, exact["margins_at_rule"]["phase_margin_deg"], 0.0, ">", "7.4.1"))
+
     def plot(fig):
         plot_limit(fig, runs, zeta,
                     (ratios, np.minimum(sweep, 10.0)),
-                    limit_label=f"omega_res/2 = {omega_max:.3g} rad/s", variable="linear flexible model",
+                    limit_label=f"rule omega_res/2 = {omega_max:.3g} rad/s, exact: "
+                                + ("none (stable)" if exact["exact_omega"] is None
+                                   else f"{exact['exact_omega']:.3g} rad/s"),
+                    variable="linear flexible model",
                     title=f"flexible joint, design on I_m + I_L = {inertia:g} kg m^2",
                     ylabel="link angle theta_L [rad]", normalized=False)
 
@@ -173,7 +184,8 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
                      notes=dict(resonant_frequency=omega_res, free_resonant_frequency=omega_free,
                                 omega_max=omega_max, zeta=zeta,
                                 inertia=inertia, ratios=RESONANCE_RATIOS,
-                                least_damped_mode={str(r): ringing[r] for r in ringing}, **PRECISE))
+                                least_damped_mode={str(r): ringing[r] for r in ringing},
+                                rule_vs_exact=exact, **PRECISE))
 
 
 
