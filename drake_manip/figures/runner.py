@@ -5,6 +5,8 @@
 - ``response.png``: the simulated response against the chapter's prediction;
 - ``<run>.npz``: the logged signals of every run;
 - ``summary.json``: the prediction-against-measurement table;
+- ``analysis.json``, ``bode.png``, ``poles.png``: the loop analysis (poles against the
+  design, margins), for a loop Drake can linearize;
 - the run's attachments, e.g. ``replay.html`` (a Meshcat replay).
 """
 
@@ -18,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..output.graphviz import diagram_dot, render_dot
+from ..output.loop_report import ANALYSIS_FILE, write_loop_report
 from . import Figure, FigureRun
 
 __all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]
@@ -79,6 +82,12 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
 
     for name, result in run.results.items():
         files[f"log:{name}"] = result.save_npz(folder / f"{name}.npz")
+
+    try:  # the loop analysis: analysis.json, bode.png, poles.png (a loop Drake cannot linearize has none)
+        write_loop_report(run.diagram, folder)
+        files.update(analysis=folder / ANALYSIS_FILE, bode=folder / "bode.png", poles=folder / "poles.png")
+    except (ValueError, RuntimeError):
+        pass
 
     for name, content in run.attachments.items():
         path = folder / name

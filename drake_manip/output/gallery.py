@@ -5,7 +5,8 @@
 :func:`drake_manip.figures.runner.run_figure` and writes ``<out>/index.html``:
 an overview table, then one section per figure with its block diagram (the
 SVG), its response plot, the chapter's predictions against the measurements,
-the settings used, and links to the logged signals (``.npz``) and to any
+the loop analysis when one was written beside the summary (the closed-loop
+poles against the design, the margins, ``bode.png`` and ``poles.png``), the settings used, and links to the logged signals (``.npz``) and to any
 Meshcat replay (``.html``) beside the summary.  The page links only to files
 in the output folder by relative paths and carries its own CSS, so it opens
 from disk with no network.
@@ -178,6 +179,41 @@ def _links(out, folder) -> str:
     return '<p class="files">' + "<br>".join(parts) + "</p>" if parts else ""
 
 
+def _loop_analysis(out: Path, folder: Path) -> str:
+    """The pole table and the Bode plot of ``analysis.json`` (written by the loop report), if any."""
+    path = folder / "analysis.json"
+    if not path.is_file():
+        return ""
+    try:
+        report = json.loads(path.read_text())
+    except json.JSONDecodeError:
+        return ""
+    design = report.get("design") or {}
+    rows = []
+    for m in report.get("modes") or []:
+        rows.append(f'<tr><td class="num">{_number(m.get("omega_n"))}</td>'
+                    f'<td class="num">{_number(m.get("zeta"))}</td>'
+                    f'<td class="num">{_number(m.get("design_omega"))}</td>'
+                    f'<td class="num">{_number(m.get("design_zeta"))}</td></tr>')
+    table = ('<table class="poles"><thead><tr><th>omega_n [rad/s]</th><th>zeta</th>'
+             "<th>design omega</th><th>design zeta</th></tr></thead><tbody>" + "".join(rows)
+             + "</tbody></table>")
+    mg = report.get("margins") or {}
+    margins = (f"<p>Margins at the plant's actuation: gain {_number(mg.get('gain_margin'))}, "
+               f"phase {_number(mg.get('phase_margin_deg'))} deg at "
+               f"{_number(mg.get('gain_crossover_rad_s'))} rad/s, delay "
+               f"{_number(mg.get('delay_margin_s'))} s"
+               + (f"; discrete, T = {_number(report.get('dt'))} s" if report.get("dt") else "")
+               + (f"; design {_e(', '.join(f'{k} = {v}' for k, v in design.items()))}" if design else "")
+               + ".</p>")
+    bode = _picture(out, folder, {}, "bode", "bode.png", "Bode plot of the loop transfer",
+                    "Bode plot of the loop transfer at the plant's actuation, margins marked")
+    poles = _picture(out, folder, {}, "poles", "poles.png", "Closed-loop poles",
+                     "Closed-loop poles of the linearized Diagram (x) and the design (o)")
+    return (f"<h3>Loop analysis <code>drake-manip analyze {_e(folder.name)}</code></h3>"
+            f'{margins}{table}<div class="pictures">{bode}{poles}</div>')
+
+
 def _section(out: Path, s: dict) -> str:
     folder = s["folder"]
     files = s.get("files") or {}
@@ -191,8 +227,8 @@ def _section(out: Path, s: dict) -> str:
             f'<p class="meta">Section {_e(s.get("section", ""))} &middot; '
             f"equations {_equations(s)} &middot; <code>drake-manip run {_e(name)}</code></p>"
             f'<div class="pictures">{diagram}{plot}</div>'
-            f"{_comparison_table(s.get('comparisons') or [])}{_notes(s.get('notes'))}"
-            f"{_links(out, folder)}</section>")
+            f"{_comparison_table(s.get('comparisons') or [])}{_loop_analysis(out, folder)}"
+            f"{_notes(s.get('notes'))}{_links(out, folder)}</section>")
 
 
 def _overview(summaries) -> str:
