@@ -30,7 +30,10 @@ def _frequencies(L, margins: Margins | None):
     if L.isdtime(strict=True):
         nyquist = math.pi / L.dt
         lo = min(marks + [nyquist]) / 1e3
-        return np.logspace(math.log10(lo), math.log10(nyquist * 0.999), 800)
+        # Up to the Nyquist frequency, or a decade past the crossovers when a delay line's phase
+        # would wind down by thousands of degrees before it.
+        hi = min(nyquist * 0.999, 10 * max(marks)) if marks else nyquist * 0.999
+        return np.logspace(math.log10(lo), math.log10(hi), 800)
     scale = [p for p in poles if p > 1e-9] + marks or [1.0]
     return np.logspace(math.log10(min(scale) / 100), math.log10(max(scale) * 100), 800)
 
@@ -67,17 +70,19 @@ def plot_bode(fig, L, margins: Margins | None = None, *, title: str = "loop tran
             ax_p.plot([wc, wc], [-180.0, ph], color="tab:green", linewidth=3)
             ax_p.annotate(f"PM = {margins.phase_margin_deg:.1f} deg\nat {wc:.3g} rad/s\n"
                           f"delay margin {margins.delay_margin_s:.3g} s", (wc, ph),
-                          textcoords="offset points", xytext=(8, -30), fontsize=8, color="tab:green")
+                          textcoords="offset points", xytext=(-8, -40), ha="right", fontsize=8,
+                          color="tab:green")
         if math.isfinite(wpc):
             for ax in (ax_m, ax_p):
                 ax.axvline(wpc, color="tab:red", linewidth=1.0, linestyle="--")
             g = float(np.interp(wpc, w, mag))
             ax_m.plot([wpc, wpc], [g, 1.0], color="tab:red", linewidth=3)
             ax_m.annotate(f"GM = {margins.gain_margin:.3g}\nat {wpc:.3g} rad/s", (wpc, g),
-                          textcoords="offset points", xytext=(8, 8), fontsize=8, color="tab:red")
+                          textcoords="offset points", xytext=(-8, 8), ha="right", fontsize=8,
+                          color="tab:red")
     ax_m.set_ylabel("|L(j omega)|")
     ax_p.set_ylabel("arg L [deg]")
-    ax_p.set_xlabel("omega [rad/s]" + (f" (up to pi/T = {math.pi / L.dt:.3g})" if L.isdtime(strict=True) else ""))
+    ax_p.set_xlabel("omega [rad/s]" + (f" (Nyquist pi/T = {math.pi / L.dt:.3g})" if L.isdtime(strict=True) else ""))
     ax_m.set_title(title, fontsize=10)
     for ax in (ax_m, ax_p):
         ax.grid(True, which="both", alpha=0.3)
