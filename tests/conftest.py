@@ -63,6 +63,7 @@ SLOW = frozenset([
     "test_hybrid_force.py::test_sensors_read_the_static_push",
     "test_jacobian_transpose.py::test_seven_dof_energy_never_increases",
     "test_jacobian_transpose.py::test_two_link_energy_decreases_by_the_dissipated_power",
+    "test_loop_analysis.py::test_delay_margin_predicts_where_the_simulated_loop_stops_converging",
     "test_notebooks.py::test_the_notebook_runs",
     "test_operational_space.py::test_each_task_axis_follows_its_own_error_dynamics",
     "test_operational_space.py::test_end_effector_moves_on_a_straight_line",
