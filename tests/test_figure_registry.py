@@ -181,7 +181,12 @@ def test_run_figure_writes_its_files(registry, tmp_path):
     folder = tmp_path / "test_only_tiny"
     assert out.files == {"dot": folder / "diagram.dot", "svg": folder / "diagram.svg",
                          "plot": folder / "response.png", "log:main": folder / "main.npz",
-                         "summary": folder / "summary.json"}
+                         "analysis": folder / "analysis.json", "bode": folder / "bode.png",
+                         "poles": folder / "poles.png", "summary": folder / "summary.json"}
+    # The loop analysis of the free mass x'' = f: a double pole at the origin, no design.
+    analysis = json.loads(out.files["analysis"].read_text())
+    np.testing.assert_allclose(analysis["poles"], [[0.0, 0.0], [0.0, 0.0]], atol=1e-12)
+    assert analysis["design"] is None
     assert "name=tiny figure" in out.files["dot"].read_text()
     assert b"<svg" in out.files["svg"].read_bytes()
     assert out.files["plot"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
