@@ -1,0 +1,320 @@
+# The operational-space control law (7.83) at one state, and the options both operational-space systems check once.
+"""The law of the operational-space systems (7.83, Fig 7.21, Fig 7.28).
+
+.. math::  \\tau = \\hat M a_0 + \\hat h + J^T \\big(\\hat\\Lambda (\\Omega F' - \\dot J \\dot q - J a_0)
+           + \\bar\\Omega F_d\\big), \\qquad a_0 = -k'_{p0} (q - q_0) - k'_{v0} \\dot q
+
+is F = Lambda^ F' + mu^ + p^, tau = J^T F + N^T tau_0 (7.83) with the
+null-space torque tau_0 = M^ a_0 + h^ expanded (h = v + g), so that M^ a_0 + h^
+is one pass of the control model's inverse dynamics and M^ is used only in
+M^-1 J^T.  Lambda is regularized near singularities
+(:mod:`drake_manip.control.task_dynamics`); the torque is then saturated at the
+torque limits.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.multibody.plant import MultibodyPlant_
+from pydrake.multibody.tree import MultibodyForces_
+
+from . import _linalg
+from .._checks import check_positive, check_sampling_period
+from ..robots.control_model import check_control_model
+from .operational_task import OperationalTask, TaskFrame, as_task, task_rows
+from .servo import servo_gains
+from .task_dynamics import (DEFAULT_SINGULARITY_THRESHOLD, _cholesky_solve, _value, _values,
+                            effort_limits, singularity_damping)
+
+__all__ = ["OperationalSpaceLaw", "OperationalSpaceOptions"]
+
+
+def _resolve_torque_limits(control_model, torque_limits):
+    nv = control_model.num_velocities()
+    message = f"torque_limits must be 'model', None or {nv} positive numbers, got {torque_limits!r}"
+    if torque_limits is None:
+        return None
+    if isinstance(torque_limits, str):
+        if torque_limits != "model":
+            raise ValueError(message)
+        return effort_limits(control_model)
+    limits = np.asarray(torque_limits, dtype=float)
+    if limits.ndim == 0:
+        limits = np.full(nv, float(limits))
+    if limits.shape != (nv,) or np.any(~(limits > 0.0)):
+        raise ValueError(message)
+    return limits
+
+
+def _resolve_posture(control_model, posture, posture_omega, posture_zeta, posture_kp, posture_kv):
+    nq, nv = control_model.num_positions(), control_model.num_velocities()
+    if posture_omega is None and posture_kp is None:
+        return None, None, None
+    if nq != nv:
+        raise ValueError(
+            f"a posture task needs num_positions() == num_velocities(), the control model has {nq} and {nv}")
+    kp, kv, _ = servo_gains(nv, omega=posture_omega, zeta=posture_zeta, kp=posture_kp, kv=posture_kv)
+    if posture is None:
+        posture = control_model.GetPositions(control_model.CreateDefaultContext())
+    posture = np.asarray(posture, dtype=float)
+    if posture.shape != (nq,) or not np.all(np.isfinite(posture)):
+        raise ValueError(f"posture must be {nq} finite joint positions, got {posture!r}")
+    return posture, kp, kv
+
+
+@dataclass(frozen=True)
+class OperationalSpaceOptions:
+    """The checked settings of an operational-space system (its constructor's arguments).
+
+    Attributes:
+        task: The :class:`~drake_manip.control.operational_task.OperationalTask`.
+        posture: q_0 of the null-space posture task, or None without one.
+        posture_kp: k'_p0 per joint [1/s^2], or None.
+        posture_kv: k'_v0 per joint [1/s], or None.
+        force_axes: Row indices of the force-controlled task axes.
+        singularity_threshold: r_0 of the Lambda regularization.
+        torque_limits: Per-velocity torque limits, or None.
+        sampling_period: None (continuous) or the period [s].
+    """
+
+    task: OperationalTask
+    posture: np.ndarray | None
+    posture_kp: np.ndarray | None
+    posture_kv: np.ndarray | None
+    force_axes: tuple
+    singularity_threshold: float
+    torque_limits: np.ndarray | None
+    sampling_period: float | None
+
+    @classmethod
+    def check(cls, control_model, task=None, *, posture=None, posture_omega=5.0, posture_zeta=1.0,
+              posture_kp=None, posture_kv=None, force_axes=(),
+              singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD, torque_limits="model",
+              sampling_period=None) -> "OperationalSpaceOptions":
+        """Checks the arguments of an operational-space system against its control model.
+
+        Args:
+            control_model: The finalized MultibodyPlant the law evaluates.
+            task: The task (default: the position of ``end_effector``).
+            posture: q_0 (default: the control model's default positions).
+            posture_omega: Posture-task frequency [rad/s]; None with
+                ``posture_kp=None``: no posture task.
+            posture_zeta: Its damping ratio.
+            posture_kp: k'_p0 instead of omega.
+            posture_kv: k'_v0 instead of omega.
+            force_axes: Labels or indices of the force-controlled task axes.
+            singularity_threshold: r_0 in (0, 1).
+            torque_limits: ``"model"``, None, or per-velocity limits.
+            sampling_period: None or a period [s].
+
+        Raises:
+            ValueError: An argument is invalid (the message names it).
+        """
+        check_control_model(control_model)
+        task = as_task(task)
+        task.find_frame(control_model)
+        nv = control_model.num_velocities()
+        if task.num_axes > nv:
+            raise ValueError(
+                f"task has {task.num_axes} axes but the control model only {nv} velocities; "
+                "choose fewer axes")
+        posture, kp0, kv0 = _resolve_posture(control_model, posture, posture_omega, posture_zeta,
+                                             posture_kp, posture_kv)
+        threshold = check_positive("singularity_threshold", singularity_threshold)
+        if threshold >= 1.0:
+            raise ValueError(f"singularity_threshold must be in (0, 1), got {singularity_threshold!r}")
+        return cls(task=task, posture=posture, posture_kp=kp0, posture_kv=kv0,
+                   force_axes=task_rows(task, force_axes), singularity_threshold=threshold,
+                   torque_limits=_resolve_torque_limits(control_model, torque_limits),
+                   sampling_period=check_sampling_period(sampling_period))
+
+
+def _picker(indices):
+    """A function returning the entries ``indices`` of a list, as a sequence."""
+    if indices == list(range(indices[0], indices[-1] + 1)):
+        return operator.itemgetter(slice(indices[0], indices[-1] + 1))
+    return lambda values: [values[i] for i in indices]
+
+
+def _clamp(x, limit):
+    """x clamped to [-limit, limit] entry by entry (float or AutoDiffXd; inf: no limit)."""
+    out = np.array(x, copy=True)
+    for i in range(len(out)):
+        if limit[i] == np.inf:
+            continue
+        if _value(out[i]) > limit[i]:
+            out[i] = out[i] * 0.0 + limit[i]
+        elif _value(out[i]) < -limit[i]:
+            out[i] = out[i] * 0.0 - limit[i]
+    return out
+
+
+class OperationalSpaceLaw:
+    """The torque (7.83) of one task on one control model (float or AutoDiffXd).
+
+    Args:
+        plant: The control model, of the scalar type the law computes in.
+        options: The :class:`OperationalSpaceOptions`.
+    """
+
+    def __init__(self, plant, options):
+        self.plant = plant
+        self.task = task = options.task
+        self.frame = TaskFrame(plant, task)
+        m = task.num_axes
+        self.nq, self.nv = plant.num_positions(), plant.num_velocities()
+        self.posture = options.posture
+        self.posture_kp = options.posture_kp
+        self.has_posture = options.posture_kp is not None and self.nv > m
+        if self.has_posture:  # a_0 = G [q; v] + k'_p0 q_0, G = [-diag(k'_p0), -diag(k'_v0)]
+            self.posture_gain = np.hstack([-np.diag(options.posture_kp), -np.diag(options.posture_kv)])
+        self.force_rows = np.asarray(options.force_axes, dtype=int)
+        self.motion_mask = np.ones(m)
+        self.motion_mask[self.force_rows] = 0.0
+        self.threshold = options.singularity_threshold
+        self.t2 = self.threshold * self.threshold
+        self.limits = options.torque_limits
+        saturate = self.limits is not None and bool(np.any(np.isfinite(self.limits)))
+        self.neg_limits = None if self.limits is None else -self.limits
+        is_float = isinstance(plant, MultibodyPlant_[float])
+        self.forces = MultibodyForces_[float if is_float else AutoDiffXd](plant)
+        self.zero_v = np.zeros(self.nv)
+        # The float fast path: LAPACK kernels and the trace bound; AutoDiffXd: Cholesky on objects.
+        self.solve = _linalg.solve if is_float else _cholesky_solve
+        self.lambda_times = self._lambda_times_float if is_float else self._lambda_times_autodiff
+        self.saturate = (lambda tau: tau) if not saturate else (
+            self._saturate_float if is_float else (lambda tau: _clamp(tau, self.limits)))
+        self._init_scaling(task.selection)
+
+    def _init_scaling(self, S):
+        """Weights of the block means of :func:`~drake_manip.control.task_dynamics.task_scaling`."""
+        m = S.shape[0]
+        self.w_rot = np.sqrt(np.sum(S[:, :3] ** 2, axis=1))
+        self.w_trans = np.sqrt(np.sum(S[:, 3:] ** 2, axis=1))
+        self.mixed = bool(np.any(self.w_rot > 0.0) and np.any(self.w_trans > 0.0))
+        self.blocks = None
+        if self.mixed:
+            self.w_rot2 = self.w_rot**2 / np.sum(self.w_rot**2)
+            self.w_trans2 = self.w_trans**2 / np.sum(self.w_trans**2)
+            if self.frame.rows is not None:  # axis-aligned rows: block sums over Python floats
+                self.blocks = ([i for i in range(m) if self.w_rot[i] > 0.0],
+                               [i for i in range(m) if self.w_trans[i] > 0.0])
+                self.pick_rot, self.pick_trans = (_picker(rows) for rows in self.blocks)
+                self.n_rot, self.n_trans = (len(rows) for rows in self.blocks)
+        self.ones = np.ones(m)
+        self.eye = np.eye(m)
+
+    def torque(self, c, J6, A6, f_prime, q_posture, task_force, x=None):
+        """tau of (7.83) at the control-model Context ``c``.
+
+        Args:
+            c: The control model's Context (q, v of the estimated state).
+            J6: The task frame's spatial Jacobian (6 x nv) at ``c``.
+            A6: Its bias J6' v (6).
+            f_prime: F', the commanded task acceleration (m).
+            q_posture: q_0 of the posture task (ignored without one).
+            task_force: Omega_bar F_d on the force rows (m, zero elsewhere), or None.
+            x: [q; v] of ``c`` if the caller has it.
+        """
+        plant = self.plant
+        J = self.frame.select(J6)                              # J = S J_V, the task Jacobian
+        r = self.motion(f_prime) - self.frame.select(A6)       # Omega F' - J' q'
+        M = plant.CalcMassMatrix(c)                            # M^
+        plant.CalcForceElementsContribution(c, self.forces)    # damping, springs of the model
+        a0 = self.zero_v
+        if self.has_posture:
+            a0 = self.posture_acceleration(c, q_posture, x)    # a_0 = -k'_p0 (q - q_0) - k'_v0 q'
+            r -= J @ a0                                        # ... - J a_0
+        tau = plant.CalcInverseDynamics(c, a0, self.forces)   # M^ a_0 + h^ (h = v + g)
+        F = self.lambda_times(J @ self.solve(M, J.T), r)      # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
+        if task_force is not None:
+            F += task_force                                    # + Omega_bar F_d (Fig 7.28)
+        tau += F @ J                                           # + J^T F (7.83)
+        return self.saturate(tau)                              # |tau_i| <= effort limit
+
+    def motion(self, f_prime):
+        """Omega F': F' with the force rows set to zero."""
+        return f_prime * self.motion_mask if len(self.force_rows) else f_prime
+
+    def posture_acceleration(self, c, q_posture, x=None):
+        """a_0 = k'_p0 (q_0 - q) - k'_v0 q' as G [q; v] + k'_p0 q_0."""
+        if x is None:
+            x = self.plant.GetPositionsAndVelocities(c)
+        a0 = self.posture_gain @ x
+        a0 += self.posture_kp * q_posture
+        return a0
+
+    def _saturate_float(self, tau):
+        np.minimum(np.maximum(tau, self.neg_limits, out=tau), self.limits, out=tau)
+        return tau
+
+    def _rotation_scale(self, diag):
+        """(L^2, s_rot, s_trans) of the axis-aligned rows from diag(J M^-1 J^T) (a list); L^2 None for d = 1."""
+        s_rot, s_trans = sum(self.pick_rot(diag)), sum(self.pick_trans(diag))
+        if not (s_rot > 0.0 and s_trans > 0.0):
+            return None, s_rot, s_trans
+        return (s_trans * self.n_rot) / (s_rot * self.n_trans), s_rot, s_trans
+
+    def _scaling(self, diag):
+        """d of :func:`~drake_manip.control.task_dynamics.task_scaling` from diag(J M^-1 J^T) (floats)."""
+        if not self.mixed:
+            return self.ones
+        if self.blocks is not None:
+            L2 = self._rotation_scale(diag.tolist())[0]
+            return self.ones if L2 is None else np.where(self.w_rot > 0.0, math.sqrt(L2), 1.0)
+        tr_rot = self.w_rot2 @ diag
+        tr_trans = self.w_trans2 @ diag
+        if not (tr_rot > 0.0 and tr_trans > 0.0):
+            return self.ones
+        return self.w_rot * math.sqrt(tr_trans / tr_rot) + self.w_trans
+
+    def _lambda_times_autodiff(self, Lambda_inv, r):
+        """Lambda r, Lambda = (J M^-1 J^T + delta^2 D^-2)^-1, on AutoDiffXd (delta^2, D from values)."""
+        d = self._scaling(_values(np.diag(Lambda_inv)))
+        scaled = Lambda_inv * np.outer(d, d)
+        delta2 = singularity_damping(np.linalg.eigvalsh(_values(scaled)), self.threshold)
+        return d * _cholesky_solve(scaled + delta2 * self.eye, d * r)
+
+    def _lambda_times_float(self, Lambda_inv, r):
+        """Lambda r on floats: delta^2 = 0 without an eigendecomposition where the trace bound proves it.
+
+        With A = D J M^-1 J^T D, r_0^2 tr(A) tr(A^-1) <= 1 proves sigma_min /
+        sigma_max >= r_0, and then Lambda r = (J M^-1 J^T)^-1 r.  Elsewhere (and
+        where a diagonal entry is zero) the eigendecomposition gives delta^2.
+        """
+        diag = Lambda_inv.diagonal().tolist()
+        L2 = d2 = None
+        if self.blocks is not None:
+            L2, s_rot, s_trans = self._rotation_scale(diag)
+        elif self.mixed:
+            d2 = self._scaling(np.array(diag)) ** 2
+        if min(diag) > 0.0:
+            inverse = _linalg.inv(Lambda_inv)
+            inv_diag = inverse.diagonal().tolist()
+            if L2 is not None:  # tr(D A D) = L^2 s_rot + s_trans
+                trace = L2 * s_rot + s_trans
+                inv_trace = sum(self.pick_rot(inv_diag)) / L2 + sum(self.pick_trans(inv_diag))
+            elif d2 is not None:
+                trace = float(d2 @ np.array(diag))
+                inv_trace = float(np.array(inv_diag) @ (1.0 / d2))
+            else:
+                trace, inv_trace = sum(diag), sum(inv_diag)
+            if min(inv_diag) > 0.0 and trace * inv_trace * self.t2 <= 1.0:
+                return inverse @ r
+        if L2 is not None:
+            d = np.where(self.w_rot > 0.0, math.sqrt(L2), 1.0)
+        elif d2 is not None:
+            d = np.sqrt(d2)
+        else:
+            lam, U = _linalg.eigh(Lambda_inv)
+            delta2 = singularity_damping(lam, self.threshold)
+            return U @ ((U.T @ r) / (lam + delta2))
+        lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
+        delta2 = singularity_damping(lam, self.threshold)
+        return d * (U @ ((U.T @ (d * r)) / (lam + delta2)))
+
