@@ -27,7 +27,8 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ..robots.control_model import ControlModel, actuation_pseudoinverse
+from ..robots.control_model import actuation_pseudoinverse
+from .law_system import ControlLawSystem
 from .operational_space_law import OperationalSpaceLaw, OperationalSpaceOptions
 from .task_dynamics import (DEFAULT_SINGULARITY_THRESHOLD, OperationalSpaceTerms, effort_limits,
                             operational_space_terms, singularity_damping, task_scaling)
@@ -48,39 +49,19 @@ __all__ = [
 ]
 
 
-class _OperationalSpaceSystem(ControlModel):
+class _OperationalSpaceSystem(ControlLawSystem):
     """What both systems share: the law, the posture and force inputs, the torque outputs."""
 
-    def _declare_law(self, control_model, options):
+    def _declare_operational_space(self, control_model, options):
         self._options = options
-        self._law = OperationalSpaceLaw(control_model, options)
+        self._osc = OperationalSpaceLaw(control_model, options)
         self._posture_port = self.DeclareVectorInputPort("desired_posture",
                                                          control_model.num_positions())
         k = len(options.force_axes)
         self._force_port = self.DeclareVectorInputPort("desired_force", k) if k else None
-        self._declare_torque_outputs(control_model, options.sampling_period)
-
-    def _declare_torque_outputs(self, control_model, period):
-        nv = control_model.num_velocities()
-        self._Binv = (actuation_pseudoinverse(control_model)
-                      if control_model.num_actuators() else None)
-        self._Binv_is_identity = self._Binv is not None and np.array_equal(self._Binv, np.eye(nv))
-        if period is None:
-            # The output port's own cache holds tau; actuation reads it from there.
-            tickets = {self.all_input_ports_ticket()}
-            self._tau_port = self.DeclareVectorOutputPort(
-                "generalized_force", nv, self._calc_tau, prerequisites_of_calc=tickets)
-            if self._Binv is not None:
-                self._u_port = self.DeclareVectorOutputPort(
-                    "actuation", self._Binv.shape[0], self._copy_u, prerequisites_of_calc=tickets)
-        else:
-            self._held_tau = self.DeclareDiscreteState(nv)
-            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            self.DeclareInitializationDiscreteUpdateEvent(self._update)  # first sample at t = 0
-            self._tau_port = self.DeclareStateOutputPort("generalized_force", self._held_tau)
-            if self._Binv is not None:
-                self._held_u = self.DeclareDiscreteState(self._Binv.shape[0])
-                self._u_port = self.DeclareStateOutputPort("actuation", self._held_u)
+        Binv = actuation_pseudoinverse(control_model) if control_model.num_actuators() else None
+        self._declare_law_output("generalized_force", control_model.num_velocities(),
+                                 options.sampling_period, actuation_inverse=Binv)
 
     def get_input_port_estimated_state(self):
         return self._state
@@ -94,12 +75,12 @@ class _OperationalSpaceSystem(ControlModel):
         return self._force_port
 
     def get_output_port_generalized_force(self):
-        return self._tau_port
+        return self._law_port
 
     def get_output_port_actuation(self):
-        if self._Binv is None:
+        if self._actuation_port is None:
             raise RuntimeError("the control model has no actuators, hence no actuation output")
-        return self._u_port
+        return self._actuation_port
 
     @property
     def task(self):
@@ -129,31 +110,17 @@ class _OperationalSpaceSystem(ControlModel):
 
     def _posture_and_force(self, context):
         """(q_0, Omega_bar F_d): the posture input (or the default) and the task force, or None."""
-        law = self._law
+        osc = self._osc
         q0 = None
-        if law.has_posture:
+        if osc.has_posture:
             q0 = (self._posture_port.Eval(context) if self._posture_port.HasValue(context)
-                  else law.posture)
+                  else osc.posture)
         F = None
         if self._force_port is not None:
             Fd = self._force_port.Eval(context)
-            F = np.zeros(law.task.num_axes, dtype=Fd.dtype)
-            F[law.force_rows] = Fd
+            F = np.zeros(osc.task.num_axes, dtype=Fd.dtype)
+            F[osc.force_rows] = Fd
         return q0, F
-
-    def _calc_tau(self, context, output):
-        output.SetFromVector(self._tau(context))
-
-    def _copy_u(self, context, output):
-        tau = self._tau_port.Eval(context)
-        output.SetFromVector(tau if self._Binv_is_identity else self._Binv @ tau)
-
-    def _update(self, context, discrete_state):
-        tau = self._tau(context)
-        discrete_state.get_mutable_vector(self._held_tau).SetFromVector(tau)
-        if self._Binv is not None:
-            discrete_state.get_mutable_vector(self._held_u).SetFromVector(
-                tau if self._Binv_is_identity else self._Binv @ tau)
 
 
 _OPTION_ARGS = """
@@ -235,16 +202,16 @@ def OperationalSpaceDecoupling_(T):
             self._declare_state(control_model)
             self._accel = self.DeclareVectorInputPort("commanded_acceleration",
                                                       options.task.num_axes)
-            self._declare_law(control_model, options)
+            self._declare_operational_space(control_model, options)
 
         def get_input_port_commanded_acceleration(self):
             return self._accel
 
-        def _tau(self, context):
+        def _law(self, context):
             c = self._control_context(context)
-            _, J6, A6 = self._law.frame.kinematics(c)
+            _, J6, A6 = self._osc.frame.kinematics(c)
             q0, F = self._posture_and_force(context)
-            return self._law.torque(c, J6, A6, self._accel.Eval(context), q0, F)
+            return self._osc.torque(c, J6, A6, self._accel.Eval(context), q0, F)
 
     return Impl
 
@@ -316,7 +283,7 @@ def OperationalSpaceController_(T):
             LeafSystem_[T].__init__(self, converter)
             self._declare_state(control_model)
             self._declare_servo(options.task, omega, zeta, kp, kv)
-            self._declare_law(control_model, options)
+            self._declare_operational_space(control_model, options)
             self._error_port = self.DeclareVectorOutputPort(
                 "task_error", 2 * options.task.num_axes, self._calc_error,
                 prerequisites_of_calc={self.all_input_ports_ticket()})
@@ -325,23 +292,23 @@ def OperationalSpaceController_(T):
             return self._error_port
 
         def _calc_error(self, context, output):
-            law = self._law
+            osc = self._osc
             c = self._control_context(context)
-            X, J6, _ = law.frame.kinematics(c)
-            e, edot = law.frame.errors(X, J6, self._control_model.GetVelocities(c),
+            X, J6, _ = osc.frame.kinematics(c)
+            e, edot = osc.frame.errors(X, J6, self._control_model.GetVelocities(c),
                                        self._pose_d.Eval(context), self._desired_velocity(context))
             output.SetFromVector(np.concatenate([e, edot]))
 
-        def _tau(self, context):
-            law = self._law
+        def _law(self, context):
+            osc = self._osc
             c = self._control_context(context)
-            X, J6, A6 = law.frame.kinematics(c)
+            X, J6, A6 = osc.frame.kinematics(c)
             x = self._control_model.GetPositionsAndVelocities(c)
-            e, edot = law.frame.errors(X, J6, x[law.nq:], self._pose_d.Eval(context),
+            e, edot = osc.frame.errors(X, J6, x[osc.nq:], self._pose_d.Eval(context),
                                        self._desired_velocity(context))
-            f = self._servo(context, e, edot, law.frame.select)
+            f = self._servo(context, e, edot, osc.frame.select)
             q0, F = self._posture_and_force(context)
-            return law.torque(c, J6, A6, f, q0, F, x)
+            return osc.torque(c, J6, A6, f, q0, F, x)
 
     return Impl
 

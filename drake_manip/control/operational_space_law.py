@@ -28,8 +28,9 @@ from .._checks import check_positive, check_sampling_period
 from ..robots.control_model import check_control_model
 from .operational_task import OperationalTask, TaskFrame, as_task, task_rows
 from .servo import servo_gains
-from .task_dynamics import (DEFAULT_SINGULARITY_THRESHOLD, _cholesky_solve, _value, _values,
-                            effort_limits, singularity_damping)
+from ._elementwise import clamp
+from .task_dynamics import (DEFAULT_SINGULARITY_THRESHOLD, _cholesky_solve, _values, effort_limits,
+                            singularity_damping)
 
 __all__ = ["OperationalSpaceLaw", "OperationalSpaceOptions"]
 
@@ -141,19 +142,6 @@ def _picker(indices):
     return lambda values: [values[i] for i in indices]
 
 
-def _clamp(x, limit):
-    """x clamped to [-limit, limit] entry by entry (float or AutoDiffXd; inf: no limit)."""
-    out = np.array(x, copy=True)
-    for i in range(len(out)):
-        if limit[i] == np.inf:
-            continue
-        if _value(out[i]) > limit[i]:
-            out[i] = out[i] * 0.0 + limit[i]
-        elif _value(out[i]) < -limit[i]:
-            out[i] = out[i] * 0.0 - limit[i]
-    return out
-
-
 class OperationalSpaceLaw:
     """The torque (7.83) of one task on one control model (float or AutoDiffXd).
 
@@ -188,7 +176,7 @@ class OperationalSpaceLaw:
         self.solve = _linalg.solve if is_float else _cholesky_solve
         self.lambda_times = self._lambda_times_float if is_float else self._lambda_times_autodiff
         self.saturate = (lambda tau: tau) if not saturate else (
-            self._saturate_float if is_float else (lambda tau: _clamp(tau, self.limits)))
+            self._saturate_float if is_float else (lambda tau: clamp(tau, self.limits)))
         self._init_scaling(task.selection)
 
     def _init_scaling(self, S):

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.multibody.tree import MultibodyForces_
 
+from ._elementwise import singularity_window
 from .operational_task import TaskFrame
 
 __all__ = [
@@ -78,9 +79,7 @@ def singularity_damping(eigenvalues, threshold=DEFAULT_SINGULARITY_THRESHOLD) ->
         return 1.0  # J = 0: nothing to invert; any positive damping keeps the solve defined.
     r2 = max(float(lam_min), 0.0) / float(lam_max)
     t2 = threshold * threshold
-    if r2 >= t2:
-        return 0.0
-    return t2 * float(lam_max) * (1.0 - r2 / t2) ** 2
+    return t2 * float(lam_max) * singularity_window(r2, t2)
 
 
 def task_scaling(Lambda_inv, selection) -> np.ndarray:

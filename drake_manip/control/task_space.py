@@ -17,7 +17,8 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import check_sampling_period
-from ..robots.control_model import ControlModel, check_control_model
+from ..robots.control_model import check_control_model
+from .law_system import ControlLawSystem
 from .operational_task import (AXIS_NAMES, POSE_SIZE, OperationalTask, TaskFrame, as_task,
                                pose_error, pose_from_vector, pose_vector)
 from .servo import servo_gains
@@ -85,7 +86,7 @@ class _TaskServoPorts:
 
 @TemplateSystem.define("TaskKinematics_", T_list=[float, AutoDiffXd])
 def TaskKinematics_(T):
-    class Impl(LeafSystem_[T], ControlModel):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Forward kinematics of a task frame: x = f(q), x' = J(q) q' (Fig 7.21's feedback).
 
         .. pydrake_system::
@@ -156,7 +157,7 @@ TaskKinematics = TaskKinematics_[None]
 
 @TemplateSystem.define("TaskSpaceServo_", T_list=[float, AutoDiffXd])
 def TaskSpaceServo_(T):
-    class Impl(LeafSystem_[T], _TaskServoPorts):
+    class Impl(LeafSystem_[T], ControlLawSystem, _TaskServoPorts):
         """Unit-mass task-space servo (7.85).
 
             F' = S A_d - k'_v S (V - V_d) - k'_p S e,   e = [e_o; p - p_d]
@@ -185,7 +186,8 @@ def TaskSpaceServo_(T):
             zeta: Damping ratio (default 1).
             kp: k'_p per axis [1/s^2], instead of omega.
             kv: k'_v per axis [1/s], instead of omega.
-            sampling_period: None for a continuous law, else the period [s].
+            sampling_period: None for a continuous law, else the period [s]
+                of a sampled one (first sample at initialization).
 
         Example::
 
@@ -201,15 +203,7 @@ def TaskSpaceServo_(T):
             self._declare_servo(task, omega, zeta, kp, kv)
             self._S = task.selection
             self._period = check_sampling_period(sampling_period)
-            m = task.num_axes
-            if self._period is None:
-                self._output = self.DeclareVectorOutputPort(
-                    "commanded_acceleration", m, self._calc_output,
-                    prerequisites_of_calc={self.all_input_ports_ticket()})
-            else:
-                self._held = self.DeclareDiscreteState(m)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-                self._output = self.DeclareStateOutputPort("commanded_acceleration", self._held)
+            self._declare_law_output("commanded_acceleration", task.num_axes, self._period)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other._task, kp=other._kp, kv=other._kv,
@@ -222,20 +216,14 @@ def TaskSpaceServo_(T):
             return self._velocity
 
         def get_output_port_commanded_acceleration(self):
-            return self._output
+            return self._law_port
 
-        def _acceleration(self, context):
+        def _law(self, context):
             e = self._S @ pose_error(self._pose.Eval(context), self._pose_d.Eval(context))
             V = self._velocity.Eval(context)
             V_d = self._desired_velocity(context)
             edot = self._S @ (V if V_d is None else V - V_d)
             return self._servo(context, e, edot, self._S.__matmul__)
-
-        def _calc_output(self, context, output):
-            output.SetFromVector(self._acceleration(context))
-
-        def _update(self, context, discrete_state):
-            discrete_state.get_mutable_vector(self._held).SetFromVector(self._acceleration(context))
 
     return Impl
 
