@@ -3,7 +3,7 @@
 
 Several arms hold one object rigidly.  Instead of coordinating their joints,
 the controller works in the coordinates x of the object's frame O (pose,
-rotation first as in :mod:`drake_manip.control.task_space`).  Arm i, its operational
+rotation first as in :mod:`drake_manip.control.operational_task`).  Arm i, its operational
 point placed at O (a point of its end-effector body, since the grasp is
 rigid), has the task-space dynamics
 
@@ -14,7 +14,8 @@ with W_i the wrench it applies on the object at O; the object's own are
     Lambda_L x'' + mu_L + p_L = sum_i W_i
 
 (Newton-Euler about O: Lambda_L its spatial inertia about O, mu_L the
-gyroscopic and centripetal terms, p_L its weight; :func:`object_dynamics`).
+gyroscopic and centripetal terms, p_L its weight;
+:func:`~drake_manip.control.grasped_object.object_dynamics`).
 Summed, the *augmented object* (Khatib 1988)
 
     Lambda_+ x'' + mu_+ + p_+ = sum_i F_i,    Lambda_+ = Lambda_L + sum_i Lambda_i,
@@ -31,7 +32,8 @@ dynamics and a share of the object's,
 
 with W the minimum-norm solution through the grasp matrix (the wrenches at
 the grasp points with no component in its null space: no internal, squeezing
-force; :func:`distribute_wrench`) or equal shares at O.  Each arm's torque is
+force; :func:`~drake_manip.control.grasped_object.distribute_wrench`) or
+equal shares at O.  Each arm's torque is
 tau_i = J_i^T F_i + N_i^T (M_i a_0,i + h_i), with an optional null-space
 posture task a_0 for a redundant arm, as in
 :class:`~drake_manip.control.operational_space.OperationalSpaceController`; Lambda_i,
@@ -51,15 +53,16 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
-from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 from pydrake.solvers import Solve
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from .._checks import check_positive
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
-from .operational_space import DEFAULT_SINGULARITY_THRESHOLD, effort_limits, operational_space_terms
+from .grasped_object import (DISTRIBUTIONS, GraspedObject, distribute_wrench, grasp_matrix,
+                             object_dynamics)
+from .operational_task import POSE_SIZE, OperationalTask, TaskFrame, pose_error, pose_vector
 from .servo import servo_gains
-from .task_space import POSE_SIZE, OperationalTask, TaskFrame, pose_error, pose_vector
+from .task_dynamics import DEFAULT_SINGULARITY_THRESHOLD, effort_limits, operational_space_terms
 
 __all__ = [
     "AugmentedObjectTerms",
@@ -74,14 +77,6 @@ __all__ = [
     "object_dynamics",
 ]
 
-DISTRIBUTIONS = ("min_norm", "equal")
-"""Ways to share the object's wrench among the arms (:func:`distribute_wrench`)."""
-
-
-def _skew(p):
-    return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
-
-
 def _as_transform(name, X):
     if isinstance(X, RigidTransform):
         return X
@@ -91,135 +86,6 @@ def _as_transform(name, X):
     if X.shape == (4, 4):
         return RigidTransform(X)
     raise ValueError(f"{name} must be a RigidTransform, a 4 x 4 matrix or a translation, got {X!r}")
-
-
-@dataclass(frozen=True)
-class GraspedObject:
-    """The rigid body the arms hold: mass, centre of mass and rotational inertia.
-
-    Args:
-        mass: m [kg] (> 0).
-        inertia: Rotational inertia about the centre of mass, in the object
-            frame O, 3 x 3 [kg m^2] (symmetric, positive semi-definite).
-        com: p_OC, the centre of mass in O [m] (default the origin).
-    """
-
-    mass: float
-    inertia: tuple
-    com: tuple = (0.0, 0.0, 0.0)
-
-    def __post_init__(self):
-        check_positive("mass", self.mass)
-        I = np.asarray(self.inertia, dtype=float)
-        if I.shape != (3, 3) or not np.all(np.isfinite(I)) or not np.allclose(I, I.T):
-            raise ValueError(f"inertia must be a symmetric 3 x 3 matrix, got {self.inertia!r}")
-        if np.min(np.linalg.eigvalsh(I)) < -1e-12 * max(1.0, np.max(np.abs(I))):
-            raise ValueError("inertia must be positive semi-definite")
-        c = np.asarray(self.com, dtype=float)
-        if c.shape != (3,) or not np.all(np.isfinite(c)):
-            raise ValueError(f"com must be 3 finite numbers, got {self.com!r}")
-        object.__setattr__(self, "mass", float(self.mass))
-        object.__setattr__(self, "inertia", tuple(tuple(float(v) for v in row) for row in I))
-        object.__setattr__(self, "com", tuple(float(v) for v in c))
-
-    @classmethod
-    def box(cls, mass, size) -> "GraspedObject":
-        """A uniform box of ``size`` (lx, ly, lz) [m] centred at O, axes along O's."""
-        lx, ly, lz = (check_positive("size", s) for s in size)
-        m = check_positive("mass", mass)
-        I = m / 12.0 * np.diag([ly**2 + lz**2, lx**2 + lz**2, lx**2 + ly**2])
-        return cls(m, I)
-
-    def spatial_inertia(self) -> SpatialInertia:
-        """Drake's SpatialInertia of the object about O, expressed in O."""
-        I = np.asarray(self.inertia)
-        central = RotationalInertia(I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])
-        return SpatialInertia.MakeFromCentralInertia(self.mass, np.asarray(self.com), central)
-
-
-def object_dynamics(obj, R_WO, w_WO, gravity=(0.0, 0.0, -9.81)):
-    """Lambda_L, mu_L, p_L of the object about O, world frame, [w; v] order.
-
-    Newton-Euler with p = R_WO p_OC and I_C = R_WO I R_WO^T:
-
-        Lambda_L = [[I_C - m [p]^2, m [p]], [-m [p], m 1]]   (the spatial inertia about O)
-        mu_L = [w x I_C w + m p x (w x (w x p)); m w x (w x p)]
-        p_L = [-m p x g; -m g]
-
-    so that the wrench on the object at O is Lambda_L [alpha; a_O] + mu_L + p_L.
-
-    Args:
-        obj: The :class:`GraspedObject`.
-        R_WO: Its orientation (RotationMatrix or 3 x 3).
-        w_WO: Its angular velocity, world frame [rad/s].
-        gravity: The gravity vector [m/s^2].
-
-    Returns:
-        (Lambda_L 6 x 6, mu_L 6, p_L 6).
-    """
-    R = R_WO.matrix() if isinstance(R_WO, RotationMatrix) else np.asarray(R_WO, dtype=float)
-    w = np.asarray(w_WO, dtype=float)
-    g = np.asarray(gravity, dtype=float)
-    m = obj.mass
-    p = R @ np.asarray(obj.com)
-    I_C = R @ np.asarray(obj.inertia) @ R.T
-    P = _skew(p)
-    Lambda = np.block([[I_C - m * P @ P, m * P], [-m * P, m * np.eye(3)]])
-    centripetal = np.cross(w, np.cross(w, p))
-    mu = np.concatenate([np.cross(w, I_C @ w) + m * np.cross(p, centripetal), m * centripetal])
-    p_L = np.concatenate([-m * np.cross(p, g), -m * g])
-    return Lambda, mu, p_L
-
-
-def grasp_matrix(p_WO, grasp_points_W) -> np.ndarray:
-    """G with W_O = G [W_1; ...; W_k]: wrenches [m; f] at the grasp points to one at O.
-
-    G_i = [[1, [p_Gi - p_O]], [0, 1]]  (the moment of f_i about O added), world frame.
-
-    Args:
-        p_WO: The object frame's origin [m].
-        grasp_points_W: The k grasp points [m].
-
-    Returns:
-        G, 6 x 6k.
-    """
-    p_WO = np.asarray(p_WO, dtype=float)
-    blocks = []
-    for p in np.atleast_2d(np.asarray(grasp_points_W, dtype=float)):
-        G = np.eye(6)
-        G[:3, 3:] = _skew(p - p_WO)
-        blocks.append(G)
-    return np.hstack(blocks)
-
-
-def distribute_wrench(wrench_O, p_WO, grasp_points_W, method="min_norm") -> np.ndarray:
-    """Shares W_i (at O, world frame, summing to ``wrench_O``) of the object's wrench.
-
-    ``"min_norm"``: the wrenches at the grasp points of least Euclidean norm
-    that produce ``wrench_O``, W_G = G^T (G G^T)^-1 W_O; they lie in the row
-    space of G, so they hold no internal (squeezing) wrench, which lies in its
-    null space.  Each is returned moved to O (W_i = G_i W_G,i).
-    ``"equal"``: W_i = W_O / k.
-
-    Args:
-        wrench_O: [m; f] needed at O [N m, N].
-        p_WO: O's origin [m].
-        grasp_points_W: The k grasp points [m].
-        method: One of :data:`DISTRIBUTIONS`.
-
-    Returns:
-        k x 6 array of the shares at O.
-    """
-    W = np.asarray(wrench_O, dtype=float)
-    points = np.atleast_2d(np.asarray(grasp_points_W, dtype=float))
-    k = points.shape[0]
-    if method == "equal":
-        return np.tile(W / k, (k, 1))
-    if method != "min_norm":
-        raise ValueError(f"method must be one of {DISTRIBUTIONS}, got {method!r}")
-    G = grasp_matrix(p_WO, points)
-    W_G = G.T @ np.linalg.solve(G @ G.T, W)
-    return np.array([G[:, 6 * i:6 * i + 6] @ W_G[6 * i:6 * i + 6] for i in range(k)])
 
 
 @dataclass(frozen=True)
@@ -412,6 +278,12 @@ class CooperativeController(LeafSystem):
 
     Raises:
         ValueError: Bad arms, object, gains or options (the message names them).
+
+    Example::
+
+        controller = builder.AddSystem(CooperativeController(
+            [CooperatingArm("left", left_model, X_EO_left), CooperatingArm("right", right_model, X_EO_right)],
+            GraspedObject.box(2.0, (0.3, 0.1, 0.1)), omega=10.0))
     """
 
     def __init__(self, arms, obj, *, omega=None, zeta=1.0, kp=None, kv=None,
@@ -456,11 +328,11 @@ class CooperativeController(LeafSystem):
         self._pose_d = self.DeclareVectorInputPort("X_WO_desired", POSE_SIZE)
         self._velocity_d = self.DeclareVectorInputPort("V_WO_desired", 6)
         self._acceleration_d = self.DeclareVectorInputPort("A_WO_desired", 6)
-        self._law_cache = self.DeclareCacheEntry(
-            "cooperative_law", ValueProducer(allocate=AbstractValue.Make(dict()).Clone,
-                                             calc=self._calc_law),
+        self._commands = self.DeclareCacheEntry(
+            "cooperative_commands", ValueProducer(allocate=AbstractValue.Make(dict()).Clone,
+                                             calc=self._calc_commands),
             prerequisites_of_calc={self.all_input_ports_ticket()})
-        tickets = {self._law_cache.ticket()}
+        tickets = {self._commands.ticket()}
         self._tau_ports, self._u_ports = {}, {}
         for i, arm in enumerate(arms):
             nv = self._arm_data[i]["nv"]
@@ -471,14 +343,14 @@ class CooperativeController(LeafSystem):
                 f"actuation_{arm.name}", self._arm_data[i]["Binv"].shape[0], self._make_copy(i, "u"),
                 prerequisites_of_calc=tickets)
         self._pose_port = self.DeclareVectorOutputPort(
-            "X_WO", POSE_SIZE, lambda c, o: o.SetFromVector(self._law_cache.Eval(c)["X_WO"]),
+            "X_WO", POSE_SIZE, lambda c, o: o.SetFromVector(self._commands.Eval(c)["X_WO"]),
             prerequisites_of_calc=tickets)
         self._error_port = self.DeclareVectorOutputPort(
-            "object_error", 12, lambda c, o: o.SetFromVector(self._law_cache.Eval(c)["error"]),
+            "object_error", 12, lambda c, o: o.SetFromVector(self._commands.Eval(c)["error"]),
             prerequisites_of_calc=tickets)
         self._shares_port = self.DeclareVectorOutputPort(
             "object_wrench_shares", 6 * len(arms),
-            lambda c, o: o.SetFromVector(self._law_cache.Eval(c)["shares"].ravel()),
+            lambda c, o: o.SetFromVector(self._commands.Eval(c)["shares"].ravel()),
             prerequisites_of_calc=tickets)
 
     # Ports.
@@ -543,11 +415,11 @@ class CooperativeController(LeafSystem):
 
     def _make_copy(self, i, key):
         def copy(context, output):
-            output.SetFromVector(self._law_cache.Eval(context)[key][i])
+            output.SetFromVector(self._commands.Eval(context)[key][i])
 
         return copy
 
-    def _calc_law(self, context, value):
+    def _calc_commands(self, context, value):
         contexts = [cache.Eval(context) for cache in self._caches]
         terms = augmented_object_terms(self._arms, contexts, self._obj,
                                        singularity_threshold=self._threshold)
@@ -582,5 +454,5 @@ class CooperativeController(LeafSystem):
 
     def law(self, context) -> dict:
         """The law's quantities at ``context``: tau, u per arm, X_WO, error, shares (W_i), F_prime."""
-        return self._law_cache.Eval(context)
+        return self._commands.Eval(context)
 
