@@ -49,6 +49,13 @@ __all__ = [
 ]
 
 
+def _declared(port, reason):
+    """``port``, or a RuntimeError saying why the system has none."""
+    if port is None:
+        raise RuntimeError(reason)
+    return port
+
+
 class _OperationalSpaceSystem(ControlLawSystem):
     """What both systems share: the law, the posture and force inputs, the torque outputs."""
 
@@ -70,17 +77,14 @@ class _OperationalSpaceSystem(ControlLawSystem):
         return self._posture_port
 
     def get_input_port_desired_force(self):
-        if self._force_port is None:
-            raise RuntimeError("this controller has no force_axes, hence no desired_force input")
-        return self._force_port
+        return _declared(self._force_port, "this controller has no force_axes, hence no desired_force input")
 
     def get_output_port_generalized_force(self):
         return self._law_port
 
     def get_output_port_actuation(self):
-        if self._actuation_port is None:
-            raise RuntimeError("the control model has no actuators, hence no actuation output")
-        return self._actuation_port
+        return _declared(self._actuation_port,
+                         "the control model has no actuators, hence no actuation output")
 
     @property
     def task(self):
@@ -140,7 +144,8 @@ _OPTION_ARGS = """
             torque_limits: ``"model"`` (default: the control model's actuator
                 effort limits), None (no saturation), or per-velocity limits.
             sampling_period: None for a continuous law, else the period [s] of
-                a sampled controller whose torque is held between samples.
+                a sampled controller whose torque is held between samples (first
+                sample at initialization).
 
         Assumes a fully actuated control model for the ``actuation`` output
         (u = B^+ tau); the model's estimates M^, h^ stand for the robot's.
@@ -183,15 +188,8 @@ def OperationalSpaceDecoupling_(T):
                 (default: the position of ``end_effector``);
                 ``commanded_acceleration`` has its m entries.""" + _OPTION_ARGS
 
-        def _construct(self, control_model, task=None, *, posture=None, posture_omega=5.0,
-                       posture_zeta=1.0, posture_kp=None, posture_kv=None, force_axes=(),
-                       singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD,
-                       torque_limits="model", sampling_period=None, converter=None):
-            options = OperationalSpaceOptions.check(
-                control_model, task, posture=posture, posture_omega=posture_omega,
-                posture_zeta=posture_zeta, posture_kp=posture_kp, posture_kv=posture_kv,
-                force_axes=force_axes, singularity_threshold=singularity_threshold,
-                torque_limits=torque_limits, sampling_period=sampling_period)
+        def _construct(self, control_model, task=None, *, converter=None, **options):
+            options = OperationalSpaceOptions.check(control_model, task, **options)
             self._build(control_model, options, converter)
 
         def _construct_copy(self, other, converter=None):
@@ -263,15 +261,8 @@ def OperationalSpaceController_(T):
             kv: Unit-mass task damping k'_v per axis [1/s] instead of omega.""" + _OPTION_ARGS
 
         def _construct(self, control_model, task=None, *, omega=None, zeta=1.0, kp=None,
-                       kv=None, posture=None, posture_omega=5.0, posture_zeta=1.0,
-                       posture_kp=None, posture_kv=None, force_axes=(),
-                       singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD,
-                       torque_limits="model", sampling_period=None, converter=None):
-            options = OperationalSpaceOptions.check(
-                control_model, task, posture=posture, posture_omega=posture_omega,
-                posture_zeta=posture_zeta, posture_kp=posture_kp, posture_kv=posture_kv,
-                force_axes=force_axes, singularity_threshold=singularity_threshold,
-                torque_limits=torque_limits, sampling_period=sampling_period)
+                       kv=None, converter=None, **options):
+            options = OperationalSpaceOptions.check(control_model, task, **options)
             self._build(control_model, options, converter, omega=omega, zeta=zeta, kp=kp, kv=kv)
 
         def _construct_copy(self, other, converter=None):
