@@ -561,3 +561,52 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="control_model must be finalized"):
         from pydrake.multibody.plant import MultibodyPlant
         OperationalSpaceController(MultibodyPlant(0.0), omega=5.0)
+
+
+def test_true_is_not_a_force_axis_for_either_user():
+    # True == 1 in Python: an index it must not pass for, in the decoupling and in a hybrid task.
+    from drake_manip.control.hybrid_force import HybridTask
+
+    two_link, _ = make_plant("two_link_arm")
+    for make in (lambda: OperationalSpaceDecoupling(two_link, PLANE, force_axes=(True,)),
+                 lambda: HybridTask(PLANE, (True,))):
+        with pytest.raises(ValueError, match="force_axes entry True is not an axis of the task"):
+            make()
+    # An index and a label of the same axis name the same row in both.
+    assert OperationalSpaceDecoupling(two_link, PLANE, force_axes=(1,)).options.force_axes == (1,)
+    assert HybridTask(PLANE, ("z",)).force_rows == (1,)
+
+
+def test_scalar_conversion_keeps_the_checked_options():
+    iiwa, _ = make_plant("iiwa14")
+    osc = OperationalSpaceController(iiwa, OperationalTask.pose(), kp=25.0, kv=7.0,
+                                     posture_omega=None, posture_kp=4.0, posture_kv=3.0,
+                                     force_axes=("z",),
+                                     torque_limits=50.0, sampling_period=2e-3)
+    converted = osc.ToAutoDiffXd()
+    assert converted.options is osc.options
+    np.testing.assert_array_equal(converted.gains[0], np.full(6, 25.0))
+    np.testing.assert_array_equal(converted.gains[1], np.full(6, 7.0))
+    np.testing.assert_array_equal(converted.options.posture_kp, np.full(7, 4.0))
+    np.testing.assert_array_equal(converted.torque_limits, np.full(7, 50.0))
+    assert converted.sampling_period == 2e-3
+    assert converted.get_input_port_desired_force().size() == 1
+    with pytest.raises(TypeError, match="posture_omga"):
+        OperationalSpaceDecoupling(iiwa, posture_omga=3.0)
+
+
+def test_posture_input_on_autodiff_matches_float():
+    # a_0 = -k'_p0 (q - q_0) - k'_v0 q' with q_0 from the desired_posture input, on both scalars.
+    model, _ = make_plant("iiwa14")
+    osc = OperationalSpaceController(model, OperationalTask.pose(), omega=10.0, posture_omega=4.0)
+    x = np.concatenate([[0.1, 0.6, 0.2, -1.2, 0.3, 0.9, 0.1], np.full(7, 0.2)])
+    q0 = np.array([0.3, 0.2, -0.1, -1.0, 0.2, 0.5, 0.0])
+    taus = []
+    for system in (osc, osc.ToAutoDiffXd()):
+        context = system.CreateDefaultContext()
+        system.get_input_port_estimated_state().FixValue(context, x)
+        system.get_input_port_X_WE_desired().FixValue(context, pose([0.5, 0.1, 0.6]))
+        system.get_input_port_desired_posture().FixValue(context, q0)
+        tau = system.get_output_port_generalized_force().Eval(context)
+        taus.append([t.value() if hasattr(t, "value") else t for t in tau])
+    np.testing.assert_allclose(taus[1], taus[0], rtol=1e-10)

@@ -199,3 +199,21 @@ def test_zero_desired_quaternion_is_reported():
     X = frame.frame.CalcPoseInWorld(plant.CreateDefaultContext())
     with pytest.raises(RuntimeError, match="X_WE_desired must start with a nonzero quaternion"):
         frame.spatial_error(X, np.zeros(7))
+
+
+def test_sampled_servo_takes_its_first_sample_at_initialization():
+    from pydrake.systems.analysis import Simulator
+
+    task = OperationalTask(axes=("x", "y"))
+    servo = TaskSpaceServo(task, kp=[4.0, 9.0], kv=[1.0, 2.0], sampling_period=0.01)
+    context = servo.CreateDefaultContext()
+    X = np.array([1.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0])
+    Xd = np.array([1.0, 0.0, 0.0, 0.0, 0.5, 2.5, 3.0])
+    V = np.array([0.0, 0.0, 0.0, 0.1, -0.2, 0.0])
+    for port, value in zip(("X_WE", "V_WE", "X_WE_desired"), (X, V, Xd)):
+        servo.GetInputPort(port).FixValue(context, value)
+    # F' = -k'_v x' - k'_p e (7.85), e = (0.5, -0.5), x' = (0.1, -0.2), held from t = 0.
+    expected = -np.array([1.0, 2.0]) * [0.1, -0.2] - np.array([4.0, 9.0]) * [0.5, -0.5]
+    Simulator(servo, context).Initialize()
+    np.testing.assert_allclose(servo.get_output_port_commanded_acceleration().Eval(context),
+                               expected, atol=1e-15)
