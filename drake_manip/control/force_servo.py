@@ -65,6 +65,12 @@ def ForceServo_(T):
 
         Raises:
             ValueError: A negative gain, a gain or force of the wrong length.
+
+        Example::
+
+            servo = builder.AddSystem(ForceServo(wall, kf=0.5, ki=5.0, desired_force=10.0))
+            builder.Connect(servo.get_output_port_commanded_force(),
+                            decoupling.get_input_port_desired_force())
         """
 
         def _construct(self, hybrid_task, *, kf=0.0, ki=0.0, kvf=0.0, desired_force=0.0,

@@ -76,6 +76,12 @@ class HybridForceMotionController(Diagram):
 
     Raises:
         ValueError: Bad gains, task or model (the message names the argument).
+
+    Example::
+
+        wall = HybridTask.surface(normal=[1, 0, 0], tangents=[[0, 0, 1]])
+        controller = builder.AddSystem(HybridForceMotionController(
+            control_model, wall, omega=20.0, kf=0.5, ki=5.0, desired_force=10.0))
     """
 
     def __init__(self, control_model, hybrid_task, *, omega=None, zeta=1.0, kp=None, kv=None,

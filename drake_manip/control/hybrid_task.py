@@ -64,6 +64,11 @@ class HybridTask:
         motion_rows: Indices of the others, ascending.
         Omega_bar: diag of 1 on the force rows (m x m, task coordinates).
         Omega: I - Omega_bar.
+
+    Example::
+
+        wall = HybridTask.surface(normal=[1, 0, 0], tangents=[[0, 0, 1]])   # push along x, slide along z
+        wall.force_rows, wall.motion_rows                                 # ((1,), (0,))
     """
 
     task: OperationalTask

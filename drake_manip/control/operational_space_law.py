@@ -161,6 +161,7 @@ class OperationalSpaceLaw:
         self.has_posture = options.posture_kp is not None and self.nv > m
         if self.has_posture:  # a_0 = G [q; v] + k'_p0 q_0, G = [-diag(k'_p0), -diag(k'_v0)]
             self.posture_gain = np.hstack([-np.diag(options.posture_kp), -np.diag(options.posture_kv)])
+            self.posture_offset = options.posture_kp * options.posture
         self.force_rows = np.asarray(options.force_axes, dtype=int)
         self.motion_mask = np.ones(m)
         self.motion_mask[self.force_rows] = 0.0
@@ -234,7 +235,7 @@ class OperationalSpaceLaw:
         if x is None:
             x = self.plant.GetPositionsAndVelocities(c)
         a0 = self.posture_gain @ x
-        a0 += self.posture_kp * q_posture
+        a0 += self.posture_offset if q_posture is self.posture else self.posture_kp * q_posture
         return a0
 
     def _saturate_float(self, tau):

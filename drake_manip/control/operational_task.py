@@ -112,6 +112,11 @@ class OperationalTask:
     Attributes:
         selection: S, m x 6.
         labels: Names of the m task coordinates (axis names, or s0, s1, ...).
+
+    Example::
+
+        OperationalTask(axes=("x", "z"))          # the vertical two-link arm's hand
+        OperationalTask.pose(point=(0, 0, 0.1))   # a tool tip 10 cm along E's z
     """
 
     frame: str = "end_effector"
@@ -196,7 +201,11 @@ def as_task(task, *, name="task") -> "OperationalTask":
 
 
 def pose_vector(X) -> np.ndarray:
-    """[qw, qx, qy, qz, x, y, z] of a ``RigidTransform`` (quaternion with qw >= 0)."""
+    """[qw, qx, qy, qz, x, y, z] of a pose (quaternion with qw >= 0).
+
+    Args:
+        X: A ``RigidTransform`` (float or AutoDiffXd).
+    """
     q = X.rotation().ToQuaternion().wxyz()
     if (q[0].value() if hasattr(q[0], "value") else q[0]) < 0.0:
         q = -q
@@ -204,7 +213,11 @@ def pose_vector(X) -> np.ndarray:
 
 
 def pose_from_vector(x) -> RigidTransform_:
-    """The ``RigidTransform`` of a pose vector [qw, qx, qy, qz, x, y, z] (quaternion normalized)."""
+    """The ``RigidTransform`` of a pose vector (its quaternion normalized).
+
+    Args:
+        x: [qw, qx, qy, qz, x, y, z] (floats or AutoDiffXd).
+    """
     x = np.asarray(x)
     if x.shape != (POSE_SIZE,):
         raise ValueError(f"a pose vector has {POSE_SIZE} entries [qw, qx, qy, qz, x, y, z], got shape {x.shape}")
