@@ -165,6 +165,7 @@ class OperationalSpaceLaw:
         self.force_rows = np.asarray(options.force_axes, dtype=int)
         self.motion_mask = np.ones(m)
         self.motion_mask[self.force_rows] = 0.0
+        self.has_force_rows = bool(len(self.force_rows))
         self.threshold = options.singularity_threshold
         self.t2 = self.threshold * self.threshold
         self.limits = options.torque_limits
@@ -212,23 +213,21 @@ class OperationalSpaceLaw:
         """
         plant = self.plant
         J = self.frame.select(J6)                              # J = S J_V, the task Jacobian
-        r = self.motion(f_prime) - self.frame.select(A6)       # Omega F' - J' q'
+        if self.has_force_rows:
+            f_prime = f_prime * self.motion_mask               # Omega F' (force rows: 0)
+        r = f_prime - self.frame.select(A6)                    # Omega F' - J' q'
         M = plant.CalcMassMatrix(c)                            # M^
-        plant.CalcForceElementsContribution(c, self.forces)    # damping, springs of the model
+        plant.CalcForceElementsContribution(c, self.forces)    # gravity, joint damping, springs
         a0 = self.zero_v
         if self.has_posture:
             a0 = self.posture_acceleration(c, q_posture, x)    # a_0 = -k'_p0 (q - q_0) - k'_v0 q'
             r -= J @ a0                                        # ... - J a_0
-        tau = plant.CalcInverseDynamics(c, a0, self.forces)   # M^ a_0 + h^ (h = v + g)
+        tau = plant.CalcInverseDynamics(c, a0, self.forces)   # M^ a_0 + h^ (h = v + g + damping)
         F = self.lambda_times(J @ self.solve(M, J.T), r)      # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
         if task_force is not None:
             F += task_force                                    # + Omega_bar F_d (Fig 7.28)
         tau += F @ J                                           # + J^T F (7.83)
         return self.saturate(tau)                              # |tau_i| <= effort limit
-
-    def motion(self, f_prime):
-        """Omega F': F' with the force rows set to zero."""
-        return f_prime * self.motion_mask if len(self.force_rows) else f_prime
 
     def posture_acceleration(self, c, q_posture, x=None):
         """a_0 = k'_p0 (q_0 - q) - k'_v0 q' as G [q; v] + k'_p0 q_0."""
