@@ -57,6 +57,7 @@ from pydrake.solvers import Solve
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from .._checks import check_positive
+from ._elementwise import clamp
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
 from .grasped_object import (DISTRIBUTIONS, GraspedObject, distribute_wrench, grasp_matrix,
                              object_dynamics)
@@ -446,7 +447,7 @@ class CooperativeController(LeafSystem):
                 tau0 = tau0 + arm_terms.M @ a0
             tau = arm_terms.J.T @ F + arm_terms.N.T @ tau0
             if data["limits"] is not None:
-                tau = np.minimum(np.maximum(tau, -data["limits"]), data["limits"])
+                tau = clamp(tau, data["limits"])
             taus.append(tau)
             us.append(data["Binv"] @ tau)
         value.set_value(dict(tau=taus, u=us, X_WO=x, error=np.concatenate([e, edot]),

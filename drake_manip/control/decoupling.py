@@ -82,9 +82,7 @@ def _add_decoupling(builder, T, control_model, sampling_period):
     """Adds the blocks of (7.64) to ``builder``: InverseDynamics [-> ZeroOrderHold] [-> B^+].
 
     One implementation for :class:`JointSpaceDecoupling` and for controllers
-    that lay its blocks out in their own Diagram (one Diagram level less:
-    every nested Diagram adds a Context whose dependency trackers each state
-    change notifies, a few percent of a simulation step).
+    that lay its blocks out in their own Diagram.
 
     Returns:
         The :class:`_DecouplingBlocks` ports; the two inputs are not yet
@@ -127,11 +125,9 @@ def JointSpaceDecoupling_(param):
         matrix B: the same port as ``generalized_force`` when B is the
         identity (the chapter's arms), else a ``MatrixGain`` B^+.
 
-        The system is a small Diagram of Drake's C++ blocks, so a
-        simulation step costs no Python call (``ComputedTorqueController``
-        lays the same blocks out in its own Diagram); the control model's Context
-        lives in ``InverseDynamics``' cache (each simulation context has its
-        own).  A closed loop holding it converts to AutoDiffXd for
+        The system is a small Diagram of Drake's C++ blocks; the control
+        model's Context lives in ``InverseDynamics``' cache (each simulation
+        context has its own).  A closed loop holding it converts to AutoDiffXd for
         ``Linearize`` (Drake's ``InverseDynamics`` scalar-converts, copying
         its control model); ``JointSpaceDecoupling_[AutoDiffXd]`` takes an
         AutoDiffXd control model and evaluates the law on such a copy.
@@ -161,6 +157,14 @@ def JointSpaceDecoupling_(param):
         Raises:
             ValueError: ``control_model`` is not a finalized MultibodyPlant
                 of this scalar type, or ``sampling_period`` is not positive.
+
+        Example::
+
+            decoupling = builder.AddSystem(JointSpaceDecoupling(control_model))
+            builder.Connect(plant.get_state_output_port(), decoupling.get_input_port_estimated_state())
+            builder.Connect(servo.get_output_port_commanded_acceleration(),
+                            decoupling.get_input_port_commanded_acceleration())
+            builder.Connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
         """
 
         def __init__(self, control_model, *, sampling_period=None):

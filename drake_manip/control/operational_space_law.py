@@ -170,15 +170,13 @@ class OperationalSpaceLaw:
         self.t2 = self.threshold * self.threshold
         self.limits = options.torque_limits
         saturate = self.limits is not None and bool(np.any(np.isfinite(self.limits)))
-        self.neg_limits = None if self.limits is None else -self.limits
         is_float = isinstance(plant, MultibodyPlant_[float])
         self.forces = MultibodyForces_[float if is_float else AutoDiffXd](plant)
         self.zero_v = np.zeros(self.nv)
-        # The float fast path: LAPACK kernels and the trace bound; AutoDiffXd: Cholesky on objects.
+        # The float fast path: the trace bound and LAPACK kernels; AutoDiffXd: Cholesky on objects.
         self.solve = _linalg.solve if is_float else _cholesky_solve
         self.lambda_times = self._lambda_times_float if is_float else self._lambda_times_autodiff
-        self.saturate = (lambda tau: tau) if not saturate else (
-            self._saturate_float if is_float else (lambda tau: clamp(tau, self.limits)))
+        self.saturate = (lambda tau: clamp(tau, self.limits)) if saturate else (lambda tau: tau)
         self._init_scaling(task.selection)
 
     def _init_scaling(self, S):
@@ -236,10 +234,6 @@ class OperationalSpaceLaw:
         a0 = self.posture_gain @ x
         a0 += self.posture_offset if q_posture is self.posture else self.posture_kp * q_posture
         return a0
-
-    def _saturate_float(self, tau):
-        np.minimum(np.maximum(tau, self.neg_limits, out=tau), self.limits, out=tau)
-        return tau
 
     def _rotation_scale(self, diag):
         """(L^2, s_rot, s_trans) of the axis-aligned rows from diag(J M^-1 J^T) (a list); L^2 None for d = 1."""

@@ -39,7 +39,6 @@ __all__ = [
     "quaternion_error",
     "relative_rotation_vector",
     "rotation_vector_from_quaternion",
-    "quaternion_wxyz",
 ]
 
 # Below this |q.xyz| the series 2 v / w (1 - |v|^2 / (3 w^2)) replaces 2 atan2(|v|, w) v / |v|.
@@ -157,7 +156,7 @@ def relative_rotation_vector(q_WE, q_WD) -> np.ndarray:
 
 
 def quaternion_wxyz(quaternion) -> np.ndarray:
-    """(w, x, y, z) array of a Drake ``Quaternion`` or of a length-4 sequence."""
+    """(w, x, y, z) array of a ``quaternion``: a Drake ``Quaternion`` or a length-4 sequence."""
     if hasattr(quaternion, "wxyz"):
         return np.asarray(quaternion.wxyz())
     q = np.asarray(quaternion)

@@ -38,7 +38,10 @@ from pydrake.systems.framework import BasicVector_, DiagramBuilder_, Diagram_, L
 from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import as_gain_vector, check_positive, check_sampling_period, check_size
+from .._checks import as_gain_vector, check_sampling_period, check_size
+from ..design import unit_mass_gains
+from ._elementwise import clamp
+from .law_system import ControlLawSystem
 
 __all__ = ["LinearUnitMassServo", "LinearUnitMassServo_", "UnitMassServo", "UnitMassServo_",
            "servo_gains"]
@@ -72,7 +75,7 @@ def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
             raise ValueError("give either omega (and zeta) or kp and kv, not both")
         w = as_gain_vector("omega", omega, n, positive=True)
         z = as_gain_vector("zeta", zeta, n)
-        kp_, kv_ = w**2, 2.0 * z * w
+        kp_, kv_ = unit_mass_gains(w, z)
     else:
         if kp is None or kv is None:
             raise ValueError("give either omega (and zeta) or both kp and kv")
@@ -82,20 +85,9 @@ def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
     return kp_, kv_, ki_
 
 
-def _clamp(x, limit):
-    """Clamps each entry of ``x`` to [-limit, limit] (works for AutoDiffXd)."""
-    out = np.array(x, copy=True)
-    for i in range(len(out)):
-        if out[i] > limit[i]:
-            out[i] = out[i] * 0.0 + limit[i]
-        elif out[i] < -limit[i]:
-            out[i] = out[i] * 0.0 - limit[i]
-    return out
-
-
 @TemplateSystem.define("UnitMassServo_", T_list=[float, AutoDiffXd])
 def UnitMassServo_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(LeafSystem_[T], ControlLawSystem):
         """Unit-mass servo: PD, trajectory tracking and PID (7.35, 7.43).
 
         Computes the commanded acceleration of a unit-mass system
@@ -113,8 +105,9 @@ def UnitMassServo_(T):
         integrating while the error pushes it outward (anti-windup).
 
         With a ``sampling_period`` the law is a sampled-data controller: at
-        every sample it reads its inputs and the output holds f' until the
-        next sample (a zero-order hold), as a real robot's servo does.
+        initialization and at every sample it reads its inputs and the output
+        holds f' until the next sample (a zero-order hold), as a real robot's
+        servo does; the integral advances at the periodic samples.
 
         .. pydrake_system::
 
@@ -135,7 +128,15 @@ def UnitMassServo_(T):
             kv: k'_v, instead of omega.
             ki: k'_i of the PID law (7.43); default zero (no integral).
             integral_limit: Anti-windup bound on |z| per axis [unit*s].
-            sampling_period: None for a continuous law, else the period [s].
+            sampling_period: None for a continuous law, else the period [s] of a
+                sampled law (first sample at initialization, held between samples).
+
+        Example::
+
+            servo = builder.AddSystem(UnitMassServo(1, omega=10.0))       # k'_p = 100, k'_v = 20
+            builder.Connect(plant.get_state_output_port(), servo.get_input_port_estimated_state())
+            builder.Connect(goal.get_output_port(), servo.get_input_port_desired_state())
+            # f' drives a model-based portion, e.g. MassFrictionCompensation
         """
 
         def _construct(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None,
@@ -165,17 +166,12 @@ def UnitMassServo_(T):
                 if self._has_integral:
                     self.DeclareContinuousState(n)
                     inputs.add(self.xc_ticket())
-                self._output = self.DeclareVectorOutputPort(
-                    "commanded_acceleration", n, self._calc_output,
-                    prerequisites_of_calc=inputs)
+                self._declare_law_output("commanded_acceleration", n, prerequisites=inputs)
             else:
-                self._held = self.DeclareDiscreteState(n)
+                self._declare_law_output("commanded_acceleration", n, self._period,
+                                         on_sample=self._integrate if self._has_integral else None)
                 if self._has_integral:
                     self._integral = self.DeclareDiscreteState(n)
-                self.DeclarePeriodicDiscreteUpdateEvent(
-                    self._period, 0.0, self._discrete_update)
-                self._output = self.DeclareStateOutputPort(
-                    "commanded_acceleration", self._held)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, converter=converter, **other._args)
@@ -191,7 +187,7 @@ def UnitMassServo_(T):
             return self._desired_acceleration
 
         def get_output_port_commanded_acceleration(self):
-            return self._output
+            return self._law_port
 
         @property
         def gains(self):
@@ -216,14 +212,17 @@ def UnitMassServo_(T):
                 return self._desired_acceleration.Eval(context)
             return np.zeros(self._n)
 
-        def _law(self, context, integral):
+        def _law(self, context):
             e, edot = self._errors(context)
             f = self._feedforward(context) - self._kv * edot - self._kp * e
-            if integral is not None:
+            if self._has_integral:
+                integral = (context.get_continuous_state_vector().CopyToVector()
+                            if self._period is None
+                            else context.get_discrete_state(self._integral).CopyToVector())
                 if self._integral_limit is not None:
-                    integral = _clamp(integral, self._integral_limit)
+                    integral = clamp(integral, self._integral_limit)
                 f = f - self._ki * integral
-            return f, e
+            return f
 
         def _integral_rate(self, integral, e):
             rate = np.array(e, copy=True)
@@ -233,13 +232,6 @@ def UnitMassServo_(T):
                     if (integral[i] >= lim and e[i] > 0) or (integral[i] <= -lim and e[i] < 0):
                         rate[i] = e[i] * 0.0
             return rate
-
-        def _calc_output(self, context, output):
-            integral = None
-            if self._has_integral:
-                integral = context.get_continuous_state_vector().CopyToVector()
-            f, _ = self._law(context, integral)
-            output.SetFromVector(f)
 
         def DoCalcTimeDerivatives(self, context, derivatives):
             # Only the continuous PID law has continuous state (the integral);
@@ -251,17 +243,14 @@ def UnitMassServo_(T):
             derivatives.get_mutable_vector().SetFromVector(
                 self._integral_rate(integral, e))
 
-        def _discrete_update(self, context, discrete_state):
-            integral = None
-            if self._has_integral:
-                integral = context.get_discrete_state(self._integral).CopyToVector()
-            f, e = self._law(context, integral)
-            discrete_state.get_mutable_vector(self._held).SetFromVector(f)
-            if self._has_integral:
-                new = integral + self._period * self._integral_rate(integral, e)
-                if self._integral_limit is not None:
-                    new = _clamp(new, self._integral_limit)
-                discrete_state.get_mutable_vector(self._integral).SetFromVector(new)
+        def _integrate(self, context, discrete_state):
+            """z[k+1] = z[k] + h e[k], clamped to the limit, at every sample."""
+            integral = context.get_discrete_state(self._integral).CopyToVector()
+            e, _ = self._errors(context)
+            new = integral + self._period * self._integral_rate(integral, e)
+            if self._integral_limit is not None:
+                new = clamp(new, self._integral_limit)
+            discrete_state.get_mutable_vector(self._integral).SetFromVector(new)
 
     return Impl
 
@@ -288,8 +277,7 @@ def _add_linear_servo(builder, T, kp, kv, law="f' = xdd_d - k'_v e' - k'_p e (7.
     """Adds PassThrough (xdd_d, zero when unconnected) -> Multiplexer -> MatrixGain K to ``builder``.
 
     One implementation for :class:`LinearUnitMassServo` and for controllers
-    that lay its blocks out in their own Diagram (a nested Diagram costs a
-    few percent of a simulation step in dependency tracking).
+    that lay its blocks out in their own Diagram.
 
     Args:
         builder: A DiagramBuilder_[T].
@@ -310,11 +298,24 @@ def _add_linear_servo(builder, T, kp, kv, law="f' = xdd_d - k'_v e' - k'_p e (7.
                               feedforward.get_input_port(), gain.get_output_port())
 
 
+class _ServoInputs:
+    """Accessors of a Diagram's servo inputs ``estimated_state``, ``desired_state``, ``desired_acceleration``."""
+
+    def get_input_port_estimated_state(self):
+        return self.GetInputPort("estimated_state")
+
+    def get_input_port_desired_state(self):
+        return self.GetInputPort("desired_state")
+
+    def get_input_port_desired_acceleration(self):
+        return self.GetInputPort("desired_acceleration")
+
+
 @TemplateClass.define("LinearUnitMassServo_", param_list=[(float,), (AutoDiffXd,)])
 def LinearUnitMassServo_(param):
     T, = param
 
-    class Impl(Diagram_[T]):
+    class Impl(Diagram_[T], _ServoInputs):
         """Unit-mass tracking servo without an integral, from Drake's C++ blocks (7.35).
 
         Computes, per axis,
@@ -327,8 +328,8 @@ def LinearUnitMassServo_(param):
             f' = K [x; xd; x_d; xd_d; xdd_d],
             K = [-diag(k'_p)  -diag(k'_v)  diag(k'_p)  diag(k'_v)  I],
 
-        so it is a ``Multiplexer`` into a ``MatrixGain`` K: a simulation step
-        costs no Python call.  ``desired_acceleration`` passes through Drake's
+        so it is a ``Multiplexer`` into a ``MatrixGain`` K, Drake's C++ blocks.
+        ``desired_acceleration`` passes through Drake's
         ``PassThrough``, whose output is zero while its input is unconnected:
         as with :class:`UnitMassServo`, leaving it unconnected gives the
         goal-position law of 7.3.1.  Use :class:`UnitMassServo` for the PID
@@ -347,15 +348,14 @@ def LinearUnitMassServo_(param):
             - commanded_acceleration
 
         Args:
-            num_dofs: Number of axes n; ``estimated_state`` and
-                ``desired_state`` are [x; xd] of size 2n.
-            omega: Desired closed-loop frequency [rad/s] (7.27, 7.28).
-            zeta: Desired damping ratio (default 1, critically damped).
-            kp: k'_p, instead of omega.
-            kv: k'_v, instead of omega.
+            num_dofs, omega, zeta, kp, kv: As for :class:`UnitMassServo`.
 
         Raises:
             ValueError: A bad size or gain (see :func:`servo_gains`).
+
+        Example::
+
+            servo = builder.AddSystem(LinearUnitMassServo(2, omega=10.0))
         """
 
         def __init__(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None):
@@ -375,15 +375,6 @@ def LinearUnitMassServo_(param):
             """This servo for AutoDiffXd (inside a larger Diagram, Drake's own
             conversion gives a plain Diagram with the same ports and blocks)."""
             return LinearUnitMassServo_[AutoDiffXd](self._n, kp=self._kp, kv=self._kv)
-
-        def get_input_port_estimated_state(self):
-            return self.GetInputPort("estimated_state")
-
-        def get_input_port_desired_state(self):
-            return self.GetInputPort("desired_state")
-
-        def get_input_port_desired_acceleration(self):
-            return self.GetInputPort("desired_acceleration")
 
         def get_output_port_commanded_acceleration(self):
             return self.GetOutputPort("commanded_acceleration")

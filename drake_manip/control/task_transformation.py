@@ -53,7 +53,6 @@ __all__ = [
     "ResolvedMotionRateTransformation",
     "ResolvedMotionRateTransformation_",
     "damped_pseudoinverse",
-    "singularity_damping",
 ]
 
 
@@ -82,6 +81,11 @@ def damped_pseudoinverse(J, damping: float = 0.1, threshold: float = 0.1):
 
     Computed from the SVD J = U S V^T as V diag(sigma / (sigma^2 + lambda^2)) U^T;
     with lambda = 0 and a full-rank square J it is J^-1 (7.2).
+
+    Args:
+        J: The m x n Jacobian.
+        damping: lambda_max / sigma_max, the relative damping at a singularity.
+        threshold: r_0, the inverse condition number below which damping starts.
 
     Returns:
         ``(J_plus, lambda)``.
@@ -155,10 +159,18 @@ def ResolvedMotionRateTransformation_(T):
             singularity_threshold: Inverse condition number r_0 below which
                 the damping starts.
             sampling_period: None for a continuous law; else the period [s]
-                at which q_d is computed and held.
+                at which q_d is computed and held (first at initialization).
 
         Raises:
             ValueError: Bad plant, frame, axes, damping or period.
+
+        Example::
+
+            rmrc = builder.AddSystem(ResolvedMotionRateTransformation(
+                control_model, control_model.GetFrameByName("end_effector"), axes=(0, 2)))
+            builder.Connect(plant.get_state_output_port(), rmrc.get_input_port_estimated_state())
+            builder.Connect(path.get_output_port(), rmrc.get_input_port_p_WE_desired())
+            builder.Connect(rmrc.get_output_port_desired_state(), joint_servo.get_input_port_desired_state())
         """
 
         def _construct(self, plant, frame_E, *, axes=(0, 1, 2), damping=0.1,
@@ -179,14 +191,7 @@ def ResolvedMotionRateTransformation_(T):
             self._v_desired = self.DeclareVectorInputPort("v_WE_desired", 3)
             self._declare_control_model(plant, self._estimated_state)
             self._frame_E = plant.get_frame(self._frame_index)
-            if self._period is None:
-                self._output = self.DeclareVectorOutputPort(
-                    "desired_state", 2 * n, self._calc,
-                    prerequisites_of_calc={self.all_input_ports_ticket()})
-            else:
-                self._held = self.DeclareDiscreteState(2 * n)
-                self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
-                self._output = self.DeclareStateOutputPort("desired_state", self._held)
+            self._declare_law_output("desired_state", 2 * n, self._period)
 
         def _construct_copy(self, other, converter=None):
             model = other._control_model.ToScalarType[T]()
@@ -203,7 +208,7 @@ def ResolvedMotionRateTransformation_(T):
             return self._v_desired
 
         def get_output_port_desired_state(self):
-            return self._output
+            return self._law_port
 
         @property
         def axes(self):
@@ -248,12 +253,6 @@ def ResolvedMotionRateTransformation_(T):
                 v_d = 0.0 * q_d
             return np.concatenate([q_d, v_d])
 
-        def _calc(self, context, output):
-            output.SetFromVector(self._law(context))
-
-        def _update(self, context, discrete_state):
-            discrete_state.get_mutable_vector(self._held).SetFromVector(self._law(context))
-
     return Impl
 
 
@@ -263,7 +262,7 @@ ResolvedMotionRateTransformation = ResolvedMotionRateTransformation_[None]
 class InverseKinematicsTransformation(LeafSystem):
     """Inverse kinematics at a sampling rate: f(q_d) = x_d (Fig 7.3).
 
-    At every sample it solves, with Drake's ``InverseKinematics``,
+    At initialization and at every sample it solves, with Drake's ``InverseKinematics``,
 
         min_q |q - q_prev|^2  subject to  S p_WE(q) = S p_WE_desired,
         joint limits,
@@ -271,7 +270,7 @@ class InverseKinematicsTransformation(LeafSystem):
     starting from the previous solution q_prev, and holds
     ``desired_state`` = [q_d; J^+(q_d) x'_d] until the next sample.  A sample
     whose problem has no solution (a goal out of reach) keeps the previous
-    q_d and counts a failure (:meth:`failures`).  Float only: the solver
+    q_d and counts a failure (:meth:`failures`, periodic samples only).  Float only: the solver
     works on doubles.
 
     .. pydrake_system::
@@ -284,13 +283,12 @@ class InverseKinematicsTransformation(LeafSystem):
         - desired_state
 
     Args:
-        plant: Finalized MultibodyPlant of the arm (nq = nv).
-        frame_E: The end-effector Frame of ``plant``.
-        axes: World axes of p_WE that are controlled.
+        plant, frame_E, axes: As for :class:`ResolvedMotionRateTransformation`.
         sampling_period: The period [s] of the solves (default 10 ms).
-        initial_positions: q_d before the first sample and the first
-            initial guess (default: the plant's default positions); give the
-            robot's starting configuration to pick its branch.
+        initial_positions: The first initial guess, solved from at
+            initialization, and q_d while no solve has succeeded (default:
+            the plant's default positions); give the robot's starting
+            configuration to pick its branch.
         position_tolerance: Allowed |S (p_WE - p_WE_desired)| per axis [m].
 
     Raises:
@@ -322,7 +320,8 @@ class InverseKinematicsTransformation(LeafSystem):
         self._v_desired = self.DeclareVectorInputPort("v_WE_desired", 3)
         self._held = self.DeclareDiscreteState(np.concatenate([q0, np.zeros(n)]))
         self._failures = self.DeclareDiscreteState(1)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._sample)
         self._output = self.DeclareStateOutputPort("desired_state", self._held)
 
     def get_input_port_p_WE_desired(self):
@@ -347,7 +346,12 @@ class InverseKinematicsTransformation(LeafSystem):
         return int(context.get_discrete_state(self._failures).get_value()[0])
 
     def solve(self, p_desired, q_guess):
-        """One inverse-kinematics solve; returns (success, q)."""
+        """One inverse-kinematics solve; returns (success, q).
+
+        Args:
+            p_desired: The desired p_WE [m] (only the controlled axes matter).
+            q_guess: Initial guess and the q the cost draws the solution to.
+        """
         ik = InverseKinematics(self._plant, with_joint_limits=True)
         lower, upper = np.full(3, -np.inf), np.full(3, np.inf)
         rows = list(self._axes)
@@ -359,13 +363,13 @@ class InverseKinematicsTransformation(LeafSystem):
         result = Solve(prog, q_guess, self._solver_options)
         return result.is_success(), result.GetSolution(ik.q())
 
-    def _update(self, context, discrete_state):
+    def _hold_solution(self, context, discrete_state) -> bool:
+        """Holds [q_d; v_d] solved from the previous q_d (kept on failure); True on success."""
         n, rows = self._n, list(self._axes)
         q_prev = context.get_discrete_state(self._held).get_value()[:n].copy()
         ok, q = self.solve(self._p_desired.Eval(context), q_prev)
-        failures = self.failures(context)
         if not ok:
-            q, failures = q_prev, failures + 1
+            q = q_prev
         v = np.zeros(n)
         if self._v_desired.HasValue(context):
             plant = self._plant
@@ -376,6 +380,16 @@ class InverseKinematicsTransformation(LeafSystem):
                 plant_context, JacobianWrtVariable.kV, self._frame_E, np.zeros(3), W, W)[rows, :]
             v = damped_pseudoinverse(J)[0] @ self._v_desired.Eval(context)[rows]
         discrete_state.get_mutable_vector(self._held).SetFromVector(np.concatenate([q, v]))
+        return ok
+
+    def _initialize(self, context, discrete_state):
+        # The first sample, at initialization; the periodic sample at t = 0 counts its failure.
+        self._hold_solution(context, discrete_state)
+
+    def _sample(self, context, discrete_state):
+        failures = self.failures(context)
+        if not self._hold_solution(context, discrete_state):
+            failures += 1
         discrete_state.get_mutable_vector(self._failures).SetFromVector([failures])
 
 
