@@ -135,8 +135,9 @@ _OPTION_ARGS = """
                 (default 5); None together with ``posture_kp=None`` turns the
                 posture task off.
             posture_zeta: Its damping ratio (default 1).
-            posture_kp: Unit-mass posture stiffness k'_p0 [1/s^2] instead of omega.
-            posture_kv: Unit-mass posture damping k'_v0 [1/s] instead of omega.
+            posture_kp: Unit-mass posture stiffness k'_p0 [1/s^2], with
+                ``posture_omega=None``.
+            posture_kv: Unit-mass posture damping k'_v0 [1/s], with ``posture_kp``.
             force_axes: Task axes (labels or indices) under force control: F'
                 is ignored there and the ``desired_force`` input (one entry per
                 force axis, in task coordinates, N or N m) is applied instead.
