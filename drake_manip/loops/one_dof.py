@@ -37,7 +37,8 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from pydrake.systems.primitives import DiscreteTimeDelay, MatrixGain
+from pydrake.systems.primitives import (ConstantVectorSource, DiscreteTimeDelay, MatrixGain,
+                                        Multiplexer, TrajectorySource, ZeroOrderHold)
 from pydrake.trajectories import PiecewisePolynomial
 
 from .._checks import check_positive, check_sampling_period, check_size
@@ -118,6 +119,7 @@ def build_one_dof_loop(
     delay: float | None = None,
     delay_steps: int = 20,
     log_period: float | None = _DEFAULT_LOG_PERIOD,
+    primitives: bool = False,
 ) -> ControlLoop:
     """Builds a 1-DOF closed loop of sections 7.2-7.4 with named systems.
 
@@ -166,6 +168,12 @@ def build_one_dof_loop(
         delay_steps: Number of samples N of the delay line: the delay block
             samples the force every delay / N seconds and holds it.
         log_period: Sample period of the logs [s] (None: every simulator step).
+        primitives: Build the desired source, the servo (or PD) and the
+            model-based portion from Drake's C++ blocks (``ConstantVectorSource``
+            or ``TrajectorySource``, ``Multiplexer``, ``MatrixGain``,
+            ``ZeroOrderHold`` for a sampled law), so that a simulation step
+            costs no Python call; the laws and the logs are the same.  Needs a
+            linear law: no ``ki``, ``integral_limit`` or ``friction_estimate``.
 
     Returns:
         The :class:`~drake_manip.loops.simulation.ControlLoop`.
@@ -196,6 +204,9 @@ def build_one_dof_loop(
             raise ValueError(f"a passive loop (controller=None) takes no {', '.join(given)}")
     if controller == "pd" and (ki is not None or integral_limit is not None or friction_estimate is not None):
         raise ValueError("ki, integral_limit and friction_estimate need controller='servo'")
+    if primitives and (ki is not None or integral_limit is not None or friction_estimate is not None):
+        raise ValueError("primitives=True builds a linear law: it takes no ki, integral_limit "
+                         "or friction_estimate")
 
     plant, loaded = make_plant(model, **dict(plant_params or {}))
     mass = controlled_inertia(loaded)
@@ -239,45 +250,51 @@ def build_one_dof_loop(
     if controller is None:
         return lb.build(plant, **info)
 
-    source, source_name = _desired_source(desired)
-    lb.add(source_name, source)
-    lb.log("desired", source.get_output_port_desired_state(), ("x_d", "xdot_d"),
-           publish_period=log_period)
-    info.update(desired=source)
-
-    if controller == "pd":
-        if omega is not None:
-            if kp is not None or kv is not None:
-                raise ValueError("give either omega (and zeta) or kp and kv, not both")
-            kp_, kv_ = physical_gains(m_hat, omega, zeta)  # (7.25, 7.26)
-        else:
-            kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
-            kp_, kv_ = float(kp_[0]), float(kv_[0])
-        pd = lb.add("PD controller", PDController(kp_, kv_, num_dofs=1, sampling_period=period))
-        lb.connect(state_port, pd.get_input_port_estimated_state())
-        lb.connect(source.get_output_port_desired_state(), pd.get_input_port_desired_state())
-        force = pd.get_output_port_generalized_force()
-        info.update(kp=float(kp_), kv=float(kv_), ki=0.0, kp_prime=float(kp_) / m_hat,
-                    kv_prime=float(kv_) / m_hat, ki_prime=0.0)
+    if primitives:
+        force = _primitive_controller(lb, state_port, info, controller=controller, desired=desired,
+                                      omega=omega, zeta=zeta, kp=kp, kv=kv, m_hat=m_hat,
+                                      period=period, feedforward=feedforward,
+                                      log_period=log_period)
     else:
-        servo = lb.add("servo", UnitMassServo(1, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
-                                              integral_limit=integral_limit,
-                                              sampling_period=period))
-        lb.connect(state_port, servo.get_input_port_estimated_state())
-        lb.connect(source.get_output_port_desired_state(), servo.get_input_port_desired_state())
-        if feedforward:
-            lb.connect(source.get_output_port_desired_acceleration(),
-                       servo.get_input_port_desired_acceleration())
-        comp = lb.add("model-based portion", MassFrictionCompensation(m_hat, friction_estimate))
-        lb.connect(state_port, comp.get_input_port_estimated_state())
-        lb.connect(servo.get_output_port_commanded_acceleration(),
-                   comp.get_input_port_commanded_acceleration())
-        lb.log("commanded_acceleration", servo.get_output_port_commanded_acceleration(),
-               ("f_prime",), publish_period=log_period)
-        force = comp.get_output_port_generalized_force()
-        kpp, kvp, kip = (float(g[0]) for g in servo.gains)
-        info.update(kp_prime=kpp, kv_prime=kvp, ki_prime=kip, kp=m_hat * kpp, kv=m_hat * kvp,
-                    ki=m_hat * kip)
+        source, source_name = _desired_source(desired)
+        lb.add(source_name, source)
+        lb.log("desired", source.get_output_port_desired_state(), ("x_d", "xdot_d"),
+               publish_period=log_period)
+        info.update(desired=source)
+
+        if controller == "pd":
+            if omega is not None:
+                if kp is not None or kv is not None:
+                    raise ValueError("give either omega (and zeta) or kp and kv, not both")
+                kp_, kv_ = physical_gains(m_hat, omega, zeta)  # (7.25, 7.26)
+            else:
+                kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
+                kp_, kv_ = float(kp_[0]), float(kv_[0])
+            pd = lb.add("PD controller", PDController(kp_, kv_, num_dofs=1, sampling_period=period))
+            lb.connect(state_port, pd.get_input_port_estimated_state())
+            lb.connect(source.get_output_port_desired_state(), pd.get_input_port_desired_state())
+            force = pd.get_output_port_generalized_force()
+            info.update(kp=float(kp_), kv=float(kv_), ki=0.0, kp_prime=float(kp_) / m_hat,
+                        kv_prime=float(kv_) / m_hat, ki_prime=0.0)
+        else:
+            servo = lb.add("servo", UnitMassServo(1, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
+                                                  integral_limit=integral_limit,
+                                                  sampling_period=period))
+            lb.connect(state_port, servo.get_input_port_estimated_state())
+            lb.connect(source.get_output_port_desired_state(), servo.get_input_port_desired_state())
+            if feedforward:
+                lb.connect(source.get_output_port_desired_acceleration(),
+                           servo.get_input_port_desired_acceleration())
+            comp = lb.add("model-based portion", MassFrictionCompensation(m_hat, friction_estimate))
+            lb.connect(state_port, comp.get_input_port_estimated_state())
+            lb.connect(servo.get_output_port_commanded_acceleration(),
+                       comp.get_input_port_commanded_acceleration())
+            lb.log("commanded_acceleration", servo.get_output_port_commanded_acceleration(),
+                   ("f_prime",), publish_period=log_period)
+            force = comp.get_output_port_generalized_force()
+            kpp, kvp, kip = (float(g[0]) for g in servo.gains)
+            info.update(kp_prime=kpp, kv_prime=kvp, ki_prime=kip, kp=m_hat * kpp, kv=m_hat * kvp,
+                        ki=m_hat * kip)
     lb.log("force", force, ("f",), publish_period=log_period)
 
     if delay is not None:
@@ -289,3 +306,62 @@ def build_one_dof_loop(
     else:
         connect_actuation(lb.builder, plant, force)
     return lb.build(plant, **info)
+
+
+def _primitive_controller(lb, state_port, info, *, controller, desired, omega, zeta, kp, kv, m_hat,
+                          period, feedforward, log_period):
+    """Adds the source and the linear law from Drake's blocks; returns the force port.
+
+    The servo is f' = K [x; x'; x_d; x'_d; x''_d] with K = [-k'_p, -k'_v, k'_p, k'_v, 1]
+    (7.35) and the model-based portion f = m^ f' (7.30-7.32, beta = 0); the PD is
+    f = [-k_p, -k_v, k_p, k_v] [x; x'; x_d; x'_d] (7.20).  A sampled law holds its
+    output in a ``ZeroOrderHold`` sampled from t = 0.
+    """
+    if isinstance(desired, PiecewisePolynomial):
+        _desired_source(desired)  # checks the shape
+        source = lb.add("desired trajectory", TrajectorySource(desired, output_derivative_order=2))
+        desired_state = lb.add("desired [x_d; x'_d]", MatrixGain(np.eye(2, 3)))
+        lb.connect(source.get_output_port(), desired_state.get_input_port())
+        desired_port, reference = source.get_output_port(), 3
+    else:
+        _desired_source(desired)
+        source = lb.add("goal x_d", ConstantVectorSource(np.array([float(desired), 0.0])))
+        desired_state = source
+        desired_port, reference = source.get_output_port(), 2
+    lb.log("desired", desired_state.get_output_port(), ("x_d", "xdot_d"), publish_period=log_period)
+    info.update(desired=source)
+    mux = lb.add("[x; x'; x_d; x'_d; x''_d]", Multiplexer([2, reference]))
+    lb.connect(state_port, mux.get_input_port(0))
+    lb.connect(desired_port, mux.get_input_port(1))
+    if controller == "pd":
+        if omega is not None:
+            if kp is not None or kv is not None:
+                raise ValueError("give either omega (and zeta) or kp and kv, not both")
+            kp_, kv_ = physical_gains(m_hat, omega, zeta)  # (7.25, 7.26)
+        else:
+            kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
+        kp_, kv_ = float(np.ravel(kp_)[0]), float(np.ravel(kv_)[0])
+        row = [-kp_, -kv_, kp_, kv_] + ([0.0] if reference == 3 else [])
+        law = lb.add("PD controller", MatrixGain(np.array([row])))
+        lb.connect(mux.get_output_port(), law.get_input_port())
+        out = law.get_output_port()
+        if period is not None:
+            hold = lb.add("PD sample and hold", ZeroOrderHold(period, 1))
+            lb.connect(out, hold.get_input_port())
+            out = hold.get_output_port()
+        info.update(kp=kp_, kv=kv_, ki=0.0, kp_prime=kp_ / m_hat, kv_prime=kv_ / m_hat, ki_prime=0.0)
+        return out
+    kpp, kvp, _ = (float(g[0]) for g in servo_gains(1, omega=omega, zeta=zeta, kp=kp, kv=kv))
+    row = [-kpp, -kvp, kpp, kvp] + ([1.0 if feedforward else 0.0] if reference == 3 else [])
+    servo = lb.add("servo", MatrixGain(np.array([row])))
+    lb.connect(mux.get_output_port(), servo.get_input_port())
+    command = servo.get_output_port()
+    if period is not None:
+        hold = lb.add("servo sample and hold", ZeroOrderHold(period, 1))
+        lb.connect(command, hold.get_input_port())
+        command = hold.get_output_port()
+    lb.log("commanded_acceleration", command, ("f_prime",), publish_period=log_period)
+    comp = lb.add("model-based portion", MatrixGain(np.array([[m_hat]])))
+    lb.connect(command, comp.get_input_port())
+    info.update(kp_prime=kpp, kv_prime=kvp, ki_prime=0.0, kp=m_hat * kpp, kv=m_hat * kvp, ki=0.0)
+    return comp.get_output_port()
