@@ -14,6 +14,11 @@ Commands:
 ``drake-manip demo [FIG ...] [--out DIR]``
     Every figure (or the ones named), with a progress bar on stderr, then the
     summary table and the gallery ``DIR/index.html``.
+``drake-manip sweep SCENARIO --param NAME=VALUES ... [--samples N] [--seed S] [--duration S] [--executor serial|processes|dask] [--workers N] [--scheduler ADDRESS] [--resume] --out DIR``
+    A study (:mod:`drake_manip.studies`): writes ``DIR/results.parquet``,
+    ``DIR/study.json`` and its plots, with a progress bar on stderr.
+``drake-manip scenarios``
+    Every scenario a study can run, with its parameters, their units and ranges.
 
 Exit status: 0 when everything ran and every prediction was met, 1 when a
 prediction was not met or a simulation failed, 2 for a bad command line (an
@@ -151,6 +156,25 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("figures", nargs="*", metavar="FIG", help="figures to run (default: all)")
     p.add_argument("--out", default="out", metavar="DIR",
                    help="output folder; also gets index.html (default: out)")
+
+    p = sub.add_parser("sweep", help="a parameter sweep or Monte Carlo study of a scenario")
+    p.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'scenarios')")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUES",
+                   help="e.g. omega=2:40:20, period=1e-3..1e-1:15, mass_scale=0.8,1.0,1.2, "
+                   "mass_scale=uniform(0.8,1.2), x0=normal(0,0.01)")
+    p.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples per grid point")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="the study's seed (default 0)")
+    p.add_argument("--duration", type=_positive("s"), metavar="S",
+                   help="simulated time of each run [s] (default: the scenario's)")
+    p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None,
+                   help="default: serial for one worker, dask otherwise")
+    p.add_argument("--workers", type=int, metavar="N", help="worker processes (default: the cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="tcp://HOST:PORT of a running Dask scheduler")
+    p.add_argument("--resume", action="store_true", help="re-run only what DIR is missing")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+
+    sub.add_parser("scenarios", help="every scenario with its parameters, units and ranges")
     return parser
 
 
@@ -360,7 +384,45 @@ def _cmd_demo(args) -> int:
     return EXIT_OK if not failed and met == len(compared) else EXIT_FAILED
 
 
-_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "demo": _cmd_demo}
+def _cmd_scenarios(args) -> int:
+    from .studies.report import scenarios_text
+
+    print(scenarios_text())
+    return EXIT_OK
+
+
+def _cmd_sweep(args) -> int:
+    from .studies import Study
+    from .studies.report import summary_lines, write_plots
+
+    params = {}
+    for item in args.param:
+        name, sep, values = item.partition("=")
+        if not sep or not name or not values:
+            raise CommandError(f"--param expects NAME=VALUES, got {item!r}")
+        if name in params:
+            raise CommandError(f"--param {name} is given twice")
+        params[name] = values
+    if args.workers is not None and args.workers < 1:
+        raise CommandError(f"--workers must be a positive integer, got {args.workers}")
+    executor = args.executor or ("dask" if args.scheduler or (args.workers or 1) > 1 else "serial")
+    study = Study(args.scenario, params, duration=args.duration, samples=args.samples,
+                  seed=args.seed)
+    out = _writable_dir(args.out)
+    progress = _Progress(len(study))
+    table = study.run(executor=executor, workers=args.workers, scheduler=args.scheduler, out=out,
+                      resume=args.resume,
+                      progress=lambda done, total: progress.show(done, f"runs of {study.scenario.name}"))
+    progress.finish()
+    for line in summary_lines(study, table):
+        print(line)
+    plots = write_plots(study, table, out)
+    print(f"wrote {out}/: results.parquet study.json " + " ".join(p.name for p in plots))
+    return EXIT_OK if not table["error"].astype(bool).any() else EXIT_FAILED
+
+
+_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "demo": _cmd_demo,
+             "sweep": _cmd_sweep, "scenarios": _cmd_scenarios}
 
 
 def main(argv=None) -> int:

@@ -110,7 +110,7 @@ def run_batch(scenario, runs, duration: float, reuse: bool = True) -> list[dict]
             for i, values, seed in runs]
 
 
-def connect_scheduler(address: str, timeout: float = 10.0):
+def connect_scheduler(address: str, timeout: float = 3.0):
     """A ``distributed.Client`` of the scheduler at ``address``.
 
     Raises:
