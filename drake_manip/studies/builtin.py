@@ -26,7 +26,7 @@ import numpy as np
 from ..control import OperationalSpaceController, OperationalTask
 from ..loops import (LoopBuilder, TaskTrajectorySource, build_computed_torque_loop,
                      build_independent_pd_loop, build_one_dof_loop)
-from ..robots.models import FlexibleJointParams, make_plant
+from ..robots import FlexibleJointParams, make_plant
 from .boundaries import delay_boundary, sampled_boundary
 from .scenarios import Parameter, scenario
 
@@ -152,7 +152,7 @@ def _resonance_boundary(x, y, values):
 
 def _link_metrics(loop, result, values):
     link = result["link"]
-    return {"link_overshoot": float(np.max(link["theta_L"]) - 1.0) if link.time.size else math.nan}
+    return {"link_overshoot": max(0.0, float(np.max(link["theta_L"]) - 1.0)) if link.time.size else math.nan}
 
 
 @scenario("limit_resonance", duration=4.0, design=_one_dof_design, simulate=DIVERGED,

@@ -8,7 +8,8 @@ space loop) and u(t) the commanded force or torque (the
 
 - ``diverged``, ``diverged_time``: the run stopped on divergence, and when [s];
 - ``stable``: max |e| over the last fifth of the run below max |e| over its
-  first fifth (a diverged run is not stable);
+  first fifth, or, for a run that settles at an offset, e varying over the
+  last fifth by at most 2 % of max |e| (a diverged run is not stable);
 - ``overshoot``, ``rise_time`` (10 % to 90 %), ``settling_time`` (within 2 % of
   the step for good), on the coordinate of the largest initial error, as a
   step from e(0) to 0 (NaN when e(0) = 0, a tracking run);
@@ -40,13 +41,20 @@ METRICS = ("diverged", "diverged_time", "stable", "overshoot", "rise_time", "set
 NAN = float("nan")
 
 
-def _fifths_stable(t, err):
+def _fifths_stable(t, e, err):
     span = t[-1] - t[0]
     if span <= 0:
         return False
     first = err[t <= t[0] + span / 5]
-    last = err[t >= t[-1] - span / 5]
-    return bool(first.size and last.size and np.max(last) < np.max(first))
+    tail = t >= t[-1] - span / 5
+    last = err[tail]
+    if not (first.size and last.size):
+        return False
+    if np.max(last) < np.max(first):
+        return True
+    # Settled at a constant error (a run that starts on its goal and drifts to an offset).
+    spread = np.max(np.ptp(e[tail], axis=0))
+    return bool(spread <= 0.02 * np.max(err))
 
 
 def _step_metrics(t, q, q_goal, q0):
@@ -128,7 +136,7 @@ def run_metrics(loop, result, *, diverged_time=None) -> dict:
     if t.size < 2:
         return out
     err = np.linalg.norm(e, axis=1)
-    out["stable"] = (diverged_time is None) and _fifths_stable(t, err)
+    out["stable"] = (diverged_time is None) and _fifths_stable(t, e, err)
     out["peak_error"] = float(np.max(err))
     out["rms_tracking_error"] = float(np.sqrt(np.mean(err**2)))
     out["steady_state_error"] = float(err[-1])

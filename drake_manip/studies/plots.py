@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
+from matplotlib.ticker import NullFormatter, ScalarFormatter  # noqa: E402
 
 __all__ = ["plot_histograms", "plot_metric", "plot_stability_map", "write_plots"]
 
@@ -52,30 +53,38 @@ def _label(study, name):
     return f"{name} [{unit}]" if unit and unit != "1" else name
 
 
-def plot_stability_map(ax, study, table, x: str, y: str, *, title=None):
+def plot_stability_map(ax, study, table, x: str, y: str, *, metric=None, title=None):
     """Cells of (x, y): stable, not stable, diverged (the share of stable runs over the other
-    parameters decides a cell), and the scenario's analytic boundaries.
+    parameters decides a cell), or the mean of ``metric``; and the scenario's analytic boundaries.
 
     Args:
         ax: A matplotlib Axes.
         study: The :class:`~drake_manip.studies.Study`.
         table: Its table.
         x, y: Two swept parameters.
+        metric: A metric to show instead of the stability (with a colour bar).
         title: The Axes title (default: the scenario and the fixed values).
     """
     xs, ys = np.unique(table[x].astype(float)), np.unique(table[y].astype(float))
     state = np.where(table["stable"].astype(bool), 2.0,
                      np.where(table["diverged"].astype(bool), 0.0, 1.0))
-    grid = (table.assign(_state=state).pivot_table(index=y, columns=x, values="_state",
-                                                   aggfunc="mean")
+    column = "_state" if metric is None else metric
+    grid = (table.assign(_state=state).astype({column: float})
+            .pivot_table(index=y, columns=x, values=column, aggfunc="mean", dropna=False)
             .reindex(index=ys, columns=xs).to_numpy())
     logx, logy = _is_geometric(xs), _is_geometric(ys)
-    ax.pcolormesh(_edges(xs, logx), _edges(ys, logy), np.rint(grid), cmap=_STATES, vmin=0, vmax=2,
-                  shading="flat", alpha=0.85)
-    if logx:
-        ax.set_xscale("log")
-    if logy:
-        ax.set_yscale("log")
+    if metric is None:
+        ax.pcolormesh(_edges(xs, logx), _edges(ys, logy), np.rint(grid), cmap=_STATES, vmin=0,
+                      vmax=2, shading="flat", alpha=0.85)
+    else:
+        mesh = ax.pcolormesh(_edges(xs, logx), _edges(ys, logy), grid, cmap="viridis",
+                             shading="flat")
+        ax.figure.colorbar(mesh, ax=ax, label=metric)
+    for axis, log in ((ax.xaxis, logx), (ax.yaxis, logy)):
+        if log:
+            (ax.set_xscale if axis is ax.xaxis else ax.set_yscale)("log")
+            axis.set_major_formatter(ScalarFormatter())
+            axis.set_minor_formatter(NullFormatter())
     values = {p.name: table[p.name].iloc[0] for p in study.scenario.parameters}
     values[f"{x}_range"] = (xs.min(), xs.max())
     values[f"{y}_range"] = (ys.min(), ys.max())
@@ -84,8 +93,9 @@ def plot_stability_map(ax, study, table, x: str, y: str, *, title=None):
         ax.plot(bx, by, color="black", linestyle=styles[k % 3], linewidth=1.6, label=label)
     ax.set_xlim(_edges(xs, logx)[[0, -1]])
     ax.set_ylim(_edges(ys, logy)[[0, -1]])
-    handles = [Patch(color=_STATES(2), label="stable"), Patch(color=_STATES(1), label="not stable"),
-               Patch(color=_STATES(0), label="diverged")]
+    handles = [] if metric is not None else [
+        Patch(color=_STATES(2), label="stable"), Patch(color=_STATES(1), label="not stable"),
+        Patch(color=_STATES(0), label="diverged")]
     lines, _ = ax.get_legend_handles_labels()
     ax.legend(handles=lines + handles, fontsize=7, loc="best", framealpha=0.9)
     ax.set_xlabel(_label(study, x))
@@ -122,15 +132,16 @@ _CURVES = ("steady_state_error", "overshoot", "settling_time", "peak_torque")
 _HISTOGRAMS = ("steady_state_error", "overshoot", "peak_torque", "rms_tracking_error")
 
 
-def write_plots(study, table, out) -> list[Path]:
-    """The study's pictures in ``out``: ``stability_map.png`` (two or more swept parameters),
-    ``metrics.png`` (one), ``histograms.png`` (a Monte Carlo study)."""
+def write_plots(study, table, out, *, metric=None) -> list[Path]:
+    """The study's pictures in ``out``: ``stability_map.png`` (two or more swept parameters;
+    ``metric`` shows that metric instead of the stability), ``metrics.png`` (one),
+    ``histograms.png`` (a Monte Carlo study)."""
     out = Path(out)
     paths = []
     swept = study.swept
     if len(swept) >= 2:
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
-        plot_stability_map(ax, study, table, swept[0], swept[1])
+        plot_stability_map(ax, study, table, swept[0], swept[1], metric=metric)
         paths.append(out / "stability_map.png")
     elif len(swept) == 1:
         fig = plt.figure(figsize=(9, 5.5))
