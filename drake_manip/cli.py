@@ -379,9 +379,35 @@ def _cmd_demo(args) -> int:
     met = sum(r[4] == "yes" for r in compared)
     print(f"{met} of {len(compared)} predictions met; {len(written)} of {len(figs)} figures ran"
           + (f" (failed: {', '.join(failed)})" if failed else ""))
+    studies_ok = True
+    if not args.figures:  # the whole demo: also the studies page
+        studies_ok = _demo_studies(out)
     if written:
         print(f"gallery: {write_gallery(out, names=written)}")
-    return EXIT_OK if not failed and met == len(compared) else EXIT_FAILED
+    return EXIT_OK if not failed and met == len(compared) and studies_ok else EXIT_FAILED
+
+
+def _demo_studies(out) -> bool:
+    import json
+
+    from .output.gallery import write_studies_page
+    from .studies.demo import DEMO_STUDIES, run_demo_studies
+
+    progress = _Progress(len(DEMO_STUDIES))
+    names = list(DEMO_STUDIES)
+    paths = run_demo_studies(out, progress=lambda name: progress.show(names.index(name),
+                                                                       f"study {name}"))
+    progress.finish()
+    ok = True
+    for path in paths:
+        summary = json.loads(path.read_text())
+        comps = summary["comparisons"]
+        met = sum(bool(c["agrees"]) for c in comps)
+        ok = ok and met == len(comps)
+        print(f"study {summary['name']}: {summary['runs']} runs, {met} of {len(comps)} "
+              f"comparisons with the chapter met")
+    print(f"studies: {write_studies_page(out)}")
+    return ok
 
 
 def _cmd_scenarios(args) -> int:

@@ -20,9 +20,11 @@ import re
 from pathlib import Path
 from urllib.parse import quote
 
-__all__ = ["GALLERY_FILE", "gallery_html", "load_summaries", "write_gallery"]
+__all__ = ["GALLERY_FILE", "STUDIES_FILE", "gallery_html", "load_summaries", "studies_html",
+           "write_gallery", "write_studies_page"]
 
 GALLERY_FILE = "index.html"
+STUDIES_FILE = "studies.html"
 
 _CSS = """
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 0 auto;
@@ -222,6 +224,8 @@ def gallery_html(out_dir, *, names=None,
              f"{agree} of {len(comps)} predictions of the chapter met by the simulation. "
              f"drake_manip {_e(__version__)}.")
     body = "".join(_section(out, s) for s in summaries)
+    if (out / STUDIES_FILE).is_file():
+        intro += f' <a href="{STUDIES_FILE}">Studies: sweeps and Monte Carlo of the loops</a>.'
     return ("<!DOCTYPE html>\n"
             f'<html lang="en"><head><meta charset="utf-8"><title>{_e(title)}</title>'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
@@ -244,4 +248,54 @@ def write_gallery(out_dir, *, names=None,
     """
     path = Path(out_dir) / GALLERY_FILE
     path.write_text(gallery_html(out_dir, names=names, title=title), encoding="utf-8")
+    return path
+
+
+def _study_section(out: Path, s: dict) -> str:
+    folder = s["folder"]
+    pictures = "".join(
+        _picture(out, folder, {}, "plot", name, name, name.rsplit(".", 1)[0].replace("_", " "))
+        for name in s.get("plots") or [])
+    spec = s.get("spec") or {}
+    params = " ".join(f"--param {k}={v}" for k, v in (spec.get("params") or {}).items())
+    samples = f" --samples {spec['samples']} --seed {spec['seed']}" if spec.get("samples", 1) > 1 else ""
+    command = (f"drake-manip sweep {s.get('scenario', '')} {params}{samples} "
+               f"--duration {spec.get('duration', '')} --out DIR")
+    files = [p for p in (folder / "results.parquet", folder / "study.json") if p.is_file()]
+    links = " ".join(f'<a href="{_href(out, p)}">{_e(p.name)}</a>' for p in files)
+    return (f'<section class="figure" id="{_e(s.get("name", folder.name))}">'
+            f'<h2>{_e(s.get("name", folder.name))} <span class="title">{_e(s.get("doc", ""))}</span></h2>'
+            f'<p class="meta">{_e(s.get("runs", ""))} runs in {_number(s.get("seconds", 0))} s; '
+            f'{_e(s.get("stable", ""))} stable, {_e(s.get("diverged", ""))} diverged &middot; '
+            f"<code>{_e(command)}</code></p>"
+            f'<div class="pictures">{pictures}</div>'
+            f"{_comparison_table(s.get('comparisons') or [])}"
+            f'<p class="files">Files: {links}</p></section>')
+
+
+def studies_html(out_dir, *, title: str = "Studies: sweeps and Monte Carlo of the chapter's loops") -> str:
+    """The studies page for ``<out_dir>/studies/*/summary.json``
+    (written by :func:`drake_manip.studies.demo.run_demo_studies`)."""
+    out = Path(out_dir)
+    summaries = []
+    for path in sorted(out.glob("studies/*/summary.json")):
+        summary = json.loads(path.read_text())
+        summary["folder"] = path.parent
+        summaries.append(summary)
+    comps = [c for s in summaries for c in (s.get("comparisons") or [])]
+    agree = sum(bool(c.get("agrees")) for c in comps)
+    intro = (f"{len(summaries)} studies; {agree} of {len(comps)} comparisons with the chapter met. "
+             f'<a href="{GALLERY_FILE}">The figures</a>.')
+    body = "".join(_study_section(out, s) for s in summaries)
+    return ("<!DOCTYPE html>\n"
+            f'<html lang="en"><head><meta charset="utf-8"><title>{_e(title)}</title>'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<style>{_CSS}</style></head><body>"
+            f"<header><h1>{_e(title)}</h1><p>{intro}</p></header><main>{body}</main></body></html>\n")
+
+
+def write_studies_page(out_dir) -> Path:
+    """Writes ``<out_dir>/studies.html`` (see :func:`studies_html`) and returns its path."""
+    path = Path(out_dir) / STUDIES_FILE
+    path.write_text(studies_html(out_dir), encoding="utf-8")
     return path
