@@ -11,9 +11,10 @@ Commands:
     chapter's predictions against the measurements.
 ``drake-manip diagram FIG [--format svg|png|dot] [--depth N|all] [--out PATH]``
     The figure's control structure alone, as a picture.
-``drake-manip demo [FIG ...] [--out DIR]``
+``drake-manip demo [FIG ...] [--out DIR] [--no-studies]``
     Every figure (or the ones named), with a progress bar on stderr, then the
-    summary table and the gallery ``DIR/index.html``.
+    summary table and the gallery ``DIR/index.html``; with no FIG named, also
+    the studies of :mod:`drake_manip.studies.demo` and ``DIR/studies.html``.
 ``drake-manip sweep SCENARIO --param NAME=VALUES ... [--samples N] [--seed S] [--duration S] [--executor serial|processes|dask] [--workers N] [--scheduler ADDRESS] [--resume] --out DIR``
     A study (:mod:`drake_manip.studies`): writes ``DIR/results.parquet``,
     ``DIR/study.json`` and its plots, with a progress bar on stderr.
@@ -156,6 +157,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("figures", nargs="*", metavar="FIG", help="figures to run (default: all)")
     p.add_argument("--out", default="out", metavar="DIR",
                    help="output folder; also gets index.html (default: out)")
+    p.add_argument("--no-studies", dest="studies", action="store_false",
+                   help="skip the studies page (run when no FIG is named)")
 
     p = sub.add_parser("sweep", help="a parameter sweep or Monte Carlo study of a scenario")
     p.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'scenarios')")
@@ -380,7 +383,7 @@ def _cmd_demo(args) -> int:
     print(f"{met} of {len(compared)} predictions met; {len(written)} of {len(figs)} figures ran"
           + (f" (failed: {', '.join(failed)})" if failed else ""))
     studies_ok = True
-    if not args.figures:  # the whole demo: also the studies page
+    if args.studies and not args.figures:  # the whole demo: also the studies page
         studies_ok = _demo_studies(out)
     if written:
         print(f"gallery: {write_gallery(out, names=written)}")

@@ -231,7 +231,7 @@ def test_diagram_depth_zero_is_one_block(toys, capsysbinary):
 def test_demo_runs_every_figure_prints_the_table_and_writes_the_gallery(toys, tmp_path, capsys):
     toys(pd_goal_figure("test_a", "7.9"))
     toys(pd_goal_figure("test_b", "7.12"))
-    assert cli.main(["demo", "--out", str(tmp_path)]) == 0
+    assert cli.main(["demo", "--no-studies", "--out", str(tmp_path)]) == 0
     captured = capsys.readouterr()
     lines = captured.out.splitlines()
     assert lines[0].split() == ["figure", "quantity", "predicted", "measured", "agrees"]
@@ -249,7 +249,7 @@ def test_demo_exits_1_on_a_disagreement_or_a_failure_and_runs_the_rest(toys, tmp
     toys(pd_goal_figure("test_a", "7.9"))
     toys(pd_goal_figure("test_wrong", "7.12", wrong_by=0.5))
     toys(pd_goal_figure("test_fails", "7.13", fail_with=RuntimeError("no luck")))
-    assert cli.main(["demo", "--out", str(tmp_path)]) == 1
+    assert cli.main(["demo", "--no-studies", "--out", str(tmp_path)]) == 1
     out = capsys.readouterr().out
     rows = {line.split()[0]: line for line in out.splitlines() if line.startswith("test_")}
     assert rows["test_a"].endswith("yes")

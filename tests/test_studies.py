@@ -199,3 +199,16 @@ def test_scenarios_lists_every_parameter_with_unit_and_range(capsys):
         for p in get_scenario(name).parameters:
             assert p.name in out
     assert "[rad/s]" in out and "period" in out and "[0.001, 10000]" in out
+
+
+def test_demo_sampling_map_meets_the_exact_boundary_and_shows_on_the_studies_page(tmp_path):
+    from drake_manip.output.gallery import write_studies_page
+    from drake_manip.studies.demo import run_demo_studies
+
+    (path,) = run_demo_studies(tmp_path, executor="processes", workers=2, names=["sampling_map"])
+    summary = json.loads(path.read_text())
+    assert summary["runs"] == 13 * 6 and len(summary["comparisons"]) == 6
+    assert all(c["agrees"] for c in summary["comparisons"])
+    page = write_studies_page(tmp_path).read_text()
+    assert 'id="sampling_map"' in page and "studies/sampling_map/stability_map.png" in page
+    assert "6 of 6 comparisons" in page
