@@ -135,7 +135,8 @@ _HISTOGRAMS = ("steady_state_error", "overshoot", "peak_torque", "rms_tracking_e
 def write_plots(study, table, out, *, metric=None) -> list[Path]:
     """The study's pictures in ``out``: ``stability_map.png`` (two or more swept parameters;
     ``metric`` shows that metric instead of the stability), ``metrics.png`` (one),
-    ``histograms.png`` (a Monte Carlo study)."""
+    ``histograms.png`` (a Monte Carlo study: the sampled parameters and the metrics that have
+    values)."""
     out = Path(out)
     paths = []
     swept = study.swept
@@ -155,8 +156,10 @@ def write_plots(study, table, out, *, metric=None) -> list[Path]:
         fig.savefig(paths[-1], dpi=110)
         plt.close(fig)
     if study.sampled or study.samples > 1:
-        fig = plt.figure(figsize=(11, 3.2))
-        plot_histograms(fig, table, _HISTOGRAMS)
+        shown = list(study.sampled) + [m for m in _HISTOGRAMS
+                                       if np.isfinite(table[m].astype(float)).any()]
+        fig = plt.figure(figsize=(2.8 * len(shown), 3.2))
+        plot_histograms(fig, table, shown)
         fig.suptitle(f"{study.scenario.name}: {len(table)} Monte Carlo runs "
                      f"({', '.join(f'{n} = {study.params[n].spec()}' for n in study.sampled)})",
                      fontsize=9)

@@ -179,12 +179,13 @@ class Study:
         tail = [c for c in ("wall_time", "error") if c in table.columns]
         return table[[c for c in table.columns if c not in tail] + tail]
 
-    def run(self, executor: str = "serial", workers=None, *, scheduler=None, client=None, out=None,
+    def run(self, executor: str | None = None, workers=None, *, scheduler=None, client=None, out=None,
             resume: bool = False, reuse: bool = True, progress=None) -> pd.DataFrame:
         """Runs the study and returns its table (one row per run, in run order).
 
         Args:
-            executor: ``"serial"``, ``"processes"`` or ``"dask"``.
+            executor: ``"serial"``, ``"processes"`` or ``"dask"`` (default: Dask for
+                more than one worker or with a scheduler or client, else serial).
             workers: Worker processes (default: the machine's cores; an embedded
                 Dask ``LocalCluster`` of that many workers).
             scheduler: ``tcp://HOST:PORT`` of an existing Dask scheduler.
@@ -198,10 +199,13 @@ class Study:
             ValueError: An unknown executor, bad workers, a scheduler that cannot be
                 reached, ``resume`` without ``out`` or into a different study.
         """
-        if executor not in EXECUTORS:
-            raise ValueError(f"executor must be one of {EXECUTORS}, got {executor!r}")
         if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
             raise ValueError(f"workers must be a positive integer, got {workers!r}")
+        if executor is None:
+            many = workers is not None and workers > 1
+            executor = "dask" if many or scheduler is not None or client is not None else "serial"
+        if executor not in EXECUTORS:
+            raise ValueError(f"executor must be one of {EXECUTORS}, got {executor!r}")
         if (scheduler is not None or client is not None) and executor != "dask":
             raise ValueError("a scheduler or client needs executor='dask'")
         if resume and out is None:
