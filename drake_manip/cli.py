@@ -17,9 +17,15 @@ Commands:
     as (omega_n, zeta) against the design, the gain, phase and delay margins
     at the plant's actuation, and ``bode.png``, ``poles.png`` and
     ``analysis.json`` in DIR.
-``drake-manip demo [FIG ...] [--out DIR]``
+``drake-manip demo [FIG ...] [--out DIR] [--no-studies]``
     Every figure (or the ones named), with a progress bar on stderr, then the
-    summary table and the gallery ``DIR/index.html``.
+    summary table and the gallery ``DIR/index.html``; with no FIG named, also
+    the studies of :mod:`drake_manip.studies.demo` and ``DIR/studies.html``.
+``drake-manip sweep SCENARIO --param NAME=VALUES ... [--samples N] [--seed S] [--duration S] [--executor serial|processes|dask] [--workers N] [--scheduler ADDRESS] [--resume] --out DIR``
+    A study (:mod:`drake_manip.studies`): writes ``DIR/results.parquet``,
+    ``DIR/study.json`` and its plots, with a progress bar on stderr.
+``drake-manip scenarios``
+    Every scenario a study can run, with its parameters, their units and ranges.
 
 Exit status: 0 when everything ran and every prediction was met, 1 when a
 prediction was not met or a simulation failed, 2 for a bad command line (an
@@ -184,6 +190,27 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("figures", nargs="*", metavar="FIG", help="figures to run (default: all)")
     p.add_argument("--out", default="out", metavar="DIR",
                    help="output folder; also gets index.html (default: out)")
+    p.add_argument("--no-studies", dest="studies", action="store_false",
+                   help="skip the studies page (run when no FIG is named)")
+
+    p = sub.add_parser("sweep", help="a parameter sweep or Monte Carlo study of a scenario")
+    p.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'scenarios')")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUES",
+                   help="e.g. omega=2:40:20, period=1e-3..1e-1:15, mass_scale=0.8,1.0,1.2, "
+                   "mass_scale=uniform(0.8,1.2), x0=normal(0,0.01)")
+    p.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples per grid point")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="the study's seed (default 0)")
+    p.add_argument("--duration", type=_positive("s"), metavar="S",
+                   help="simulated time of each run [s] (default: the scenario's)")
+    p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None,
+                   help="default: serial for one worker, dask otherwise")
+    p.add_argument("--workers", type=int, metavar="N", help="worker processes (default: the cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="tcp://HOST:PORT of a running Dask scheduler")
+    p.add_argument("--resume", action="store_true", help="re-run only what DIR is missing")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+
+    sub.add_parser("scenarios", help="every scenario with its parameters, units and ranges")
     return parser
 
 
@@ -401,9 +428,12 @@ def _cmd_demo(args) -> int:
     met = sum(r[4] == "yes" for r in compared)
     print(f"{met} of {len(compared)} predictions met; {len(written)} of {len(figs)} figures ran"
           + (f" (failed: {', '.join(failed)})" if failed else ""))
+    studies_ok = True
+    if args.studies and not args.figures:  # the whole demo: also the studies page
+        studies_ok = _demo_studies(out)
     if written:
         print(f"gallery: {write_gallery(out, names=written)}")
-    return EXIT_OK if not failed and met == len(compared) else EXIT_FAILED
+    return EXIT_OK if not failed and met == len(compared) and studies_ok else EXIT_FAILED
 
 
 def _cmd_analyze(args) -> int:
@@ -424,8 +454,68 @@ def _cmd_analyze(args) -> int:
     return EXIT_OK
 
 
+def _demo_studies(out) -> bool:
+    import json
+
+    from .output.gallery import write_studies_page
+    from .studies.demo import DEMO_STUDIES, run_demo_studies
+
+    progress = _Progress(len(DEMO_STUDIES))
+    names = list(DEMO_STUDIES)
+    paths = run_demo_studies(out, progress=lambda name: progress.show(names.index(name),
+                                                                       f"study {name}"))
+    progress.finish()
+    ok = True
+    for path in paths:
+        summary = json.loads(path.read_text())
+        comps = summary["comparisons"]
+        met = sum(bool(c["agrees"]) for c in comps)
+        ok = ok and met == len(comps)
+        print(f"study {summary['name']}: {summary['runs']} runs, {met} of {len(comps)} "
+              f"comparisons with the chapter met")
+    print(f"studies: {write_studies_page(out)}")
+    return ok
+
+
+def _cmd_scenarios(args) -> int:
+    from .studies.report import scenarios_text
+
+    print(scenarios_text())
+    return EXIT_OK
+
+
+def _cmd_sweep(args) -> int:
+    from .studies import Study
+    from .studies.report import summary_lines, write_plots
+
+    params = {}
+    for item in args.param:
+        name, sep, values = item.partition("=")
+        if not sep or not name or not values:
+            raise CommandError(f"--param expects NAME=VALUES, got {item!r}")
+        if name in params:
+            raise CommandError(f"--param {name} is given twice")
+        params[name] = values
+    if args.workers is not None and args.workers < 1:
+        raise CommandError(f"--workers must be a positive integer, got {args.workers}")
+    executor = args.executor or ("dask" if args.scheduler or (args.workers or 1) > 1 else "serial")
+    study = Study(args.scenario, params, duration=args.duration, samples=args.samples,
+                  seed=args.seed)
+    out = _writable_dir(args.out)
+    progress = _Progress(len(study))
+    table = study.run(executor=executor, workers=args.workers, scheduler=args.scheduler, out=out,
+                      resume=args.resume,
+                      progress=lambda done, total: progress.show(done, f"runs of {study.scenario.name}"))
+    progress.finish()
+    for line in summary_lines(study, table):
+        print(line)
+    plots = write_plots(study, table, out)
+    print(f"wrote {out}/: results.parquet study.json " + " ".join(p.name for p in plots))
+    return EXIT_OK if not table["error"].astype(bool).any() else EXIT_FAILED
+
+
 _COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "analyze": _cmd_analyze,
-             "demo": _cmd_demo}
+             "demo": _cmd_demo, "sweep": _cmd_sweep, "scenarios": _cmd_scenarios}
 
 
 def main(argv=None) -> int:
