@@ -306,3 +306,9 @@ def test_python_dash_m_and_the_console_script():
     assert done.stderr.strip().splitlines()[-1].startswith(
         "drake-manip run: error: unknown figure 'no_such_figure'")
     assert "Traceback" not in done.stderr
+
+
+def test_an_unpadded_figure_number_suggests_the_padded_name(capsys):
+    # fig7_9 is Fig 7.9, registered as fig7_09; the closest spelling (fig7_19) is another figure.
+    assert cli.main(["run", "fig7_9"]) == 2
+    assert "did you mean fig7_09?" in one_error_line(capsys)

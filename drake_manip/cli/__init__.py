@@ -1,0 +1,85 @@
+# The drake-manip command line: list, run, draw, analyze and demo the chapter's figures; run studies.
+"""Command line interface (``drake-manip`` and ``python -m drake_manip``).
+
+Commands:
+
+``drake-manip list [--format text|markdown]``
+    Every registered figure with its title, chapter section and equations.
+``drake-manip run FIG [--duration S] [--out DIR] [--period S] [--omega W] [--zeta Z] [--model NAME] [--csv]``
+    Builds and simulates one figure, writes ``DIR/FIG/`` (diagram.dot,
+    diagram.svg, response.png, the logs as .npz, summary.json) and prints the
+    chapter's predictions against the measurements.
+``drake-manip diagram FIG [--format svg|png|pdf|dot|mermaid] [--depth N|all] [--show logs,scene,wiring] [--style control|drake] [--out PATH]``
+    The figure's control structure alone, as a picture (the format from
+    ``--format``, else from the suffix of ``--out``, else SVG).
+``drake-manip analyze FIG [--at TIME] [--format text|json] [--out DIR] [--omega W] [--zeta Z] [--period S]``
+    The figure's loop linearized at the operating point: the closed-loop poles
+    as (omega_n, zeta) against the design, the gain, phase and delay margins
+    at the plant's actuation, and ``bode.png``, ``poles.png`` and
+    ``analysis.json`` in DIR.
+``drake-manip demo [FIG ...] [--out DIR] [--no-studies]``
+    Every figure (or the ones named), with a progress bar on stderr, then the
+    summary table and the gallery ``DIR/index.html``; with no FIG named, also
+    the studies of :mod:`drake_manip.studies.demo` and ``DIR/studies.html``.
+``drake-manip sweep SCENARIO --param NAME=VALUES ... [--samples N] [--seed S] [--duration S] [--executor serial|processes|dask] [--workers N] [--scheduler ADDRESS] [--resume] --out DIR``
+    A study (:mod:`drake_manip.studies`): writes ``DIR/results.parquet``,
+    ``DIR/study.json`` and its plots, with a progress bar on stderr.
+``drake-manip scenarios``
+    Every scenario a study can run, with its parameters, their units and ranges.
+
+Exit status: 0 when everything ran and every prediction was met, 1 when a
+prediction was not met or a simulation failed, 2 for a bad command line (an
+unknown figure, a bad number, an output folder that cannot be written).
+Errors are one line on stderr.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from .analysis_commands import _cmd_analyze
+from .common import EXIT_FAILED, EXIT_USAGE, PROG, CommandError, _one_line
+from .figure_commands import _cmd_demo, _cmd_diagram, _cmd_list, _cmd_run, figures_markdown
+from .parser import _parser
+from .study_commands import _cmd_scenarios, _cmd_sweep
+
+__all__ = ["figures_markdown", "main"]
+
+_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "analyze": _cmd_analyze,
+             "demo": _cmd_demo, "sweep": _cmd_sweep, "scenarios": _cmd_scenarios}
+
+
+def main(argv=None) -> int:
+    """Runs the command line; returns the exit status (see the module docstring)."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # --help, --version, or a usage error already printed
+        return stop.code if isinstance(stop.code, int) else EXIT_USAGE
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+    from ..loops.simulation import SimulationDiverged
+
+    try:
+        return _COMMANDS[args.command](args)
+    except CommandError as err:
+        message, status = str(err), err.status
+    except ValueError as err:
+        message, status = _one_line(err), EXIT_USAGE
+    except SimulationDiverged as err:
+        message, status = _one_line(err), EXIT_FAILED
+    except OSError as err:
+        where = f": {err.filename}" if err.filename else ""
+        message, status = f"{err.strerror or _one_line(err)}{where}", EXIT_USAGE
+    except KeyboardInterrupt:
+        message, status = "interrupted", 130
+    except Exception as err:  # any other failure: one line, never a traceback
+        message, status = f"{type(err).__name__}: {_one_line(err)}", EXIT_FAILED
+    sys.stdout.flush()
+    print(f"{PROG} {args.command}: error: {message}", file=sys.stderr)
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,25 @@
+# The analyze command: a figure's loop linearized, its poles and margins.
+"""``drake-manip analyze``: the loop analysis of :mod:`drake_manip.analysis` for a figure."""
+
+from __future__ import annotations
+
+import json
+
+from .common import EXIT_OK, CommandError, _figure, _heading, _options, _writable_dir
+
+def _cmd_analyze(args) -> int:
+    from ..output.loop_report import report_text, write_loop_report
+
+    figure = _figure(args.figure)
+    if figure.diagram is None:
+        raise CommandError(f"figure {figure.name} builds no Diagram without simulating")
+    diagram = figure.diagram(**figure.given_options(_options(args)))
+    out = _writable_dir(args.out)
+    report = write_loop_report(diagram, out, at=args.at)
+    if args.format == "json":
+        print(json.dumps(dict(figure=figure.name, loops=[report]), indent=2))
+    else:
+        print(_heading(figure))
+        print(report_text(report))
+        print(f"wrote {out}/: {' '.join(report['files'])}")
+    return EXIT_OK

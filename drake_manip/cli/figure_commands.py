@@ -1,0 +1,155 @@
+# The figure commands: list, run, diagram and demo.
+"""``drake-manip list``, ``run``, ``diagram`` and ``demo``: the chapter's figures."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .common import (EXIT_FAILED, EXIT_OK, CommandError, _comparison_line, _figure, _heading,
+                     _one_line, _options, _Progress, _writable_dir)
+from .study_commands import demo_studies
+
+def figures_markdown(figures=None) -> str:
+    """The Markdown table of the figures (the one README.md shows).
+
+    Args:
+        figures: The figures to list (default: every registered figure).
+    """
+    if figures is None:
+        from .. import figures as registry
+
+        figures = registry.all_figures()
+    lines = ["| Figure | Name | Section | Equations | What it shows |",
+             "|---|---|---|---|---|"]
+    for f in figures:
+        eqs = ", ".join(f"({e})" for e in f.equations)
+        lines.append(f"| {f.number} | `{f.name}` | {f.section} | {eqs} | {f.title} |")
+    return "\n".join(lines) + "\n"
+
+
+def _cmd_list(args) -> int:
+    from .. import figures
+
+    figs = figures.all_figures()
+    if args.format == "markdown":
+        sys.stdout.write(figures_markdown(figs))
+        return EXIT_OK
+    if not figs:
+        print("no figures are registered")
+        return EXIT_OK
+    width = max(len(f.name) for f in figs)
+    for f in figs:
+        print(f"{f.name:<{width}}  Fig {f.number}: {f.title}")
+        eqs = ", ".join(f"({e})" for e in f.equations) or "none"
+        opts = " ".join(f"--{o}" for o in f.options) or "none"
+        print(f"{'':<{width}}  section {f.section}; equations {eqs}; options {opts}; "
+              f"default duration {f.default_duration:g} s")
+    return EXIT_OK
+
+
+def _cmd_run(args) -> int:
+    from ..figures.runner import run_figure
+
+    figure = _figure(args.figure)
+    out = _writable_dir(args.out)
+    output = run_figure(figure, out, duration=args.duration, **_options(args))
+    folder = out / figure.name
+    written = [Path(p).name for p in output.files.values()]
+    if args.csv:
+        for name, result in output.run.results.items():
+            result.save_csv(folder / "csv" / name)
+            written.append(f"csv/{name}/")
+    print(_heading(figure))
+    for c in output.run.comparisons:
+        print("  " + _comparison_line(c))
+    print(f"wrote {folder}/: {' '.join(written)} (simulated in {output.seconds:.2f} s)")
+    return EXIT_OK if all(c.agrees for c in output.run.comparisons) else EXIT_FAILED
+
+
+def _cmd_diagram(args) -> int:
+    from ..output.export import figure_picture
+    from ..output.graphviz import format_of
+
+    figure = _figure(args.figure)
+    fmt, path = args.format, None
+    if args.out != "-":
+        path = Path(args.out) if args.out else Path(f"{figure.name}{_suffix(fmt or 'svg')}")
+        if path.is_dir():
+            path = path / f"{figure.name}{_suffix(fmt or 'svg')}"
+        try:
+            fmt = format_of(path, fmt)
+        except ValueError as err:
+            raise CommandError(f"--out: {err}") from None
+    fmt = fmt or "svg"
+    data = figure_picture(figure, fmt, style=args.style, depth=args.depth, show=args.show,
+                          **_options(args))
+    if args.out == "-":
+        sys.stdout.flush()
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+        return EXIT_OK
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(data)
+    except OSError as err:
+        raise CommandError(f"cannot write {str(path)!r}: {err.strerror or err}") from None
+    print(f"wrote {path} ({fmt})")
+    return EXIT_OK
+
+
+def _suffix(fmt: str) -> str:
+    return ".mmd" if fmt == "mermaid" else f".{fmt}"
+
+
+def _table(rows) -> list[str]:
+    """The summary table's lines: figure, quantity, predicted, measured, agrees."""
+    head = ("figure", "quantity", "predicted", "measured", "agrees")
+    cells = [head] + [tuple(r) for r in rows]
+    w = [max(len(c[i]) for c in cells) for i in range(5)]
+
+    def line(c):
+        return f"{c[0]:<{w[0]}}  {c[1]:<{w[1]}}  {c[2]:>{w[2]}}  {c[3]:>{w[3]}}  {c[4]}".rstrip()
+
+    return [line(head), "  ".join("-" * x for x in w)] + [line(c) for c in cells[1:]]
+
+
+def _cmd_demo(args) -> int:
+    from .. import figures
+    from ..figures.runner import run_figure
+    from ..output.gallery import write_gallery
+
+    figs = [_figure(n) for n in args.figures] if args.figures else figures.all_figures()
+    out = _writable_dir(args.out)
+    if not figs:
+        raise CommandError("no figures are registered", EXIT_FAILED)
+    progress = _Progress(len(figs))
+    rows, failed, written = [], [], []
+    for i, figure in enumerate(figs):
+        progress.show(i, f"running {figure.name}")
+        try:
+            output = run_figure(figure, out)
+        except Exception as err:  # one figure's failure is reported, the others still run
+            failed.append(figure.name)
+            rows.append((figure.name, f"failed: {type(err).__name__}: {_one_line(err)}",
+                         "-", "-", "NO"))
+            continue
+        written.append(figure.name)
+        if not output.run.comparisons:
+            rows.append((figure.name, "(no prediction to compare)", "-", "-", "-"))
+        for c in output.run.comparisons:
+            rows.append((figure.name, c.quantity, f"{c.predicted:.6g}", f"{c.measured:.6g}",
+                         "yes" if c.agrees else "NO"))
+    progress.finish()
+    for line in _table(rows):
+        print(line)
+    compared = [r for r in rows if r[4] in ("yes", "NO") and not r[1].startswith("failed:")]
+    met = sum(r[4] == "yes" for r in compared)
+    print(f"{met} of {len(compared)} predictions met; {len(written)} of {len(figs)} figures ran"
+          + (f" (failed: {', '.join(failed)})" if failed else ""))
+    studies_ok = True
+    if args.studies and not args.figures:  # the whole demo: also the studies page
+        studies_ok = demo_studies(out)
+    if written:
+        print(f"gallery: {write_gallery(out, names=written)}")
+    return EXIT_OK if not failed and met == len(compared) and studies_ok else EXIT_FAILED
