@@ -263,13 +263,7 @@ def build_one_dof_loop(
         info.update(desired=source)
 
         if controller == "pd":
-            if omega is not None:
-                if kp is not None or kv is not None:
-                    raise ValueError("give either omega (and zeta) or kp and kv, not both")
-                kp_, kv_ = physical_gains(m_hat, omega, zeta)  # (7.25, 7.26)
-            else:
-                kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
-                kp_, kv_ = float(kp_[0]), float(kv_[0])
+            kp_, kv_ = _pd_gains(m_hat, omega, zeta, kp, kv)
             pd = lb.add("PD controller", PDController(kp_, kv_, num_dofs=1, sampling_period=period))
             lb.connect(state_port, pd.get_input_port_estimated_state())
             lb.connect(source.get_output_port_desired_state(), pd.get_input_port_desired_state())
@@ -308,6 +302,17 @@ def build_one_dof_loop(
     return lb.build(plant, **info)
 
 
+def _pd_gains(m_hat, omega, zeta, kp, kv) -> tuple[float, float]:
+    """The physical PD gains: from omega and zeta for the estimated mass m^ (7.25, 7.26), or kp, kv."""
+    if omega is not None:
+        if kp is not None or kv is not None:
+            raise ValueError("give either omega (and zeta) or kp and kv, not both")
+        kp_, kv_ = physical_gains(m_hat, omega, zeta)
+    else:
+        kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
+    return float(np.ravel(kp_)[0]), float(np.ravel(kv_)[0])
+
+
 def _primitive_controller(lb, state_port, info, *, controller, desired, omega, zeta, kp, kv, m_hat,
                           period, feedforward, log_period):
     """Adds the source and the linear law from Drake's blocks; returns the force port.
@@ -334,13 +339,7 @@ def _primitive_controller(lb, state_port, info, *, controller, desired, omega, z
     lb.connect(state_port, mux.get_input_port(0))
     lb.connect(desired_port, mux.get_input_port(1))
     if controller == "pd":
-        if omega is not None:
-            if kp is not None or kv is not None:
-                raise ValueError("give either omega (and zeta) or kp and kv, not both")
-            kp_, kv_ = physical_gains(m_hat, omega, zeta)  # (7.25, 7.26)
-        else:
-            kp_, kv_, _ = servo_gains(1, kp=kp, kv=kv)
-        kp_, kv_ = float(np.ravel(kp_)[0]), float(np.ravel(kv_)[0])
+        kp_, kv_ = _pd_gains(m_hat, omega, zeta, kp, kv)
         row = [-kp_, -kv_, kp_, kv_] + ([0.0] if reference == 3 else [])
         law = lb.add("PD controller", MatrixGain(np.array([row])))
         lb.connect(mux.get_output_port(), law.get_input_port())
