@@ -60,6 +60,15 @@ def test_the_python_blocks_run(tmp_path, monkeypatch, capsys):
     assert (tmp_path / "logs" / "goal_control.npz").is_file()
     assert (tmp_path / "logs" / "csv" / "state.csv").read_text().startswith("time,x,xdot\n")
     assert "'state/labels', 'state/time', 'state/values'" in out
+    # Loop analysis: the phase margin of L = (k'_v s + k'_p) / s^2 against its closed form.
+    measured, closed_form = re.search(r"phase margin ([\d.]+) deg, closed form ([\d.]+) deg", out).groups()
+    assert measured == closed_form
+    # Studies: the runs below the exact boundary of the held loop are stable, those above are not.
+    boundary = float(re.search(r"omega < ([\d.]+) rad/s", out).group(1))
+    rows = re.findall(r"^\s*([\d.]+)\s+(True|False)$", out, flags=re.MULTILINE)
+    assert len(rows) == 6
+    for omega, stable in rows:
+        assert (stable == "True") == (float(omega) < boundary)
 
 
 def test_the_shell_commands_run(tmp_path, monkeypatch, capsys):
@@ -82,6 +91,8 @@ def test_the_shell_commands_run(tmp_path, monkeypatch, capsys):
     assert (tmp_path / "out" / "fig7_09" / "summary.json").is_file()
     assert (tmp_path / "fig7_09.png").read_bytes()[:4] == b"\x89PNG"
     assert (tmp_path / "fig7_09.dot").read_text().startswith("digraph")
+    assert (tmp_path / "analysis" / "bode.png").read_bytes()[:4] == b"\x89PNG"
+    assert (tmp_path / "sweep" / "results.parquet").is_file()
 
 
 def test_the_figure_list_is_the_registry():
