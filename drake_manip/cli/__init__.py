@@ -50,7 +50,11 @@ _COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "analy
 
 
 def main(argv=None) -> int:
-    """Runs the command line; returns the exit status (see the module docstring)."""
+    """Runs the command line; returns the exit status (see the module docstring).
+
+    Args:
+        argv: The arguments after the program's name (default: ``sys.argv[1:]``).
+    """
     parser = _parser()
     try:
         args = parser.parse_args(argv)

@@ -26,7 +26,12 @@ __all__ = ["delay_boundary", "sampled_boundary", "sampled_spectral_radius"]
 
 
 def sampled_spectral_radius(omega_T, zeta) -> float:
-    """Spectral radius of the held unit-mass servo's sample-to-sample map, at omega T and zeta."""
+    """Spectral radius of the held unit-mass servo's sample-to-sample map.
+
+    Args:
+        omega_T: The designed frequency times the sampling period, omega T.
+        zeta: The designed damping ratio.
+    """
     w = float(omega_T)
     kp, kv = w * w, 2.0 * zeta * w  # gains times T^2 and T: the map depends on omega T only
     A = np.array([[1.0 - 0.5 * kp, 1.0 - 0.5 * kv], [-kp, 1.0 - kv]])

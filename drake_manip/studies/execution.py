@@ -105,7 +105,14 @@ def run_one(scenario, values: dict, seed: int, duration: float, *, reuse: bool =
 
 
 def run_batch(scenario, runs, duration: float, reuse: bool = True) -> list[dict]:
-    """Runs ``runs`` = [(index, values, seed), ...]; one row per run, with ``run`` = index."""
+    """One row of metrics per run, with ``run`` = its index.
+
+    Args:
+        scenario: The scenario's name.
+        runs: The recipes, [(index, values, seed), ...].
+        duration: Simulated time of each run [s].
+        reuse: Reuse a built Diagram across runs whose structural values agree.
+    """
     return [dict(run=i, **run_one(scenario, values, seed, duration, reuse=reuse))
             for i, values, seed in runs]
 
