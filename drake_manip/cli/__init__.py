@@ -37,16 +37,16 @@ from __future__ import annotations
 
 import sys
 
-from .analysis_commands import _cmd_analyze
-from .common import EXIT_FAILED, EXIT_USAGE, PROG, CommandError, _one_line
-from .figure_commands import _cmd_demo, _cmd_diagram, _cmd_list, _cmd_run, figures_markdown
-from .parser import _parser
-from .study_commands import _cmd_scenarios, _cmd_sweep
+from .analysis_commands import cmd_analyze
+from .common import EXIT_FAILED, EXIT_USAGE, PROG, CommandError, one_line
+from .figure_commands import cmd_demo, cmd_diagram, cmd_list, cmd_run, figures_markdown
+from .parser import build_parser
+from .study_commands import cmd_scenarios, cmd_sweep
 
 __all__ = ["figures_markdown", "main"]
 
-_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "diagram": _cmd_diagram, "analyze": _cmd_analyze,
-             "demo": _cmd_demo, "sweep": _cmd_sweep, "scenarios": _cmd_scenarios}
+_COMMANDS = {"list": cmd_list, "run": cmd_run, "diagram": cmd_diagram, "analyze": cmd_analyze,
+             "demo": cmd_demo, "sweep": cmd_sweep, "scenarios": cmd_scenarios}
 
 
 def main(argv=None) -> int:
@@ -55,7 +55,7 @@ def main(argv=None) -> int:
     Args:
         argv: The arguments after the program's name (default: ``sys.argv[1:]``).
     """
-    parser = _parser()
+    parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as stop:  # --help, --version, or a usage error already printed
@@ -70,16 +70,16 @@ def main(argv=None) -> int:
     except CommandError as err:
         message, status = str(err), err.status
     except ValueError as err:
-        message, status = _one_line(err), EXIT_USAGE
+        message, status = one_line(err), EXIT_USAGE
     except SimulationDiverged as err:
-        message, status = _one_line(err), EXIT_FAILED
+        message, status = one_line(err), EXIT_FAILED
     except OSError as err:
         where = f": {err.filename}" if err.filename else ""
-        message, status = f"{err.strerror or _one_line(err)}{where}", EXIT_USAGE
+        message, status = f"{err.strerror or one_line(err)}{where}", EXIT_USAGE
     except KeyboardInterrupt:
         message, status = "interrupted", 130
     except Exception as err:  # any other failure: one line, never a traceback
-        message, status = f"{type(err).__name__}: {_one_line(err)}", EXIT_FAILED
+        message, status = f"{type(err).__name__}: {one_line(err)}", EXIT_FAILED
     sys.stdout.flush()
     print(f"{PROG} {args.command}: error: {message}", file=sys.stderr)
     return status

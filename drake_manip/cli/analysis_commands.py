@@ -5,21 +5,24 @@ from __future__ import annotations
 
 import json
 
-from .common import EXIT_OK, CommandError, _figure, _heading, _options, _writable_dir
+from .common import EXIT_OK, CommandError, find_figure, heading, figure_options, writable_dir
 
-def _cmd_analyze(args) -> int:
+__all__ = ['cmd_analyze']
+
+def cmd_analyze(args) -> int:
+    """``drake-manip analyze FIG``: the figure's loop analysis, printed and written to ``--out``."""
     from ..output.loop_report import report_text, write_loop_report
 
-    figure = _figure(args.figure)
+    figure = find_figure(args.figure)
     if figure.diagram is None:
         raise CommandError(f"figure {figure.name} builds no Diagram without simulating")
-    diagram = figure.diagram(**figure.given_options(_options(args)))
-    out = _writable_dir(args.out)
+    diagram = figure.diagram(**figure.given_options(figure_options(args)))
+    out = writable_dir(args.out)
     report = write_loop_report(diagram, out, at=args.at)
     if args.format == "json":
         print(json.dumps(dict(figure=figure.name, loops=[report]), indent=2))
     else:
-        print(_heading(figure))
+        print(heading(figure))
         print(report_text(report))
         print(f"wrote {out}/: {' '.join(report['files'])}")
     return EXIT_OK

@@ -14,6 +14,8 @@ import tempfile
 import time
 from pathlib import Path
 
+__all__ = ['CommandError', 'EXIT_FAILED', 'EXIT_OK', 'EXIT_USAGE', 'PROG', 'Parser', 'Progress', 'add_figure_options', 'comparison_line', 'depth_option', 'figure_options', 'find_figure', 'heading', 'nonnegative_option', 'one_line', 'parse_number', 'positive_option', 'show_option', 'writable_dir']
+
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
 PROG = "drake-manip"
@@ -27,18 +29,20 @@ class CommandError(Exception):
         self.status = status
 
 
-class _Parser(argparse.ArgumentParser):
+class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line."""
 
     def error(self, message):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def _one_line(text) -> str:
+def one_line(text) -> str:
+    """``text`` (an exception or a string) as one line: its first non-empty line."""
     return " ".join(str(text).split())
 
 
-def _number(text: str, what: str) -> float:
+def parse_number(text: str, what: str) -> float:
+    """``text`` as a finite float; an argparse error naming ``what`` otherwise."""
     try:
         value = float(text)
     except ValueError:
@@ -48,23 +52,26 @@ def _number(text: str, what: str) -> float:
     return value
 
 
-def _positive(unit: str):
+def positive_option(unit: str):
+    """An argparse type for a positive number in ``unit``."""
     def parse(text: str) -> float:
-        value = _number(text, f"a positive number [{unit}]")
+        value = parse_number(text, f"a positive number [{unit}]")
         if value <= 0:
             raise argparse.ArgumentTypeError(f"a positive number [{unit}] expected, got {text!r}")
         return value
     return parse
 
 
-def _nonnegative(text: str) -> float:
-    value = _number(text, "a non-negative number")
+def nonnegative_option(text: str) -> float:
+    """``text`` as a non-negative float (an argparse type)."""
+    value = parse_number(text, "a non-negative number")
     if value < 0:
         raise argparse.ArgumentTypeError(f"a non-negative number expected, got {text!r}")
     return value
 
 
-def _depth(text: str):
+def depth_option(text: str):
+    """``text`` as a diagram depth: a non-negative integer, or None for 'all'."""
     if text == "all":
         return None
     try:
@@ -77,7 +84,8 @@ def _depth(text: str):
     return value
 
 
-def _show(text: str):
+def show_option(text: str):
+    """``text`` as the hidden kinds of block to draw: a comma-separated list."""
     from ..output.diagram_topology import SHOWABLE
 
     names = tuple(n.strip() for n in text.split(",") if n.strip())
@@ -88,22 +96,25 @@ def _show(text: str):
     return names
 
 
-def _add_figure_options(parser):
+def add_figure_options(parser):
+    """Adds ``--period``, ``--omega``, ``--zeta`` and ``--model`` to ``parser``."""
     group = parser.add_argument_group("figure options (where the figure takes them)")
-    group.add_argument("--omega", type=_positive("rad/s"), metavar="W",
+    group.add_argument("--omega", type=positive_option("rad/s"), metavar="W",
                        help="closed-loop natural frequency omega [rad/s] (7.27, 7.28)")
-    group.add_argument("--zeta", type=_nonnegative, metavar="Z",
+    group.add_argument("--zeta", type=nonnegative_option, metavar="Z",
                        help="closed-loop damping ratio zeta (7.28)")
-    group.add_argument("--period", type=_positive("s"), metavar="S",
+    group.add_argument("--period", type=positive_option("s"), metavar="S",
                        help="controller sampling period [s] (default: a continuous law)")
     group.add_argument("--model", metavar="NAME", help="robot model to control")
 
 
-def _options(args) -> dict:
+def figure_options(args) -> dict:
+    """The figure options given on the command line (None where not given)."""
     return {k: getattr(args, k) for k in ("omega", "zeta", "period", "model")}
 
 
-def _figure(name: str):
+def find_figure(name: str):
+    """The figure called ``name``; a CommandError with the closest name otherwise."""
     from .. import figures
 
     try:
@@ -117,7 +128,8 @@ def _figure(name: str):
         raise CommandError(f"unknown figure {name!r}{hint} (the figures: {listed})") from None
 
 
-def _writable_dir(path) -> Path:
+def writable_dir(path) -> Path:
+    """``path`` as a folder that exists and can be written; a CommandError otherwise."""
     folder = Path(path)
     if folder.exists() and not folder.is_dir():
         raise CommandError(f"cannot write to output folder {str(folder)!r}: it is a file")
@@ -131,7 +143,8 @@ def _writable_dir(path) -> Path:
     return folder
 
 
-def _comparison_line(c) -> str:
+def comparison_line(c) -> str:
+    """One line of a figure's table: quantity, predicted, measured, relation, verdict."""
     eq = f" ({c.equation})" if c.equation else ""
     if c.relation == "=":
         test = (f"|difference| {abs(c.measured - c.predicted):.2g} "
@@ -143,13 +156,14 @@ def _comparison_line(c) -> str:
             f"[{test}] -> {verdict}")
 
 
-def _heading(figure) -> str:
+def heading(figure) -> str:
+    """The figure's first line: its number and title."""
     eqs = ", ".join(f"({e})" for e in figure.equations)
     return (f"Fig {figure.number} ({figure.name}, section {figure.section}): {figure.title}"
             + (f" [equations {eqs}]" if eqs else ""))
 
 
-class _Progress:
+class Progress:
     """A plain-text progress bar on a stream (redrawn in place on a terminal)."""
 
     def __init__(self, total: int, stream=None, width: int = 24):

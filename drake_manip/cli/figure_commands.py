@@ -6,9 +6,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .common import (EXIT_FAILED, EXIT_OK, CommandError, _comparison_line, _figure, _heading,
-                     _one_line, _options, _Progress, _writable_dir)
+from .common import (EXIT_FAILED, EXIT_OK, CommandError, comparison_line, find_figure, heading,
+                     one_line, figure_options, Progress, writable_dir)
 from .study_commands import demo_studies
+
+__all__ = ['cmd_demo', 'cmd_diagram', 'cmd_list', 'cmd_run', 'figures_markdown', 'format_suffix', 'table_lines']
 
 def figures_markdown(figures=None) -> str:
     """The Markdown table of the figures (the one README.md shows).
@@ -28,7 +30,8 @@ def figures_markdown(figures=None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _cmd_list(args) -> int:
+def cmd_list(args) -> int:
+    """``drake-manip list``: every figure, as text or a Markdown table."""
     from .. import figures
 
     figs = figures.all_figures()
@@ -48,42 +51,44 @@ def _cmd_list(args) -> int:
     return EXIT_OK
 
 
-def _cmd_run(args) -> int:
+def cmd_run(args) -> int:
+    """``drake-manip run FIG``: simulates one figure, writes its files, prints its table."""
     from ..figures.runner import run_figure
 
-    figure = _figure(args.figure)
-    out = _writable_dir(args.out)
-    output = run_figure(figure, out, duration=args.duration, **_options(args))
+    figure = find_figure(args.figure)
+    out = writable_dir(args.out)
+    output = run_figure(figure, out, duration=args.duration, **figure_options(args))
     folder = out / figure.name
     written = [Path(p).name for p in output.files.values()]
     if args.csv:
         for name, result in output.run.results.items():
             result.save_csv(folder / "csv" / name)
             written.append(f"csv/{name}/")
-    print(_heading(figure))
+    print(heading(figure))
     for c in output.run.comparisons:
-        print("  " + _comparison_line(c))
+        print("  " + comparison_line(c))
     print(f"wrote {folder}/: {' '.join(written)} (simulated in {output.seconds:.2f} s)")
     return EXIT_OK if all(c.agrees for c in output.run.comparisons) else EXIT_FAILED
 
 
-def _cmd_diagram(args) -> int:
+def cmd_diagram(args) -> int:
+    """``drake-manip diagram FIG``: the figure's picture, written or printed."""
     from ..output.export import figure_picture
     from ..output.graphviz import format_of
 
-    figure = _figure(args.figure)
+    figure = find_figure(args.figure)
     fmt, path = args.format, None
     if args.out != "-":
-        path = Path(args.out) if args.out else Path(f"{figure.name}{_suffix(fmt or 'svg')}")
+        path = Path(args.out) if args.out else Path(f"{figure.name}{format_suffix(fmt or 'svg')}")
         if path.is_dir():
-            path = path / f"{figure.name}{_suffix(fmt or 'svg')}"
+            path = path / f"{figure.name}{format_suffix(fmt or 'svg')}"
         try:
             fmt = format_of(path, fmt)
         except ValueError as err:
             raise CommandError(f"--out: {err}") from None
     fmt = fmt or "svg"
     data = figure_picture(figure, fmt, style=args.style, depth=args.depth, show=args.show,
-                          **_options(args))
+                          **figure_options(args))
     if args.out == "-":
         sys.stdout.flush()
         sys.stdout.buffer.write(data)
@@ -98,11 +103,12 @@ def _cmd_diagram(args) -> int:
     return EXIT_OK
 
 
-def _suffix(fmt: str) -> str:
+def format_suffix(fmt: str) -> str:
+    """The file suffix of a picture format (``mermaid`` is ``.mmd``)."""
     return ".mmd" if fmt == "mermaid" else f".{fmt}"
 
 
-def _table(rows) -> list[str]:
+def table_lines(rows) -> list[str]:
     """The summary table's lines: figure, quantity, predicted, measured, agrees."""
     head = ("figure", "quantity", "predicted", "measured", "agrees")
     cells = [head] + [tuple(r) for r in rows]
@@ -114,16 +120,17 @@ def _table(rows) -> list[str]:
     return [line(head), "  ".join("-" * x for x in w)] + [line(c) for c in cells[1:]]
 
 
-def _cmd_demo(args) -> int:
+def cmd_demo(args) -> int:
+    """``drake-manip demo``: every figure (and the studies), the table and the gallery."""
     from .. import figures
     from ..figures.runner import run_figure
     from ..output.gallery import write_gallery
 
-    figs = [_figure(n) for n in args.figures] if args.figures else figures.all_figures()
-    out = _writable_dir(args.out)
+    figs = [find_figure(n) for n in args.figures] if args.figures else figures.all_figures()
+    out = writable_dir(args.out)
     if not figs:
         raise CommandError("no figures are registered", EXIT_FAILED)
-    progress = _Progress(len(figs))
+    progress = Progress(len(figs))
     rows, failed, written = [], [], []
     for i, figure in enumerate(figs):
         progress.show(i, f"running {figure.name}")
@@ -131,7 +138,7 @@ def _cmd_demo(args) -> int:
             output = run_figure(figure, out)
         except Exception as err:  # one figure's failure is reported, the others still run
             failed.append(figure.name)
-            rows.append((figure.name, f"failed: {type(err).__name__}: {_one_line(err)}",
+            rows.append((figure.name, f"failed: {type(err).__name__}: {one_line(err)}",
                          "-", "-", "NO"))
             continue
         written.append(figure.name)
@@ -141,7 +148,7 @@ def _cmd_demo(args) -> int:
             rows.append((figure.name, c.quantity, f"{c.predicted:.6g}", f"{c.measured:.6g}",
                          "yes" if c.agrees else "NO"))
     progress.finish()
-    for line in _table(rows):
+    for line in table_lines(rows):
         print(line)
     compared = [r for r in rows if r[4] in ("yes", "NO") and not r[1].startswith("failed:")]
     met = sum(r[4] == "yes" for r in compared)

@@ -5,17 +5,20 @@ from __future__ import annotations
 
 import argparse
 
-from .common import PROG, _Parser, _add_figure_options, _depth, _positive, _show
+from .common import PROG, Parser, add_figure_options, depth_option, positive_option, show_option
 
-def _parser() -> argparse.ArgumentParser:
+__all__ = ['build_parser']
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every ``drake-manip`` command."""
     from .._version import __version__
 
-    parser = _Parser(prog=PROG, description="Khatib's Manipulator Control (CS223A chapter 7) "
+    parser = Parser(prog=PROG, description="Khatib's Manipulator Control (CS223A chapter 7) "
                      "as executable Drake block diagrams.",
                      epilog="Exit status: 0 all predictions met, 1 a prediction not met or a "
                      "simulation failed, 2 a bad command line.")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
 
     p = sub.add_parser("list", help="every figure with its title, section and equations")
     p.add_argument("--format", choices=("text", "markdown"), default="text",
@@ -23,27 +26,27 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="simulate one figure, write its files, compare with the chapter")
     p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
-    p.add_argument("--duration", type=_positive("s"), metavar="S",
+    p.add_argument("--duration", type=positive_option("s"), metavar="S",
                    help="simulated time [s] (default: the figure's own)")
     p.add_argument("--out", default="out", metavar="DIR",
                    help="output folder; the figure writes DIR/FIG/ (default: out)")
     p.add_argument("--csv", action="store_true",
                    help="also write every logged signal as CSV in DIR/FIG/csv/<run>/")
-    _add_figure_options(p)
+    add_figure_options(p)
 
     p = sub.add_parser("diagram", help="the figure's control structure alone, as a picture")
     p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
     p.add_argument("--format", choices=("svg", "png", "pdf", "dot", "mermaid"),
                    help="picture format (default: from the --out suffix, else svg)")
-    p.add_argument("--depth", type=_depth, default=1, metavar="N",
+    p.add_argument("--depth", type=depth_option, default=1, metavar="N",
                    help="levels of nested diagrams to expand, or 'all' (default: 1)")
-    p.add_argument("--show", type=_show, default=(), metavar="WHAT",
+    p.add_argument("--show", type=show_option, default=(), metavar="WHAT",
                    help="hidden blocks to draw, comma-separated: logs, scene, wiring")
     p.add_argument("--style", choices=("control", "drake"), default="control",
                    help="'control': the control structure (default); 'drake': Drake's own picture")
     p.add_argument("--out", metavar="PATH",
                    help="output file, '-' for stdout (default: FIG.<format> here)")
-    _add_figure_options(p)
+    add_figure_options(p)
 
     p = sub.add_parser("analyze", help="the figure's loop linearized: poles against the design, "
                        "margins, bode.png and poles.png")
@@ -54,7 +57,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="plain text (default) or a JSON object")
     p.add_argument("--out", default=".", metavar="DIR",
                    help="folder for bode.png, poles.png, analysis.json (default: here)")
-    _add_figure_options(p)
+    add_figure_options(p)
 
     p = sub.add_parser("demo", help="run every figure, print the summary table, write the gallery")
     p.add_argument("figures", nargs="*", metavar="FIG", help="figures to run (default: all)")
@@ -70,7 +73,7 @@ def _parser() -> argparse.ArgumentParser:
                    "mass_scale=uniform(0.8,1.2), x0=normal(0,0.01)")
     p.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples per grid point")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="the study's seed (default 0)")
-    p.add_argument("--duration", type=_positive("s"), metavar="S",
+    p.add_argument("--duration", type=positive_option("s"), metavar="S",
                    help="simulated time of each run [s] (default: the scenario's)")
     p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None,
                    help="default: serial for one worker, dask otherwise")

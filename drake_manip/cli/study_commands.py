@@ -3,15 +3,18 @@
 
 from __future__ import annotations
 
-from .common import EXIT_FAILED, EXIT_OK, CommandError, _Progress, _writable_dir
+from .common import EXIT_FAILED, EXIT_OK, CommandError, Progress, writable_dir
+
+__all__ = ['cmd_scenarios', 'cmd_sweep', 'demo_studies']
 
 def demo_studies(out) -> bool:
+    """Runs the demo's studies into ``out`` and writes their page; True if all agree."""
     import json
 
     from ..output.gallery import write_studies_page
     from ..studies.demo import DEMO_STUDIES, run_demo_studies
 
-    progress = _Progress(len(DEMO_STUDIES))
+    progress = Progress(len(DEMO_STUDIES))
     names = list(DEMO_STUDIES)
     paths = run_demo_studies(out, progress=lambda name: progress.show(names.index(name),
                                                                        f"study {name}"))
@@ -28,14 +31,16 @@ def demo_studies(out) -> bool:
     return ok
 
 
-def _cmd_scenarios(args) -> int:
+def cmd_scenarios(args) -> int:
+    """``drake-manip scenarios``: every scenario with its parameters."""
     from ..studies.report import scenarios_text
 
     print(scenarios_text())
     return EXIT_OK
 
 
-def _cmd_sweep(args) -> int:
+def cmd_sweep(args) -> int:
+    """``drake-manip sweep SCENARIO``: runs a study and writes its table and plots."""
     from ..studies import Study
     from ..studies.report import summary_lines, write_plots
 
@@ -52,8 +57,8 @@ def _cmd_sweep(args) -> int:
     executor = args.executor or ("dask" if args.scheduler or (args.workers or 1) > 1 else "serial")
     study = Study(args.scenario, params, duration=args.duration, samples=args.samples,
                   seed=args.seed)
-    out = _writable_dir(args.out)
-    progress = _Progress(len(study))
+    out = writable_dir(args.out)
+    progress = Progress(len(study))
     table = study.run(executor=executor, workers=args.workers, scheduler=args.scheduler, out=out,
                       resume=args.resume,
                       progress=lambda done, total: progress.show(done, f"runs of {study.scenario.name}"))
