@@ -32,6 +32,7 @@ Example::
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 
 import numpy as np
@@ -50,6 +51,7 @@ __all__ = [
     "check_result",
     "check_sampling_period",
     "check_size",
+    "overflow_checked",
 ]
 
 DOMAINS = ("finite", "positive", "nonnegative")
@@ -275,6 +277,19 @@ def check_broadcast(**arrays: np.ndarray) -> list[np.ndarray]:
     except ValueError:
         shapes = ", ".join(f"{n} {np.shape(a)}" for n, a in arrays.items())
         raise ValueError(f"arguments must broadcast to a common shape, got shapes {shapes}") from None
+
+
+def overflow_checked(function):
+    """Runs ``function`` with numpy's overflow warnings off: its :func:`check_result` raises instead.
+
+    Args:
+        function: A function whose results pass through :func:`check_result`.
+    """
+    @functools.wraps(function)
+    def checked(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            return function(*args, **kwargs)
+    return checked
 
 
 def check_result(name: str, value, inputs: Mapping[str, object]):

@@ -107,3 +107,16 @@ def test_fields_of_a_frozen_dataclass_are_checked_and_stored():
     with pytest.raises(ValueError, match=r"^Arm\.damping must be non-negative \(N m s/rad\), got -1\.0 at index 1$"):
         check_fields(Arm(damping=(0.0, -1.0)), {"damping": ("nonnegative", "N m s/rad")},
                      per_joint=("damping",), size=2)
+
+
+def test_an_overflowing_design_raises_without_a_numpy_warning():
+    import warnings
+
+    from drake_manip.design import physical_gains, unit_mass_gains
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a RuntimeWarning before the error would fail here
+        with pytest.raises(ValueError, match="kp_prime must be finite"):
+            unit_mass_gains(1e200)
+        with pytest.raises(ValueError, match="kp must be finite"):
+            physical_gains(1e300, 1e200)

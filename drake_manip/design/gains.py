@@ -20,7 +20,7 @@ Example::
 
 from numpy.typing import ArrayLike
 
-from .._checks import check_array, check_broadcast, check_result
+from .._checks import check_array, check_broadcast, check_result, overflow_checked
 
 __all__ = [
     "unit_mass_gains",
@@ -33,6 +33,7 @@ __all__ = [
 _MASS_UNIT = "kg or kg m^2"
 
 
+@overflow_checked
 def unit_mass_gains(omega: ArrayLike, zeta: ArrayLike = 1.0):
     """Unit-mass PD gains for a desired closed-loop frequency and damping ratio (7.27, 7.28).
 
@@ -63,6 +64,7 @@ def unit_mass_gains(omega: ArrayLike, zeta: ArrayLike = 1.0):
     return check_result("kp_prime", w**2, given), check_result("kv_prime", 2.0 * z * w, given)
 
 
+@overflow_checked
 def scale_gains(kp_prime: ArrayLike, kv_prime: ArrayLike, mass: ArrayLike):
     """Scale unit-mass gains to physical gains for a mass or inertia (7.25, 7.26).
 
@@ -92,6 +94,7 @@ def scale_gains(kp_prime: ArrayLike, kv_prime: ArrayLike, mass: ArrayLike):
     return check_result("kp", m * kp_, given), check_result("kv", m * kv_, given)
 
 
+@overflow_checked
 def physical_gains(mass: ArrayLike, omega: ArrayLike, zeta: ArrayLike = 1.0):
     """Physical PD gains giving a mass the desired closed-loop frequency and damping (7.25, 7.26).
 
@@ -120,6 +123,7 @@ def physical_gains(mass: ArrayLike, omega: ArrayLike, zeta: ArrayLike = 1.0):
     return check_result("kp", m * w**2, given), check_result("kv", 2.0 * m * z * w, given)
 
 
+@overflow_checked
 def _through_gear(result: str, names: tuple[str, str], link, motor, gear_ratio, unit: str,
                   *, motor_side: bool):
     """I_L + eta^2 I_m (link side, 7.50) or I_m + I_L / eta^2 (motor side, 7.49), checked."""
@@ -193,6 +197,7 @@ def motor_side_damping(link_damping: ArrayLike, motor_damping: ArrayLike, gear_r
                          "N m s/rad", motor_side=True)
 
 
+@overflow_checked
 def geared_gains(
     link_inertia: ArrayLike,
     motor_inertia: ArrayLike,

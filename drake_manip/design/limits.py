@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import check_array, check_positive, check_result
+from .._checks import check_array, check_positive, check_result, overflow_checked
 
 __all__ = [
     "GainLimit",
@@ -63,6 +63,7 @@ class GainLimit:
     satisfied: bool
 
 
+@overflow_checked
 def _limits(resonant_frequency, delay, sampling_period) -> list[tuple[str, str, float, str, float, int]]:
     rows = []
     if resonant_frequency is not None:

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import check_array, check_broadcast, check_number, check_result
+from .._checks import check_array, check_broadcast, check_number, check_result, overflow_checked
 
 __all__ = [
     "SecondOrderResponse",
@@ -35,6 +35,7 @@ __all__ = [
 CRITICAL_DAMPING_RTOL = 1e-12
 
 
+@overflow_checked
 def pd_closed_loop(mass: ArrayLike, kp: ArrayLike, kv: ArrayLike):
     """Closed-loop natural frequency and damping ratio of a mass under PD control (7.23, 7.24).
 
@@ -290,6 +291,7 @@ def analyze_second_order(m: float, b: float, k: float) -> SecondOrderResponse:
 # ----------------------------------------------------------------------------------------------
 # Disturbance rejection (7.38-7.45)
 # ----------------------------------------------------------------------------------------------
+@overflow_checked
 def disturbance_steady_state_error(
     f_dist: ArrayLike,
     kp: ArrayLike | None = None,
@@ -336,6 +338,7 @@ def disturbance_steady_state_error(
     )
 
 
+@overflow_checked
 def pid_steady_state_error(f_dist: ArrayLike, kp: ArrayLike, ki: ArrayLike):
     """Steady-state error under a constant disturbance with PID control (7.43-7.45).
 
