@@ -138,3 +138,17 @@ def test_parameters_and_control_model():
         Iiwa14Params(effort_limit=(1.0, 2.0))
     with pytest.raises(ValueError, match=r"Iiwa14Params.damping must be non-negative"):
         Iiwa14Params(damping=-1.0)
+
+
+def test_frame_pose_is_the_end_effector_at_the_given_positions():
+    from drake_manip.robots import frame_pose
+
+    plant, _ = make_plant("iiwa14")
+    np.testing.assert_allclose(frame_pose(plant, np.zeros(7)).translation(),
+                               [0, 0, D_BS + D_SE + D_EW + D_WF], atol=1e-14)
+    q = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0])  # only the wrist pitch (about y) moves
+    X = frame_pose(plant, q)
+    wrist = np.array([0.0, 0.0, D_BS + D_SE + D_EW])
+    np.testing.assert_allclose(X.translation(), wrist + D_WF * _ry(0.5) @ [0, 0, 1], atol=1e-12)
+    with pytest.raises(RuntimeError, match="nope"):
+        frame_pose(plant, np.zeros(7), frame="nope")

@@ -31,7 +31,7 @@ import numpy as np
 from pydrake.systems.primitives import Linearize, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from ..robots.models import add_model_to_builder, make_plant
+from ..robots import add_model_to_builder, frame_pose, make_plant
 from ..control.operational_space import OperationalSpaceController, OperationalSpaceDecoupling
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..output.replay import REPLAY_FILE, Replay
@@ -101,9 +101,7 @@ def build_seven_dof(duration, posture_swing, *, with_replay=False):
         plant, _ = make_plant("iiwa14")
         loop.add("plant", plant)
     model, _ = make_plant("iiwa14")
-    context = model.CreateDefaultContext()
-    model.SetPositions(context, IIWA_Q0)
-    X0 = model.GetFrameByName("end_effector").CalcPoseInWorld(context)
+    X0 = frame_pose(model, IIWA_Q0)
     path = circle(X0.translation() + [0.0, -0.08, 0.0], 0.08, period=1.0, duration=duration,
                   axes=((0, 1, 0), (0, 0, 1)), ramp_time=0.3)
     source = loop.add("x_d(t): circle, orientation held", TaskTrajectorySource(path, X0.rotation()))

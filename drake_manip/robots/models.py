@@ -58,6 +58,7 @@ from .urdf import END_EFFECTOR_FRAME, MODELS_DIR, PACKAGE_NAME, apply_params, ba
 __all__ = [
     "LoadedModel",
     "add_model",
+    "frame_pose",
     "add_model_to_builder",
     "default_params",
     "make_control_model",
@@ -365,3 +366,19 @@ def add_model_to_builder(
     plant.Finalize()
     return plant, scene_graph, loaded
 
+
+def frame_pose(plant, positions, frame: str = END_EFFECTOR_FRAME):
+    """The pose X_WF of ``frame`` in the world at the joint positions ``positions``.
+
+    Args:
+        plant: A finalized MultibodyPlant (a control model, e.g. from :func:`make_plant`).
+        positions: Its q [rad or m], of length ``plant.num_positions()``.
+        frame: The frame's name (default: the catalogue's ``end_effector``).
+
+    Example:
+        >>> model, _ = make_plant("iiwa14")
+        >>> X0 = frame_pose(model, [0.1, 0.6, -0.1, -1.3, 0.2, 0.9, 0.3])
+    """
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, positions)
+    return plant.GetFrameByName(frame).CalcPoseInWorld(context)

@@ -26,7 +26,7 @@ import numpy as np
 from ..control import OperationalSpaceController, OperationalTask
 from ..loops import (LoopBuilder, TaskTrajectorySource, build_computed_torque_loop,
                      build_independent_pd_loop, build_one_dof_loop)
-from ..robots import FlexibleJointParams, make_plant
+from ..robots import FlexibleJointParams, frame_pose, make_plant
 from .boundaries import delay_boundary, sampled_boundary
 from .scenarios import Parameter, scenario
 
@@ -228,9 +228,7 @@ def osc_7dof(omega, zeta, step, saturate):
     plant, _ = make_plant("iiwa14")
     loop.add("plant", plant)
     model, _ = make_plant("iiwa14")
-    context = model.CreateDefaultContext()
-    model.SetPositions(context, IIWA_Q0)
-    X0 = model.GetFrameByName("end_effector").CalcPoseInWorld(context)
+    X0 = frame_pose(model, IIWA_Q0)
     goal = X0.translation() + np.array([0.0, step, 0.0])
     source = loop.add("x_d: goal pose", TaskTrajectorySource(goal, X0.rotation()))
     limits = {} if saturate else dict(torque_limits=None)
