@@ -10,7 +10,8 @@ with the motion servo F'_motion = x''_d - k'_v e' - k'_p e (7.85) and the force
 servo F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) dt - k_vf x' on the
 force rows.  The parts: :class:`~drake_manip.control.hybrid_task.HybridTask`
 (the split and the steady state of a rigid contact),
-:class:`~drake_manip.control.force_servo.ForceServo`, and
+:class:`~drake_manip.control.force_servo.ForceServo`, the selection blocks S
+(Omega) and S-bar (Omega-bar) of :func:`selection_blocks`, and
 :class:`~drake_manip.control.operational_space.OperationalSpaceDecoupling` with
 ``force_axes``; :class:`HybridForceMotionController` wires them (all
 re-exported here).
@@ -18,7 +19,9 @@ re-exported here).
 
 from __future__ import annotations
 
+import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import MatrixGain
 
 from .force_servo import ForceServo, ForceServo_
 from .hybrid_task import HybridTask, contact_task_force, steady_normal_force, steady_tangential_error
@@ -30,10 +33,62 @@ __all__ = [
     "ForceServo_",
     "HybridForceMotionController",
     "HybridTask",
+    "PORTION_NAME",
+    "SELECTION_NAMES",
+    "SELECTION_SIGNALS",
     "contact_task_force",
+    "selection_blocks",
     "steady_normal_force",
     "steady_tangential_error",
 ]
+
+
+SELECTION_NAMES = ("S (Omega)", "S-bar (Omega-bar)")
+"""Names of the two selection blocks of Fig 7.28."""
+
+SELECTION_SIGNALS = dict(zip(SELECTION_NAMES, ("Omega F'", "Omega_bar F_force")))
+"""The signal each selection block makes, by the block's name."""
+
+PORTION_NAME = "F = Lambda^ (Omega F') + Omega_bar F_force + mu^ + p^, tau = J^T F"
+"""Name of the operational-space portion fed by the selection blocks."""
+
+
+def selection_blocks(hybrid_task):
+    """The selection blocks of Fig 7.28: S = Omega on F', S-bar = Omega_bar on F_force.
+
+        S:      F' -> Omega F'               (m x m, zero on the force rows)
+        S-bar:  F_force -> Omega_bar F_force  (on the force rows, k x k)
+
+    S-bar's output holds the force rows of Omega_bar F_force (k entries), the
+    ``desired_force`` input of an
+    :class:`~drake_manip.control.operational_space.OperationalSpaceDecoupling`
+    with ``force_axes=hybrid_task.force_rows``, which writes them on those rows
+    of the task force; S's output goes to its ``commanded_acceleration``.  The
+    portion then computes F = Lambda^ (Omega F') + Omega_bar F_force + mu^ + p^.
+
+    Args:
+        hybrid_task: The :class:`HybridTask`.
+
+    Returns:
+        (S, S_bar): two Drake ``MatrixGain`` systems named :data:`SELECTION_NAMES`.
+
+    Raises:
+        ValueError: ``hybrid_task`` is not a :class:`HybridTask`.
+
+    Example::
+
+        S, S_bar = (builder.AddSystem(b) for b in selection_blocks(wall))
+        builder.Connect(servo.get_output_port_commanded_acceleration(), S.get_input_port())
+        builder.Connect(S.get_output_port(), decoupling.get_input_port_commanded_acceleration())
+    """
+    if not isinstance(hybrid_task, HybridTask):
+        raise ValueError(f"hybrid_task must be a HybridTask, got {type(hybrid_task).__name__}")
+    rows = list(hybrid_task.force_rows)
+    S = MatrixGain(np.asarray(hybrid_task.Omega))
+    S_bar = MatrixGain(np.asarray(hybrid_task.Omega_bar)[np.ix_(rows, rows)])
+    for block, name in zip((S, S_bar), SELECTION_NAMES):
+        block.set_name(name)
+    return S, S_bar
 
 
 class HybridForceMotionController(Diagram):
@@ -44,7 +99,9 @@ class HybridForceMotionController(Diagram):
         F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^,  tau = J^T F
 
     Inside: :class:`~drake_manip.control.task_space.TaskKinematics`,
-    :class:`~drake_manip.control.task_space.TaskSpaceServo`, :class:`ForceServo` and
+    :class:`~drake_manip.control.task_space.TaskSpaceServo`, :class:`ForceServo`,
+    the selection blocks S (Omega) on F' and S-bar (Omega-bar) on F_force
+    (:func:`selection_blocks`) and
     :class:`~drake_manip.control.operational_space.OperationalSpaceDecoupling` with
     the hybrid task's ``force_axes``.
 
@@ -100,8 +157,9 @@ class HybridForceMotionController(Diagram):
             "force servo F_force", ForceServo(hybrid_task, kf=kf, ki=ki, kvf=kvf,
                                               desired_force=desired_force,
                                               integral_limit=integral_limit))
+        S, S_bar = (builder.AddSystem(block) for block in selection_blocks(hybrid_task))
         decoupling = builder.AddNamedSystem(
-            "F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^",
+            PORTION_NAME.split(", tau")[0],
             OperationalSpaceDecoupling(control_model, task, force_axes=hybrid_task.force_rows,
                                        posture_omega=posture_omega,
                                        singularity_threshold=singularity_threshold,
@@ -117,10 +175,10 @@ class HybridForceMotionController(Diagram):
         builder.Connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
         builder.Connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
         builder.Connect(kinematics.get_output_port_V_WE(), force.get_input_port_V_WE())
-        builder.Connect(servo.get_output_port_commanded_acceleration(),
-                        decoupling.get_input_port_commanded_acceleration())
-        builder.Connect(force.get_output_port_commanded_force(),
-                        decoupling.get_input_port_desired_force())
+        builder.Connect(servo.get_output_port_commanded_acceleration(), S.get_input_port())
+        builder.Connect(S.get_output_port(), decoupling.get_input_port_commanded_acceleration())
+        builder.Connect(force.get_output_port_commanded_force(), S_bar.get_input_port())
+        builder.Connect(S_bar.get_output_port(), decoupling.get_input_port_desired_force())
         builder.ExportOutput(decoupling.get_output_port_generalized_force(), "generalized_force")
         builder.ExportOutput(decoupling.get_output_port_actuation(), "actuation")
         builder.ExportOutput(force.get_output_port_commanded_force(), "commanded_force")

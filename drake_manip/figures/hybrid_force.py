@@ -8,11 +8,13 @@ chosen normal force F_d while the tool slides down the wall.  The task is
 split by the selection of the compliance frame (rows z, x): z under motion
 control, x (the wall normal) under force control,
 
-    F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^,   tau = J^T F
+    F = Lambda^ (Omega F') + Omega_bar F_force + mu^ + p^,   tau = J^T F
     F' = z''_d - k'_v e' - k'_p e                                    (7.85)
     F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) dt - k_vf x'
 
-with F_m the wrist sensor's reading (the weld joint's reaction).  Two runs:
+with F_m the wrist sensor's reading (the weld joint's reaction); the selection
+S = Omega and S-bar = Omega_bar are blocks of the Diagram between the servos
+and the operational-space portion, as the chapter draws them.  Two runs:
 
 - proportional force loop (k_i = 0): the friction's tangential force,
   coupled through the off-diagonal task inertia Lambda_nt, moves the steady
@@ -37,13 +39,12 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from ..robots.force_sensing import ContactForceSensor, WristForceSensor
 from ..design import unit_mass_gains
-from ..control.hybrid_force import (ForceServo, HybridTask, contact_task_force, steady_normal_force,
-                            steady_tangential_error)
+from ..control.hybrid_force import (PORTION_NAME, ForceServo, HybridTask, contact_task_force,
+                                    selection_blocks, steady_normal_force, steady_tangential_error)
 from ..robots.models import make_plant
 from ..control.operational_space import OperationalSpaceDecoupling, operational_space_terms
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..robots.scenes import ContactParams, make_wall_scene
-from ..loops import connect_task_space_servo
 from ..loops.simulation import LoopBuilder
 from ..control.task_space import TaskKinematics, TaskSpaceServo
 from ..loops.task_trajectories import TaskTrajectorySource
@@ -114,13 +115,21 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     force_law = "F_force = F_d - k_f (F_m - F_d)" + (" - k_i int(F_m - F_d)" if ki > 0 else "") + " - k_vf x'"
     force = loop.add(force_law, ForceServo(HYBRID_TASK, kf=kf, ki=ki, kvf=kvf,
                                                integral_limit=integral_limit if ki > 0 else None))
-    decoupling = loop.add("F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^, tau = J^T F",
+    S, S_bar = (loop.builder.AddSystem(block) for block in selection_blocks(HYBRID_TASK))
+    decoupling = loop.add(PORTION_NAME,
                           OperationalSpaceDecoupling(model, task, force_axes=HYBRID_TASK.force_rows,
                                                      torque_limits=None))
     wrist = loop.add("wrist force sensor F_m", WristForceSensor(plant, scene.wrist))
     contact_sum = loop.add("contact results", ContactForceSensor(plant, scene.tool))
     state = plant.get_state_output_port()
-    connect_task_space_servo(loop.builder, plant, source, kinematics, servo, decoupling)
+    loop.connect(state, kinematics.get_input_port_estimated_state())
+    loop.connect(state, decoupling.get_input_port_estimated_state())
+    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
+        loop.connect(source.GetOutputPort(name), servo.GetInputPort(name))
+    loop.connect(kinematics.get_output_port_X_WE(), servo.get_input_port_X_WE())
+    loop.connect(kinematics.get_output_port_V_WE(), servo.get_input_port_V_WE())
+    loop.connect(servo.get_output_port_commanded_acceleration(), S.get_input_port())
+    loop.connect(S.get_output_port(), decoupling.get_input_port_commanded_acceleration())
     loop.connect(kinematics.get_output_port_V_WE(), force.get_input_port_V_WE())
     loop.connect(goal.get_output_port(), force.get_input_port_desired_force())
     loop.connect(plant.get_reaction_forces_output_port(), wrist.get_input_port_reaction_forces())
@@ -128,7 +137,8 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     loop.connect(plant.get_contact_results_output_port(), contact_sum.get_input_port_contact_results())
     loop.connect(plant.get_body_poses_output_port(), contact_sum.get_input_port_body_poses())
     loop.connect(wrist.get_output_port_F_W(), force.get_input_port_measured_force())
-    loop.connect(force.get_output_port_commanded_force(), decoupling.get_input_port_desired_force())
+    loop.connect(force.get_output_port_commanded_force(), S_bar.get_input_port())
+    loop.connect(S_bar.get_output_port(), decoupling.get_input_port_desired_force())
     loop.connect(decoupling.get_output_port_actuation(), plant.get_actuation_input_port())
     wrench = ["mx", "my", "mz", "fx", "fy", "fz"]
     loop.log("state", state, ["q1", "q2", "q1dot", "q2dot"])
@@ -294,6 +304,6 @@ FIGURE = register(Figure(
     blocks=("x_d(t): slide along the wall", "F_d",
             "motion servo F' = x''_d - k'_v e' - k'_p e (7.85)",
             "F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) - k_vf x'",
-            "F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^, tau = J^T F",
+            "S (Omega)", "S-bar (Omega-bar)", PORTION_NAME,
             "two-link arm, tool and wall (contact)", "wrist force sensor F_m",
             "x = f(q), x' = J q'", "contact results")))

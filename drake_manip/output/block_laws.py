@@ -21,7 +21,9 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["LAWS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
+from ..control.hybrid_force import SELECTION_SIGNALS
+
+__all__ = ["LAWS", "NAMED_BLOCK_SIGNALS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
 
 _TEMPLATE = re.compile(r"_\W*float\W*$|_\[.*\]$|_𝓣.*𝓤$")
 
@@ -38,9 +40,19 @@ def _pd_law(system) -> str:
     return "tau = -k_p (q - q_d) - k_v q'  (7.59)"
 
 
+def _has_integral(system) -> bool:
+    gains = getattr(system, "gains", None)
+    return gains is not None and len(gains) > 2 and bool(any(k != 0.0 for k in gains[2]))
+
+
 def _servo_law(system) -> str:
+    """The servo's law: PD (7.35, 7.67), or PID (7.43) when it has an integral gain k'_i."""
     if _state_width(system) == 2:
+        if _has_integral(system):
+            return "f' = x''_d - k'_v e' - k'_p e - k'_i int(e dt)  (7.43)"
         return "f' = x''_d - k'_v e' - k'_p e  (7.35)"
+    if _has_integral(system):
+        return "tau' = q''_d - k'_v e' - k'_p e - k'_i int(e dt)  (7.67, 7.43)"
     return "tau' = q''_d - k'_v e' - k'_p e  (7.67)"
 
 
@@ -98,6 +110,12 @@ SIGNALS = {
     "delayed_u": "u(t - T)",
 }
 
+#: Block name -> the signal that block makes (the selections S, S-bar of Fig 7.28).
+NAMED_BLOCK_SIGNALS = dict(SELECTION_SIGNALS)
+
+#: Class name -> the signal its systems make whatever their port's name (a disturbance is f_dist).
+_CLASS_SIGNALS = {"DisturbanceSource": "f_dist"}
+
 #: The command of a servo, by the servo's class: f' on a mass, tau' on joints, F' in task space.
 _COMMANDS = {"UnitMassServo": ("f'", "tau'"), "TaskSpaceServo": ("F'", "F'")}
 
@@ -113,6 +131,8 @@ def _symbol_of(system) -> str | None:
     before its comment; a bundle (Multiplexer) and a long name give None.
     """
     title = system.get_name()
+    if title in NAMED_BLOCK_SIGNALS:
+        return NAMED_BLOCK_SIGNALS[title]
     if " = " in title:
         return title.split(" = ", 1)[0].split()[-1]
     if class_name(system) in ("Multiplexer", "Demultiplexer"):
@@ -154,7 +174,9 @@ def signal_name(port) -> str:
     system = port.get_system()
     name = port.get_name()
     commands = _COMMANDS.get(class_name(system))
-    if name == "commanded_acceleration" and commands:
+    if class_name(system) in _CLASS_SIGNALS:
+        symbol = _CLASS_SIGNALS[class_name(system)]
+    elif name == "commanded_acceleration" and commands:
         width = port.size()
         symbol = commands[0] if (width == 1 or commands[0] == "F'") else commands[1]
     elif name in SIGNALS:

@@ -179,7 +179,7 @@ def _block_label(block) -> str:
             cells.append("")
             continue
         rows = []
-        for index in ports:
+        for index in (_plant_input_order(block.system, ports) if plant and side == "i" else ports):
             text = ""
             if plant:
                 port = (block.system.get_input_port(index) if side == "i"
@@ -193,6 +193,15 @@ def _block_label(block) -> str:
     fill = _FILL["plant" if plant else "block"]
     return (f'<<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="0" CELLPADDING="4" STYLE="ROUNDED" '
             f'BGCOLOR="{fill}" COLOR="#2b4a7a"><TR>{cells[0]}{title}{cells[1]}</TR></TABLE>>')
+
+
+def _plant_input_order(plant, ports) -> list:
+    """The plant's drawn inputs top to bottom: applied forces (disturbances) above the actuation.
+
+    A disturbance drawn above the loop then enters the plant from the top
+    without crossing the actuation coming from the controller below it.
+    """
+    return sorted(ports, key=lambda i: (not plant.get_input_port(i).get_name().startswith("applied_"), i))
 
 
 def _law_in_name(block) -> bool:
