@@ -58,9 +58,16 @@ def control_diagram(diagram, *, depth: int | None = 1, show=()):
     Raises:
         ValueError: A bad ``depth`` or ``show``.
     """
+    topology = control_topology(diagram, depth=depth, show=show)
+    graph = _graph(topology)
+    sides = _feedback_sides(graph)
+    return _graph(topology, sides) if sides else graph
+
+
+def _graph(topology, sides=None):
+    """The picture of ``topology``; ``sides`` maps feedback edge keys to where they enter."""
     import pygraphviz
 
-    topology = control_topology(diagram, depth=depth, show=show)
     graph = pygraphviz.AGraph(directed=True, strict=False, name="control")
     graph.graph_attr.update(rankdir="LR", label=_html_label(topology.title, None, 14),
                             labelloc="t", fontname=_FONT, nodesep="0.35", ranksep="0.45",
@@ -84,8 +91,47 @@ def control_diagram(diagram, *, depth: int | None = 1, show=()):
              and b.system.num_output_ports() == 0]
     if sinks:
         graph.add_subgraph(sinks, name="sinks", rank="max")
-    _add_signals(graph, topology, parents)
+    _add_signals(graph, topology, parents, sides or {})
     return graph
+
+
+#: Where feedback edges into one block enter it, innermost route first: from below, from above.
+_BELOW = {1: ("s",), 2: ("se", "sw"), 3: ("se", "s", "sw")}
+_ABOVE = {1: ("n",), 2: ("ne", "nw"), 3: ("ne", "n", "nw")}
+
+
+def _feedback_sides(graph) -> dict:
+    """The side each feedback edge enters its block from, chosen on a layout of ``graph``.
+
+    A block whose middle is drawn above the plant's takes its feedback from
+    above, any other from below, so that the loop runs around the outside of the
+    picture.  Several feedback edges into one block enter it side by side,
+    the one taken off highest innermost, so that they nest
+    instead of crossing where they meet.
+    """
+    backs = [e for e in graph.edges() if e.attr.get("dir") == "back"]
+    plants = [n for n in graph.nodes() if n.attr["kind"] == "plant"]
+    if not backs or not plants:
+        return {}
+    graph.layout(prog="dot")
+
+    def box(name):
+        node = graph.get_node(name)
+        y = float(node.attr["pos"].split(",")[1])
+        half = 36.0 * float(node.attr["height"])  # inches -> points, half height
+        return y - half, y, y + half
+
+    plant_middle = max(box(p)[1] for p in plants)
+    into, sides = {}, {}
+    for e in backs:
+        into.setdefault(e[0], []).append(e)
+    for head, edges in into.items():
+        above = box(head)[1] > plant_middle
+        edges.sort(key=lambda e: box(e[1])[1], reverse=True)  # take-off points top to bottom
+        for i, e in enumerate(edges):
+            entries = (_ABOVE if above else _BELOW).get(len(edges))
+            sides[e.key] = entries[i] if entries else ("n" if above else "s")
+    return sides
 
 
 def _references(topology) -> list:
@@ -98,7 +144,7 @@ def _references(topology) -> list:
             and any(s.source == b.id for s in topology.signals)]
 
 
-def _add_signals(graph, topology, parents):
+def _add_signals(graph, topology, parents, sides):
     blocks = {b.id: b for b in topology.blocks}
     fans = {}
     for signal in topology.signals:
@@ -120,7 +166,8 @@ def _add_signals(graph, topology, parents):
               tooltip=signals[0].label,
               signal_from=f"{source}:{port}", signal_to="", arrowhead="none")
         for s in signals:
-            _edge(graph, junction, "c", s.target, _entry(blocks[s.target], s),
+            entry = sides.get(f"{junction}>{s.target}:{s.target}:{s.target_port}", _entry(blocks[s.target], s))
+            _edge(graph, junction, "c", s.target, entry,
                   s.back, signal_from="", signal_to=f"{s.target}:{s.target_port}",
                   tooltip=s.label)
 
