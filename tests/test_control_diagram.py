@@ -277,3 +277,54 @@ def test_the_readmes_own_robot_loop():
     assert "(7.59)" in graph.get_node("PD + g^(q)").attr["label"]
     assert {e.attr["label"] for e in graph.edges()} - {""} == {"x [4]", "x_d [4]", "tau [2]"}
     assert not [t for t in labels(graph) if "geometry" in t or "scene" in t]
+
+
+def test_the_pid_servo_states_the_pid_law_and_the_disturbance_enters_from_the_top():
+    """Fig 7.14: the servo with k'_i != 0 is f' = ... - k'_i int(e dt) (7.43); f_dist enters above tau."""
+    graph = control_diagram(figure_diagram(registry.get_figure("fig7_14")))
+    law = html.unescape(graph.get_node("servo").attr["label"])
+    assert "f' = x''_d - k'_v e' - k'_p e - k'_i int(e dt)  (7.43)" in law
+    assert "(7.35)" not in law
+    pd = control_diagram(figure_diagram(registry.get_figure("fig7_13")))
+    assert "f' = x''_d - k'_v e' - k'_p e  (7.35)" in html.unescape(pd.get_node("servo").attr["label"])
+    into_plant = {e.attr["signal_from"].split(":")[0]: e.attr["label"] for e in graph.edges()
+                  if e.attr["signal_to"].startswith("plant:")}
+    assert into_plant == {"disturbance f_dist": "f_dist", "model-based portion": "f"}
+    names = re.findall(r">(\w+)</FONT>", graph.get_node("plant").attr["label"])
+    assert names.index("applied_generalized_force") < names.index("actuation")
+
+
+def test_the_hybrid_picture_draws_the_selections_between_the_servos_and_the_portion():
+    """Fig 7.28: F' -> S (Omega) -> portion, F_force -> S-bar (Omega-bar) -> portion."""
+    from drake_manip.figures.hybrid_force import HYBRID_TASK
+
+    diagram = figure_diagram(registry.get_figure("fig7_28"))
+    graph = control_diagram(diagram)
+    portion = "F = Lambda^ (Omega F') + Omega_bar F_force + mu^ + p^, tau = J^T F"
+    assert {"S (Omega)", "S-bar (Omega-bar)", portion} <= drawn_blocks(graph)
+    pairs = {(e.attr["signal_from"].split(":")[0], e.attr["signal_to"].split(":")[0]): e.attr.get("label")
+             for e in graph.edges() if e.attr["signal_from"] and e.attr["signal_to"]}
+    motion = "motion servo F' = x''_d - k'_v e' - k'_p e (7.85)"
+    force = "F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) - k_vf x'"
+    assert pairs[(motion, "S (Omega)")] == "F' [2]"
+    assert pairs[("S (Omega)", portion)] == "Omega F' [2]"
+    assert pairs[(force, "S-bar (Omega-bar)")] == "F_force"
+    assert pairs[("S-bar (Omega-bar)", portion)] == "Omega_bar F_force"
+    # Rows (z, x) with x into the wall under force control: Omega = diag(1, 0), Omega_bar = 1 on x.
+    S = diagram.GetSubsystemByName("S (Omega)")
+    S_bar = diagram.GetSubsystemByName("S-bar (Omega-bar)")
+    np.testing.assert_array_equal(S.D(), [[1.0, 0.0], [0.0, 0.0]])
+    np.testing.assert_array_equal(S_bar.D(), [[1.0]])
+    assert HYBRID_TASK.task.labels[HYBRID_TASK.force_rows[0]] == "x"
+
+
+def test_feedback_into_one_block_enters_it_side_by_side():
+    """Fig 7.20: the left and right arms' states enter the object servo at two points, not one."""
+    graph = control_diagram(figure_diagram(registry.get_figure("fig7_20")))
+    backs = [e for e in graph.edges() if e.attr.get("dir") == "back"]
+    into = {}
+    for e in backs:
+        into.setdefault(e[0], []).append(e.attr["tailport"])
+    servo = "object servo F' (7.85), F_+ = Lambda_+ F' + mu_+ + p_+, shares"
+    assert len(into[servo]) == 2 and len(set(into[servo])) == 2
+    assert all(side in ("n", "ne", "nw", "s", "se", "sw") for sides in into.values() for side in sides)

@@ -62,7 +62,8 @@ def test_fig7_20_writes_an_offline_replay(written):
 
 @pytest.mark.parametrize("name,boxes", [
     ("fig7_28", ("x_d(t): slide along the wall", "motion servo F' = x''_d - k'_v e' - k'_p e (7.85)",
-                 "F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^, tau = J^T F",
+                 "S (Omega)", "S-bar (Omega-bar)",
+                 "F = Lambda^ (Omega F') + Omega_bar F_force + mu^ + p^, tau = J^T F",
                  "wrist force sensor F_m", "F_d", "two-link arm, tool and wall (contact)")),
     ("fig7_20", ("object servo F' (7.85), F_+ = Lambda_+ F' + mu_+ + p_+, shares",
                  "x_d (object pose)", "two arms and the bar (weld + weld constraint)")),

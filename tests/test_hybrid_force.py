@@ -148,6 +148,22 @@ def test_controller_torque_is_the_unified_law_by_hand():
     np.testing.assert_allclose(ctrl.get_output_port_commanded_force().Eval(context), [F_force])
 
 
+def test_controller_holds_the_selections_as_blocks():
+    """Fig 7.28: S = Omega on F' and S-bar = Omega_bar on F_force are blocks of the Diagram."""
+    from drake_manip.control.hybrid_force import SELECTION_NAMES, selection_blocks
+
+    model, _ = make_plant("two_link_arm")
+    ctrl = HybridForceMotionController(model, WALL_TASK, kp=100.0, kv=20.0, torque_limits=None)
+    S = ctrl.GetSubsystemByName("S (Omega)")
+    S_bar = ctrl.GetSubsystemByName("S-bar (Omega-bar)")
+    # Rows (z, x), x (the wall normal) force controlled: Omega = diag(1, 0), Omega_bar = 1 on x.
+    np.testing.assert_array_equal(S.D(), [[1.0, 0.0], [0.0, 0.0]])
+    np.testing.assert_array_equal(S_bar.D(), [[1.0]])
+    assert SELECTION_NAMES == ("S (Omega)", "S-bar (Omega-bar)")
+    with pytest.raises(ValueError, match="hybrid_task must be a HybridTask"):
+        selection_blocks(WALL_TASK.task)
+
+
 def test_steady_state_predictions_by_hand():
     # Frictionless, contact at the task point: g = (0, -1), F_m = F_d whatever k_f, no tangential error.
     Lambda = np.array([[1.9, -1.0], [-1.0, 2.1]])
