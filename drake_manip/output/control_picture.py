@@ -61,11 +61,16 @@ def control_diagram(diagram, *, depth: int | None = 1, show=()):
     topology = control_topology(diagram, depth=depth, show=show)
     graph = _graph(topology)
     sides = _feedback_sides(graph)
-    return _graph(topology, sides) if sides else graph
+    orders = _plant_output_orders(graph, topology) if sides else {}
+    return _graph(topology, sides, orders) if sides else graph
 
 
-def _graph(topology, sides=None):
-    """The picture of ``topology``; ``sides`` maps feedback edge keys to where they enter."""
+def _graph(topology, sides=None, orders=None):
+    """The picture of ``topology``.
+
+    ``sides`` maps feedback edge keys to where they enter their block,
+    ``orders`` a plant's id to its drawn outputs top to bottom.
+    """
     import pygraphviz
 
     graph = pygraphviz.AGraph(directed=True, strict=False, name="control")
@@ -83,7 +88,7 @@ def _graph(topology, sides=None):
             style="rounded,dashed", color="#7a7a7a", fontname=_FONT, tooltip=cluster.tooltip,
             labeljust="l")
     for block in topology.blocks:
-        parents[block.cluster].add_node(block.id, **_node_attrs(block))
+        parents[block.cluster].add_node(block.id, **_node_attrs(block, (orders or {}).get(block.id)))
     references = _references(topology)
     if references:
         graph.add_subgraph(references, name="references", rank="min")
@@ -142,6 +147,29 @@ def _references(topology) -> list:
     return [b.id for b in topology.blocks if b.cluster is None and b.kind in ("block", "terminal")
             and b.id not in fed and b.id not in into_plant
             and any(s.source == b.id for s in topology.signals)]
+
+
+def _plant_output_orders(graph, topology) -> dict:
+    """Each plant's drawn outputs, top to bottom as their signals run on a layout of ``graph``.
+
+    The output a signal takes upwards is drawn above the one it takes
+    downwards, so that the signals leaving the plant do not cross.
+    """
+    def height(name):
+        return float(graph.get_node(name).attr["pos"].split(",")[1])
+
+    orders = {}
+    for block in topology.blocks:
+        if block.kind != "plant" or len(block.outputs) < 2:
+            continue
+        ends = {}
+        for e in graph.edges():
+            source = e.attr["signal_from"]
+            if source.rsplit(":", 1)[0] == block.id:
+                far = e[0] if e[1] == block.id else e[1]
+                ends.setdefault(int(source.rsplit(":", 1)[1]), []).append(height(far))
+        orders[block.id] = sorted(block.outputs, key=lambda i: (-max(ends.get(i, [0.0])), i))
+    return orders
 
 
 def _add_signals(graph, topology, parents, sides):
@@ -205,7 +233,7 @@ def _port(block, side, index) -> str:
     return f"{side}{index}:{compass}" if many else compass
 
 
-def _node_attrs(block) -> dict:
+def _node_attrs(block, outputs=None) -> dict:
     attrs = dict(kind=block.kind, title=block.title, tooltip=block.tooltip)
     if block.kind == "terminal":
         attrs.update(shape="cds", label=block.title, style="filled", fillcolor="#ffffff",
@@ -214,11 +242,11 @@ def _node_attrs(block) -> dict:
     if block.kind == "bar":
         attrs.update(label=_bar_label(block), tooltip=f"{block.title} ({block.tooltip})")
         return attrs
-    attrs["label"] = _block_label(block)
+    attrs["label"] = _block_label(block, outputs)
     return attrs
 
 
-def _block_label(block) -> str:
+def _block_label(block, outputs=None) -> str:
     plant = block.kind == "plant"
     cells = []
     for side, ports in (("i", block.inputs), ("o", block.outputs)):
@@ -226,7 +254,11 @@ def _block_label(block) -> str:
             cells.append("")
             continue
         rows = []
-        for index in (_plant_input_order(block.system, ports) if plant and side == "i" else ports):
+        if plant and side == "i":
+            ports = _plant_input_order(block.system, ports)
+        elif plant and outputs:
+            ports = outputs
+        for index in ports:
             text = ""
             if plant:
                 port = (block.system.get_input_port(index) if side == "i"
