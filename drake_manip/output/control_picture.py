@@ -13,7 +13,11 @@ of a Diagram with pygraphviz, as control textbooks draw block diagrams:
   where a feedback signal turns back);
 - references on the left, the plant on the right, and the feedback signals
   drawn as arrows running back, so that every loop of the Diagram is a loop
-  of the picture;
+  of the picture; on a first layout each feedback is routed around the
+  outside (above for a block above the plant, else below), several into one
+  block enter it side by side, and the plant's outputs are ordered as their
+  signals run, so that loops do not cross; a disturbance (an ``applied_*``
+  input) enters the plant above its actuation;
 - composite controllers expanded as a cluster titled by their name.
 
 :func:`render` turns the picture into SVG, PNG, PDF or DOT bytes, and
