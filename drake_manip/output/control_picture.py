@@ -13,7 +13,11 @@ of a Diagram with pygraphviz, as control textbooks draw block diagrams:
   where a feedback signal turns back);
 - references on the left, the plant on the right, and the feedback signals
   drawn as arrows running back, so that every loop of the Diagram is a loop
-  of the picture;
+  of the picture; on a first layout each feedback is routed around the
+  outside (above for a block above the plant, else below), several into one
+  block enter it side by side, and the plant's outputs are ordered as their
+  signals run, so that loops do not cross; a disturbance (an ``applied_*``
+  input) enters the plant above its actuation;
 - composite controllers expanded as a cluster titled by their name.
 
 :func:`render` turns the picture into SVG, PNG, PDF or DOT bytes, and
@@ -58,9 +62,21 @@ def control_diagram(diagram, *, depth: int | None = 1, show=()):
     Raises:
         ValueError: A bad ``depth`` or ``show``.
     """
+    topology = control_topology(diagram, depth=depth, show=show)
+    graph = _graph(topology)
+    sides = _feedback_sides(graph)
+    orders = _plant_output_orders(graph, topology) if sides else {}
+    return _graph(topology, sides, orders) if sides else graph
+
+
+def _graph(topology, sides=None, orders=None):
+    """The picture of ``topology``.
+
+    ``sides`` maps feedback edge keys to where they enter their block,
+    ``orders`` a plant's id to its drawn outputs top to bottom.
+    """
     import pygraphviz
 
-    topology = control_topology(diagram, depth=depth, show=show)
     graph = pygraphviz.AGraph(directed=True, strict=False, name="control")
     graph.graph_attr.update(rankdir="LR", label=_html_label(topology.title, None, 14),
                             labelloc="t", fontname=_FONT, nodesep="0.35", ranksep="0.45",
@@ -76,7 +92,7 @@ def control_diagram(diagram, *, depth: int | None = 1, show=()):
             style="rounded,dashed", color="#7a7a7a", fontname=_FONT, tooltip=cluster.tooltip,
             labeljust="l")
     for block in topology.blocks:
-        parents[block.cluster].add_node(block.id, **_node_attrs(block))
+        parents[block.cluster].add_node(block.id, **_node_attrs(block, (orders or {}).get(block.id)))
     references = _references(topology)
     if references:
         graph.add_subgraph(references, name="references", rank="min")
@@ -84,8 +100,47 @@ def control_diagram(diagram, *, depth: int | None = 1, show=()):
              and b.system.num_output_ports() == 0]
     if sinks:
         graph.add_subgraph(sinks, name="sinks", rank="max")
-    _add_signals(graph, topology, parents)
+    _add_signals(graph, topology, parents, sides or {})
     return graph
+
+
+#: Where feedback edges into one block enter it, innermost route first: from below, from above.
+_BELOW = {1: ("s",), 2: ("se", "sw"), 3: ("se", "s", "sw")}
+_ABOVE = {1: ("n",), 2: ("ne", "nw"), 3: ("ne", "n", "nw")}
+
+
+def _feedback_sides(graph) -> dict:
+    """The side each feedback edge enters its block from, chosen on a layout of ``graph``.
+
+    A block whose middle is drawn above the plant's takes its feedback from
+    above, any other from below, so that the loop runs around the outside of the
+    picture.  Several feedback edges into one block enter it side by side,
+    the one taken off highest innermost, so that they nest
+    instead of crossing where they meet.
+    """
+    backs = [e for e in graph.edges() if e.attr.get("dir") == "back"]
+    plants = [n for n in graph.nodes() if n.attr["kind"] == "plant"]
+    if not backs or not plants:
+        return {}
+    graph.layout(prog="dot")
+
+    def box(name):
+        node = graph.get_node(name)
+        y = float(node.attr["pos"].split(",")[1])
+        half = 36.0 * float(node.attr["height"])  # inches -> points, half height
+        return y - half, y, y + half
+
+    plant_middle = max(box(p)[1] for p in plants)
+    into, sides = {}, {}
+    for e in backs:
+        into.setdefault(e[0], []).append(e)
+    for head, edges in into.items():
+        above = box(head)[1] > plant_middle
+        edges.sort(key=lambda e: box(e[1])[1], reverse=True)  # take-off points top to bottom
+        for i, e in enumerate(edges):
+            entries = (_ABOVE if above else _BELOW).get(len(edges))
+            sides[e.key] = entries[i] if entries else ("n" if above else "s")
+    return sides
 
 
 def _references(topology) -> list:
@@ -98,7 +153,30 @@ def _references(topology) -> list:
             and any(s.source == b.id for s in topology.signals)]
 
 
-def _add_signals(graph, topology, parents):
+def _plant_output_orders(graph, topology) -> dict:
+    """Each plant's drawn outputs, top to bottom as their signals run on a layout of ``graph``.
+
+    The output a signal takes upwards is drawn above the one it takes
+    downwards, so that the signals leaving the plant do not cross.
+    """
+    def height(name):
+        return float(graph.get_node(name).attr["pos"].split(",")[1])
+
+    orders = {}
+    for block in topology.blocks:
+        if block.kind != "plant" or len(block.outputs) < 2:
+            continue
+        ends = {}
+        for e in graph.edges():
+            source = e.attr["signal_from"]
+            if source.rsplit(":", 1)[0] == block.id:
+                far = e[0] if e[1] == block.id else e[1]
+                ends.setdefault(int(source.rsplit(":", 1)[1]), []).append(height(far))
+        orders[block.id] = sorted(block.outputs, key=lambda i: (-max(ends.get(i, [0.0])), i))
+    return orders
+
+
+def _add_signals(graph, topology, parents, sides):
     blocks = {b.id: b for b in topology.blocks}
     fans = {}
     for signal in topology.signals:
@@ -120,7 +198,8 @@ def _add_signals(graph, topology, parents):
               tooltip=signals[0].label,
               signal_from=f"{source}:{port}", signal_to="", arrowhead="none")
         for s in signals:
-            _edge(graph, junction, "c", s.target, _entry(blocks[s.target], s),
+            entry = sides.get(f"{junction}>{s.target}:{s.target}:{s.target_port}", _entry(blocks[s.target], s))
+            _edge(graph, junction, "c", s.target, entry,
                   s.back, signal_from="", signal_to=f"{s.target}:{s.target_port}",
                   tooltip=s.label)
 
@@ -158,7 +237,7 @@ def _port(block, side, index) -> str:
     return f"{side}{index}:{compass}" if many else compass
 
 
-def _node_attrs(block) -> dict:
+def _node_attrs(block, outputs=None) -> dict:
     attrs = dict(kind=block.kind, title=block.title, tooltip=block.tooltip)
     if block.kind == "terminal":
         attrs.update(shape="cds", label=block.title, style="filled", fillcolor="#ffffff",
@@ -167,11 +246,11 @@ def _node_attrs(block) -> dict:
     if block.kind == "bar":
         attrs.update(label=_bar_label(block), tooltip=f"{block.title} ({block.tooltip})")
         return attrs
-    attrs["label"] = _block_label(block)
+    attrs["label"] = _block_label(block, outputs)
     return attrs
 
 
-def _block_label(block) -> str:
+def _block_label(block, outputs=None) -> str:
     plant = block.kind == "plant"
     cells = []
     for side, ports in (("i", block.inputs), ("o", block.outputs)):
@@ -179,6 +258,10 @@ def _block_label(block) -> str:
             cells.append("")
             continue
         rows = []
+        if plant and side == "i":
+            ports = _plant_input_order(block.system, ports)
+        elif plant and outputs:
+            ports = outputs
         for index in ports:
             text = ""
             if plant:
@@ -193,6 +276,15 @@ def _block_label(block) -> str:
     fill = _FILL["plant" if plant else "block"]
     return (f'<<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="0" CELLPADDING="4" STYLE="ROUNDED" '
             f'BGCOLOR="{fill}" COLOR="#2b4a7a"><TR>{cells[0]}{title}{cells[1]}</TR></TABLE>>')
+
+
+def _plant_input_order(plant, ports) -> list:
+    """The plant's drawn inputs top to bottom: applied forces (disturbances) above the actuation.
+
+    A disturbance drawn above the loop then enters the plant from the top
+    without crossing the actuation coming from the controller below it.
+    """
+    return sorted(ports, key=lambda i: (not plant.get_input_port(i).get_name().startswith("applied_"), i))
 
 
 def _law_in_name(block) -> bool:
