@@ -19,7 +19,7 @@ from drake_manip.analysis import (Design, closed_loop, design_check, design_of, 
 from drake_manip.control.operational_space import OperationalSpaceController
 from drake_manip.control.task_space import OperationalTask
 from drake_manip.figures import get_figure
-from drake_manip.loops import LoopBuilder, SimulationDiverged, build_one_dof_loop
+from drake_manip.loops import LoopBuilder, SimulationDiverged, build_computed_torque_loop, build_one_dof_loop
 from drake_manip.robots.models import FlexibleJointParams, flexible_joint_resonance, make_plant
 
 NO_DAMPING = dict(damping=0.0, effort_limit=1e12)
@@ -160,6 +160,19 @@ def test_computed_torque_with_a_mass_error_has_the_roots_of_765(ratio):
     check = design_check(loop)
     expected = np.roots([1.0, ratio * 2 * zeta * omega, ratio * omega**2])
     assert_same_poles(check.poles, expected, atol=1e-8)
+
+
+@pytest.mark.parametrize("ratio", [0.8, 1.2])
+@pytest.mark.parametrize("q_rest", [[0.3, 1.1], [-1.0, -0.4]])
+def test_two_link_computed_torque_with_a_mass_error_has_the_roots_of_765(ratio, q_rest):
+    # Horizontal plane (g = 0), point masses, no rotor inertia: M^ = ratio M, and at rest (v = 0)
+    # M q'' = M^ tau' (7.65), so each joint is s^2 + ratio k'_v s + ratio k'_p.
+    omega, zeta = 6.0, 0.7
+    loop = build_computed_torque_loop("two_link_arm", plant_params=dict(plane="horizontal"),
+                                      mass_scale=ratio, omega=omega, zeta=zeta, desired=q_rest)
+    check = design_check(loop, at=dict(positions=q_rest, velocities=[0.0, 0.0]))
+    expected = np.roots([1.0, ratio * 2 * zeta * omega, ratio * omega**2])
+    assert_same_poles(check.poles, np.concatenate([expected, expected]), atol=1e-8)
 
 
 # ----------------------------------------------------------------------------- sampled loop
