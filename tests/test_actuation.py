@@ -56,11 +56,25 @@ def test_gear_reduction_output():
         u = system.get_output_port_actuation().Eval(context)
         u = np.array([x.value() if hasattr(x, "value") else x for x in u])
         np.testing.assert_allclose(u, [100 * 0.3 - 10.0 * 1.5, 50 * -0.2 - 5.0 * -2.0], atol=1e-12)
-    # Without motor damping the state input is not needed.
-    undamped = GearReduction(plant, gear_ratio=(10.0, 20.0))
+    # Without motor damping the state input is not needed; a ratio equal to the plant's is accepted.
+    undamped = GearReduction(plant, gear_ratio=(100.0, 50.0))
     context = undamped.CreateDefaultContext()
     undamped.get_input_port_motor_torque().FixValue(context, [1.0, 1.0])
-    np.testing.assert_allclose(undamped.get_output_port_actuation().Eval(context), [10.0, 20.0])
+    np.testing.assert_allclose(undamped.get_output_port_actuation().Eval(context), [100.0, 50.0])
+
+
+def test_gear_ratio_comes_from_the_plant_and_a_different_one_is_refused():
+    plant, _ = make_plant("two_link_arm", gear_ratio=(100.0, 50.0), rotor_inertia=1e-4)
+    np.testing.assert_array_equal(GearReduction(plant).gear_ratio, [100.0, 50.0])
+    with pytest.raises(ValueError, match=r"gear_ratio \[10.0, 20.0\] differs from the plant's "
+                                         r"actuators' gear ratio \[100.0, 50.0\]"):
+        GearReduction(plant, gear_ratio=(10.0, 20.0))
+    with pytest.raises(ValueError, match=r"gear_ratio \[50.0, 50.0\] differs .* \[100.0, 50.0\]"):
+        GearReduction(plant, gear_ratio=50.0)
+    ungeared, _ = make_plant("two_link_arm")  # Drake's default ratio is 1
+    np.testing.assert_array_equal(GearReduction(ungeared).gear_ratio, [1.0, 1.0])
+    with pytest.raises(ValueError, match=r"gear_ratio \[30.0, 30.0\] differs .* \[1.0, 1.0\]"):
+        GearReduction(ungeared, gear_ratio=30.0)
 
 
 OMEGA, ZETA = 8.0, 0.5
@@ -109,7 +123,7 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="gear_ratio must be positive"):
         GearReduction(plant, gear_ratio=(1.0, 0.0))
     with pytest.raises(ValueError, match="gear_ratio must be a scalar or have length 2"):
-        GearReduction(plant, gear_ratio=(1.0, 2.0, 3.0))
+        GearReduction(plant, gear_ratio=(1.0, 1.0, 1.0))
     with pytest.raises(ValueError, match="plant must be a MultibodyPlant"):
         GearReduction(3)
     with pytest.raises(ValueError, match=r"TwoLinkParams.gear_ratio must be positive.*at index 1"):

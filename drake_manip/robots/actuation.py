@@ -97,12 +97,21 @@ def GearReduction_(T):
                 and by default the gear ratios of its actuators).
             motor_damping: Motor viscous damping b_m per actuator
                 [N m s/rad at the motor], scalar or vector (default 0).
-            gear_ratio: eta per actuator, instead of the plant's
-                (then the plant's reflected inertia uses its own ratios).
+            gear_ratio: eta per actuator (default: the plant's actuators'
+                gear ratios, the one source of truth).  When given it must
+                equal the plant's: the plant's ratios put eta^2 I_m into M(q),
+                and a second ratio here would disagree with them.
 
         Raises:
-            ValueError: A bad plant, a plant without actuators, or a damping
-                or ratio of the wrong length or sign.
+            ValueError: A bad plant, a plant without actuators, a damping or
+                ratio of the wrong length or sign, or a ``gear_ratio`` that
+                differs from the plant's actuators' ratios.
+
+        Example::
+
+            plant, _ = make_plant("two_link_arm", rotor_inertia=1e-4, gear_ratio=50.0)
+            gears = builder.AddSystem(GearReduction(plant, motor_damping=1e-3))  # eta = 50
+            builder.Connect(gears.get_output_port_actuation(), plant.get_actuation_input_port())
         """
 
         def _construct(self, plant, *, motor_damping=0.0, gear_ratio=None, converter=None):
@@ -110,8 +119,14 @@ def GearReduction_(T):
             nu = plant.num_actuators()
             if nu == 0:
                 raise ValueError("plant must have actuators for a gear reduction, it has none")
-            eta = (actuator_gear_ratios(plant) if gear_ratio is None
-                   else as_gain_vector("gear_ratio", gear_ratio, nu, positive=True))
+            eta = actuator_gear_ratios(plant)
+            if gear_ratio is not None:
+                given = as_gain_vector("gear_ratio", gear_ratio, nu, positive=True)
+                if not np.allclose(given, eta, rtol=1e-12, atol=0.0):
+                    raise ValueError(
+                        f"gear_ratio {given.tolist()} differs from the plant's actuators' gear "
+                        f"ratio {eta.tolist()}; set the ratio once, in make_plant(gear_ratio=...) "
+                        "(or the URDF's drake:gear_ratio), and leave gear_ratio out here")
             bm = as_gain_vector("motor_damping", motor_damping, nu, unit="N m s/rad at the motor")
             Impl._declare(self, eta, bm, plant.MakeActuationMatrix().T, plant.num_positions(),
                           converter)
