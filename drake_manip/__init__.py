@@ -41,6 +41,7 @@ from .design import (analyze_second_order, check_gain_limits, effective_inertia,
 from .figures import all_figures, get_figure
 from .loops import (ControlLoop, DesiredTrajectorySource, LoopBuilder, Signal,
                     SimulationDiverged, SimulationResult, TaskTrajectorySource,
+                    build_computed_torque_loop, build_independent_pd_loop,
                     build_one_dof_loop, circle, connect_actuation, connect_applied_forces,
                     cubic_segment, quintic_segment, set_point, straight_line, via_points)
 from .output import diagram_dot, save_diagram
@@ -94,6 +95,8 @@ __all__ = [
     "add_user_robot",
     "all_figures",
     "analyze_second_order",
+    "build_computed_torque_loop",
+    "build_independent_pd_loop",
     "build_one_dof_loop",
     "check_gain_limits",
     "circle",
