@@ -288,3 +288,96 @@ def test_sampled_pd_holds_the_law_from_initialization():
     simulator.Initialize()
     expected = -3.0 * np.array([0.2, -0.1]) - 0.5 * np.array([1.0, 2.0])
     np.testing.assert_allclose(pd.get_output_port_generalized_force().Eval(context), expected, atol=1e-15)
+
+
+# --- The PID law (7.43) in physical units --------------------------------------------------
+
+
+def _pid_loop(controller, mass):
+    """A body of ``mass`` on a prismatic joint driven by ``controller`` toward x_d = 0.3."""
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(_prismatic(mass))
+    ctrl = builder.AddSystem(controller)
+    goal = builder.AddSystem(ConstantVectorSource([0.3, 0.0]))
+    builder.Connect(plant.get_state_output_port(), ctrl.get_input_port_estimated_state())
+    builder.Connect(goal.get_output_port(), ctrl.get_input_port_desired_state())
+    builder.Connect(ctrl.get_output_port_control() if isinstance(controller, PidController)
+                    else ctrl.get_output_port_generalized_force(),
+                    plant.get_actuation_input_port())
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.get_mutable_integrator().set_target_accuracy(1e-10)
+    return simulator, plant, diagram
+
+
+def test_pid_matches_drakes_pid_controller_in_closed_loop():
+    kp, kv, ki, mass = 40.0, 9.0, 30.0, 2.0   # Routh: kv kp = 360 > m ki = 60, stable
+    ours, plant, diagram = _pid_loop(PDController(kp, kv, ki=ki, num_dofs=1), mass)
+    drakes, plant_d, diagram_d = _pid_loop(PidController([kp], [ki], [kv]), mass)
+    for t in (0.5, 1.0, 2.0, 4.0):
+        ours.AdvanceTo(t)
+        drakes.AdvanceTo(t)
+        x = plant.GetPositions(plant.GetMyContextFromRoot(ours.get_context()))
+        x_d = plant_d.GetPositions(plant_d.GetMyContextFromRoot(drakes.get_context()))
+        np.testing.assert_allclose(x, x_d, atol=1e-7)
+
+
+def _fixed_error(pd, e):
+    context = pd.CreateDefaultContext()
+    pd.get_input_port_estimated_state().FixValue(context, [e, 0.0])
+    pd.get_input_port_desired_state().FixValue(context, [0.0, 0.0])
+    return context
+
+
+def test_continuous_integral_with_anti_windup():
+    kp, ki, e, limit, max_step = 5.0, 2.0, 0.25, 0.3, 1e-3
+    # The limit is not an integrator event: z can pass it by at most one step's growth e h_max.
+    overshoot = e * max_step
+    free = PDController(kp, 1.0, ki=ki, num_dofs=1)
+    limited = PDController(kp, 1.0, ki=ki, num_dofs=1, integral_limit=limit)
+    for pd, z_at_2, tol in ((free, e * 2.0, 1e-9), (limited, limit, overshoot)):
+        simulator = Simulator(pd, _fixed_error(pd, e))
+        simulator.get_mutable_integrator().set_maximum_step_size(max_step)
+        simulator.AdvanceTo(2.0)  # z = e t, or stopped at the limit
+        context = simulator.get_context()
+        z = context.get_continuous_state_vector().CopyToVector()[0]
+        assert z_at_2 - 1e-9 <= z <= z_at_2 + tol
+        # The law uses z clamped to the limit: exactly -kp e - ki limit once wound up.
+        np.testing.assert_allclose(pd.get_output_port_generalized_force().Eval(context),
+                                   [-kp * e - ki * z_at_2], atol=1e-8)
+    # The limited integral comes back from the bound as soon as the error reverses.
+    limited.get_input_port_estimated_state().FixValue(context, [-e, 0.0])
+    simulator.AdvanceTo(2.4)
+    z = context.get_continuous_state_vector().CopyToVector()[0]
+    assert limit - e * 0.4 - 1e-9 <= z <= limit - e * 0.4 + overshoot
+
+
+def test_sampled_integral_is_a_discrete_sum():
+    kp, ki, e, h = 5.0, 2.0, 0.25, 0.1
+    pd = PDController(kp, 1.0, ki=ki, num_dofs=1, sampling_period=h)
+    assert pd.ki.tolist() == [ki] and pd.sampling_period == h
+    context = _fixed_error(pd, e)
+    assert context.num_continuous_states() == 0
+    simulator = Simulator(pd, context)
+    simulator.AdvanceTo(7 * h + h / 2)  # samples at 0, h, ..., 7h: z[k+1] = z[k] + h e
+    np.testing.assert_allclose(context.get_discrete_state(1).CopyToVector(), [8 * h * e],
+                               atol=1e-12)
+    # The held output is the law at the last sample, before that sample's integration.
+    np.testing.assert_allclose(pd.get_output_port_generalized_force().Eval(context),
+                               [-kp * e - ki * 7 * h * e], atol=1e-12)
+
+
+def test_pid_converts_to_autodiff_and_checks_its_arguments():
+    pd = PDController([4.0, 5.0], [1.0, 1.0], ki=[2.0, 0.0], integral_limit=1.0, num_dofs=2)
+    ad = pd.ToAutoDiffXd()
+    assert ad.ki.tolist() == [2.0, 0.0]
+    assert ad.CreateDefaultContext().num_continuous_states() == 2
+    assert PDController(4.0, 1.0, num_dofs=1).CreateDefaultContext().num_continuous_states() == 0
+    with pytest.raises(ValueError, match="ki"):
+        PDController(4.0, 1.0, ki=-1.0, num_dofs=1)
+    with pytest.raises(ValueError, match="ki must be a scalar or have length 2"):
+        PDController(4.0, 1.0, ki=[1.0, 2.0, 3.0], num_dofs=2)
+    with pytest.raises(ValueError, match="integral_limit needs a nonzero ki"):
+        PDController(4.0, 1.0, integral_limit=1.0, num_dofs=1)
+    with pytest.raises(ValueError, match="integral_limit must be positive"):
+        PDController(4.0, 1.0, ki=1.0, integral_limit=0.0, num_dofs=1)
