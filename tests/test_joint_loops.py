@@ -82,31 +82,32 @@ def test_physical_pd_without_gravity_compensation_rests_where_kp_error_balances_
 def test_joint_space_pid_removes_a_constant_joint_disturbance(sampling_period):
     ki = np.array([800.0, 200.0])
     params = dict(plane="horizontal")   # G = 0: the disturbance is the only constant load
-    pd = build_independent_pd_loop(plant_params=params, kp=KP, kv=KV, desired=Q_D,
-                                   disturbance=[Constant(TAU_DIST)], coupling=False)
     pid = build_independent_pd_loop(plant_params=params, kp=KP, kv=KV, ki=ki, desired=Q_D,
                                     disturbance=[Constant(TAU_DIST)], coupling=False,
                                     sampling_period=sampling_period)
     assert "independent PID (7.43)" in [s.get_name() for s in pid.diagram.GetSystems()]
     np.testing.assert_array_equal(pid.info["ki"], ki)
-    duration = 12.0
+    # The error left after T is the slowest mode of the loop linearized at q_d, at most
+    # exp(-sigma T) times ten initial offset-sized errors, plus the integration accuracy; a law
+    # sampled at h = 1 ms moves the poles by O(h sigma) (hence 0.9 sigma) and adds nothing at rest.
+    offset = np.max(np.abs(TAU_DIST / KP))
+    M_d = two_link_hand_terms(Q_D, (0.0, 0.0), M1, M2, vertical=False)[0]
+    sigma = _slowest_decay(M_d, KP, KV, ki)
+    duration = np.log(10 * offset / 1e-7) / (0.9 * sigma)
+    tol = 10 * offset * np.exp(-0.9 * sigma * duration) + 1e-7
+    assert tol < 1e-5 < np.min(np.abs(TAU_DIST / KP)) / 100
     kwargs = dict(positions=Q_D, integrator="runge_kutta5", accuracy=ACCURACY)
-    q_pd, _ = _final(pd.simulate(duration, **kwargs))
     result = pid.simulate(duration, **kwargs)
     q_pid, v_pid = _final(result)
     np.testing.assert_allclose(result["disturbance"]["tau1_dist"], TAU_DIST[0])
-    # PD alone: K_p (q_d - q) + tau_dist = 0, an offset K_p^-1 tau_dist (7.39 per joint).
-    np.testing.assert_allclose(q_pd - Q_D, TAU_DIST / KP, atol=1e-7)
-    # PID: no offset.  The error left is the slowest mode of the loop linearized at q_d,
-    # exp(-sigma T) times the initial offset-sized error, plus the integration accuracy; a
-    # sampled law at h = 1 ms moves its poles by O(h sigma) and adds nothing at rest.
-    M_d = two_link_hand_terms(Q_D, (0.0, 0.0), M1, M2, vertical=False)[0]
-    sigma = _slowest_decay(M_d, KP, KV, ki)
-    assert sigma > 1.0
-    tol = 10 * np.max(np.abs(TAU_DIST / KP)) * np.exp(-0.9 * sigma * duration) + 1e-7
-    assert tol < 1e-5 < np.min(np.abs(TAU_DIST / KP)) / 100
     np.testing.assert_allclose(q_pid, Q_D, atol=tol)
     np.testing.assert_allclose(v_pid, 0.0, atol=10 * tol)
+    if sampling_period is None:
+        # PD alone: K_p (q_d - q) + tau_dist = 0, an offset K_p^-1 tau_dist (7.39 per joint).
+        pd = build_independent_pd_loop(plant_params=params, kp=KP, kv=KV, desired=Q_D,
+                                       disturbance=[Constant(TAU_DIST)], coupling=False)
+        q_pd, _ = _final(pd.simulate(duration, **kwargs))
+        np.testing.assert_allclose(q_pd - Q_D, TAU_DIST / KP, atol=tol)
 
 
 def test_computed_torque_with_a_constant_disturbance_rests_at_inverse_mhat_kp_times_it():
