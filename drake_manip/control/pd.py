@@ -117,6 +117,8 @@ def PDController_(T):
                 None if integral_limit is None
                 else as_gain_vector("integral_limit", integral_limit, n, positive=True))
             self._has_integral = bool(np.any(self._ki != 0.0))
+            # Read by the servo's integral: the PD bounds it by clamping only.
+            self._conditional, self._commanded_force, self._effort_limit = False, None, None
             if self._integral_limit is not None and not self._has_integral:
                 raise ValueError("integral_limit needs a nonzero ki")
             self._gravity = bool(gravity_compensation)
