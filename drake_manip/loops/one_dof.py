@@ -15,8 +15,9 @@ chapter's figure.  The parts are optional:
   (7.20, Fig 7.9, 7.14);
 - ``controller="servo"``: the unit-mass servo
   f' = x''_d - k'_v e' - k'_p e [- k'_i int e] (7.35, 7.43) and the model-based
-  portion f = alpha f' + beta, alpha = m^, beta = b^(x') (7.30-7.32)
-  (Fig 7.11-7.13);
+  portion f = alpha f' + beta, alpha = m^, beta = b^(x, x') (7.30-7.32)
+  (Fig 7.11-7.13), beta any function of (x, x') (``beta=``, e.g. the plant's own
+  spring and damping, ``beta="plant"``);
 - ``friction``: a friction b(x') beyond the joint's viscous damping, applied
   to the plant by a :class:`~drake_manip.robots.friction.JointFriction` block (7.29);
 - ``disturbance``: f_dist(t) into the plant's applied force (7.38, Fig 7.13);
@@ -42,7 +43,7 @@ from pydrake.systems.primitives import (ConstantVectorSource, DiscreteTimeDelay,
 from pydrake.trajectories import PiecewisePolynomial
 
 from .._checks import check_positive, check_sampling_period, check_size
-from ..control.compensation import MassFrictionCompensation
+from ..control.compensation import MassFrictionCompensation, as_beta, plant_beta
 from ..robots.disturbance import DisturbanceSource
 from ..robots.friction import FrictionModel, JointFriction
 from ..design.gains import physical_gains
@@ -112,6 +113,7 @@ def build_one_dof_loop(
     integral_limit=None,
     mass_estimate=None,
     friction_estimate: FrictionModel | None = None,
+    beta=None,
     desired=0.0,
     feedforward: bool = True,
     disturbance: Sequence = (),
@@ -158,7 +160,14 @@ def build_one_dof_loop(
         ki: Unit-mass integral gain k'_i (servo only), the PID law (7.43).
         integral_limit: Anti-windup bound of the servo's integral.
         mass_estimate: m^ (default: the model's mass, or rigid inertia I_m + I_L).
-        friction_estimate: b^ of the model-based portion (default: none, beta = 0).
+        friction_estimate: A friction estimate b^(x') of the model-based portion
+            (default: none).
+        beta: Further terms of the model-based portion's beta = b^(x, x') (7.32),
+            summed with ``friction_estimate``: a callable ``beta(x, xdot) -> force``,
+            a sequence of them (:class:`~drake_manip.control.compensation.SpringTerm`,
+            ``ViscousTerm``, ``FrictionTerm``, ``GravityTerm``), or ``"plant"``: the
+            ``prismatic_1dof`` model's own spring, damping and Coulomb friction
+            (:func:`~drake_manip.control.compensation.plant_beta`).  Servo only.
         desired: A goal x_d (number) or a 1 x 1 ``PiecewisePolynomial`` x_d(t).
         feedforward: Connect the desired acceleration x''_d to the servo (7.35).
         disturbance: :mod:`~drake_manip.robots.disturbance` components, summed.
@@ -173,7 +182,7 @@ def build_one_dof_loop(
             or ``TrajectorySource``, ``Multiplexer``, ``MatrixGain``,
             ``ZeroOrderHold`` for a sampled law), so that a simulation step
             costs no Python call; the laws and the logs are the same.  Needs a
-            linear law: no ``ki``, ``integral_limit`` or ``friction_estimate``.
+            linear law: no ``ki``, ``integral_limit``, ``friction_estimate`` or ``beta``.
 
     Returns:
         The :class:`~drake_manip.loops.simulation.ControlLoop`.
@@ -198,19 +207,29 @@ def build_one_dof_loop(
     if controller is None:
         given = [k for k, v in (("omega", omega), ("kp", kp), ("kv", kv), ("ki", ki),
                                 ("mass_estimate", mass_estimate),
-                                ("friction_estimate", friction_estimate),
+                                ("friction_estimate", friction_estimate), ("beta", beta),
                                 ("sampling_period", period), ("delay", delay)) if v is not None]
         if given:
             raise ValueError(f"a passive loop (controller=None) takes no {', '.join(given)}")
-    if controller == "pd" and (ki is not None or integral_limit is not None or friction_estimate is not None):
-        raise ValueError("ki, integral_limit and friction_estimate need controller='servo'")
-    if primitives and (ki is not None or integral_limit is not None or friction_estimate is not None):
-        raise ValueError("primitives=True builds a linear law: it takes no ki, integral_limit "
-                         "or friction_estimate")
+    if controller == "pd" and (ki is not None or integral_limit is not None
+                               or friction_estimate is not None or beta is not None):
+        raise ValueError("ki, integral_limit, friction_estimate and beta need controller='servo'")
+    if primitives and (ki is not None or integral_limit is not None or friction_estimate is not None
+                       or beta is not None):
+        raise ValueError("primitives=True builds a linear law: it takes no ki, integral_limit, "
+                         "friction_estimate or beta")
+    if isinstance(beta, str) and beta != "plant":
+        raise ValueError(f"beta must be a callable, a sequence of callables or 'plant', got {beta!r}")
+    if beta == "plant" and model != "prismatic_1dof":
+        raise ValueError(f"beta='plant' needs model='prismatic_1dof', got {model!r}")
 
     plant, loaded = make_plant(model, **dict(plant_params or {}))
     mass = controlled_inertia(loaded)
     m_hat = mass if mass_estimate is None else check_positive("mass_estimate", mass_estimate)
+    if isinstance(beta, str):
+        beta = plant_beta(loaded.params)
+    if beta is not None:
+        as_beta(beta, 1)  # checks it at construction
 
     lb = LoopBuilder(name)
     lb.add("plant", plant)
@@ -245,6 +264,7 @@ def build_one_dof_loop(
 
     info = dict(model=model, params=loaded.params, controller=controller, mass=mass,
                 mass_estimate=m_hat, friction=friction, friction_estimate=friction_estimate,
+                beta=beta,
                 sampling_period=period, delay=delay, delay_steps=delay_steps if delay else None,
                 disturbance=dist)
     if controller is None:
@@ -279,7 +299,8 @@ def build_one_dof_loop(
             if feedforward:
                 lb.connect(source.get_output_port_desired_acceleration(),
                            servo.get_input_port_desired_acceleration())
-            comp = lb.add("model-based portion", MassFrictionCompensation(m_hat, friction_estimate))
+            comp = lb.add("model-based portion", MassFrictionCompensation(m_hat, friction_estimate,
+                                                                            beta=beta))
             lb.connect(state_port, comp.get_input_port_estimated_state())
             lb.connect(servo.get_output_port_commanded_acceleration(),
                        comp.get_input_port_commanded_acceleration())
