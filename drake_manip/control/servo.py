@@ -43,8 +43,11 @@ from ..design import unit_mass_gains
 from ._elementwise import clamp
 from .law_system import ControlLawSystem
 
-__all__ = ["LinearUnitMassServo", "LinearUnitMassServo_", "UnitMassServo", "UnitMassServo_",
+__all__ = ["ANTI_WINDUP", "LinearUnitMassServo", "LinearUnitMassServo_", "UnitMassServo", "UnitMassServo_",
            "servo_gains"]
+
+ANTI_WINDUP = ("clamp", "conditional")
+"""Anti-windup schemes of :class:`UnitMassServo`: clamping the integral, or conditional integration."""
 
 
 def servo_gains(num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None, ki=None):
@@ -100,9 +103,20 @@ def UnitMassServo_(T):
         k'_i = 0 no integral state is declared.
 
         The integral z is Drake state: continuous (dz/dt = e) for a continuous
-        law, discrete (z[k+1] = z[k] + h e[k]) when sampled.  With
-        ``integral_limit`` the integral is clamped to [-limit, limit] and stops
-        integrating while the error pushes it outward (anti-windup).
+        law, discrete (z[k+1] = z[k] + h e[k]) when sampled.  Two anti-windup
+        schemes bound it:
+
+        - clamping (``anti_windup="clamp"``, the default): with
+          ``integral_limit`` the integral is clamped to [-limit, limit] and
+          stops integrating while the error pushes it outward;
+        - conditional integration (``anti_windup="conditional"``): the
+          ``commanded_force`` input reads the force f the actuator is asked
+          for (the model-based portion's output, f = alpha f' + beta with
+          alpha > 0), and axis i stops integrating while |f_i| >= the
+          ``effort_limit`` and the integral's change -k'_i e_i would push f_i
+          further out (f_i k'_i e_i < 0); ``integral_limit`` may clamp as well.
+          f' does not depend on ``commanded_force``, so the loop through it
+          is not algebraic.
 
         With a ``sampling_period`` the law is a sampled-data controller: at
         initialization and at every sample it reads its inputs and the output
@@ -116,6 +130,7 @@ def UnitMassServo_(T):
             - estimated_state
             - desired_state
             - desired_acceleration (optional)
+            - commanded_force (conditional integration only)
             output_ports:
             - commanded_acceleration
 
@@ -128,6 +143,12 @@ def UnitMassServo_(T):
             kv: k'_v, instead of omega.
             ki: k'_i of the PID law (7.43); default zero (no integral).
             integral_limit: Anti-windup bound on |z| per axis [unit*s].
+            anti_windup: ``"clamp"`` (the integral is only bounded by
+                ``integral_limit``) or ``"conditional"`` (conditional
+                integration on the actuator's saturation; needs ``ki`` and
+                ``effort_limit``).
+            effort_limit: The actuator's force limit f_max per axis [N or N m],
+                for conditional integration.
             sampling_period: None for a continuous law, else the period [s] of a
                 sampled law (first sample at initialization, held between samples).
 
@@ -140,8 +161,8 @@ def UnitMassServo_(T):
         """
 
         def _construct(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None,
-                       ki=None, integral_limit=None, sampling_period=None,
-                       converter=None):
+                       ki=None, integral_limit=None, anti_windup="clamp", effort_limit=None,
+                       sampling_period=None, converter=None):
             LeafSystem_[T].__init__(self, converter)
             n = check_size("num_dofs", num_dofs)
             self._n = n
@@ -152,17 +173,33 @@ def UnitMassServo_(T):
                 else as_gain_vector("integral_limit", integral_limit, n, positive=True))
             self._period = check_sampling_period(sampling_period)
             self._has_integral = bool(np.any(self._ki != 0.0))
+            if anti_windup not in ANTI_WINDUP:
+                raise ValueError(f"anti_windup must be one of {ANTI_WINDUP}, got {anti_windup!r}")
+            self._conditional = anti_windup == "conditional"
+            if self._conditional:
+                if not self._has_integral:
+                    raise ValueError("anti_windup='conditional' needs an integral gain ki")
+                if effort_limit is None:
+                    raise ValueError("anti_windup='conditional' needs effort_limit")
+                self._effort_limit = as_gain_vector("effort_limit", effort_limit, n, positive=True)
+            elif effort_limit is not None:
+                raise ValueError("effort_limit is for anti_windup='conditional'")
+            else:
+                self._effort_limit = None
             self._args = dict(num_dofs=n, kp=self._kp, kv=self._kv, ki=self._ki,
-                              integral_limit=self._integral_limit,
-                              sampling_period=self._period)
+                              integral_limit=self._integral_limit, anti_windup=anti_windup,
+                              effort_limit=self._effort_limit, sampling_period=self._period)
 
             self._estimated_state = self.DeclareVectorInputPort("estimated_state", 2 * n)
             self._desired_state = self.DeclareVectorInputPort("desired_state", 2 * n)
             self._desired_acceleration = self.DeclareVectorInputPort(
                 "desired_acceleration", n)
+            law_inputs = [self._estimated_state, self._desired_state, self._desired_acceleration]
+            self._commanded_force = (self.DeclareVectorInputPort("commanded_force", n)
+                                     if self._conditional else None)
 
             if self._period is None:
-                inputs = {self.all_input_ports_ticket()}
+                inputs = {self.input_port_ticket(p.get_index()) for p in law_inputs}
                 if self._has_integral:
                     self.DeclareContinuousState(n)
                     inputs.add(self.xc_ticket())
@@ -186,8 +223,25 @@ def UnitMassServo_(T):
         def get_input_port_desired_acceleration(self):
             return self._desired_acceleration
 
+        def get_input_port_commanded_force(self):
+            """The actuator's commanded force f (conditional integration only)."""
+            if self._commanded_force is None:
+                raise RuntimeError("this servo has no commanded_force input: it is built "
+                                   "with anti_windup='conditional'")
+            return self._commanded_force
+
         def get_output_port_commanded_acceleration(self):
             return self._law_port
+
+        @property
+        def anti_windup(self):
+            """``"clamp"`` or ``"conditional"``."""
+            return "conditional" if self._conditional else "clamp"
+
+        @property
+        def effort_limit(self):
+            """f_max per axis of conditional integration (None when clamping)."""
+            return None if self._effort_limit is None else self._effort_limit.copy()
 
         @property
         def gains(self):
@@ -224,12 +278,17 @@ def UnitMassServo_(T):
                 f = f - self._ki * integral
             return f
 
-        def _integral_rate(self, integral, e):
+        def _integral_rate(self, context, integral, e):
             rate = np.array(e, copy=True)
             if self._integral_limit is not None:
                 for i in range(self._n):
                     lim = self._integral_limit[i]
                     if (integral[i] >= lim and e[i] > 0) or (integral[i] <= -lim and e[i] < 0):
+                        rate[i] = e[i] * 0.0
+            if self._conditional:
+                force = self._commanded_force.Eval(context)
+                for i in range(self._n):
+                    if abs(force[i]) >= self._effort_limit[i] and force[i] * self._ki[i] * e[i] < 0:
                         rate[i] = e[i] * 0.0
             return rate
 
@@ -241,13 +300,13 @@ def UnitMassServo_(T):
             integral = context.get_continuous_state_vector().CopyToVector()
             e, _ = self._errors(context)
             derivatives.get_mutable_vector().SetFromVector(
-                self._integral_rate(integral, e))
+                self._integral_rate(context, integral, e))
 
         def _integrate(self, context, discrete_state):
             """z[k+1] = z[k] + h e[k], clamped to the limit, at every sample."""
             integral = context.get_discrete_state(self._integral).CopyToVector()
             e, _ = self._errors(context)
-            new = integral + self._period * self._integral_rate(integral, e)
+            new = integral + self._period * self._integral_rate(context, integral, e)
             if self._integral_limit is not None:
                 new = clamp(new, self._integral_limit)
             discrete_state.get_mutable_vector(self._integral).SetFromVector(new)

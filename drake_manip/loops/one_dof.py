@@ -111,6 +111,7 @@ def build_one_dof_loop(
     kv=None,
     ki=None,
     integral_limit=None,
+    anti_windup: str = "clamp",
     mass_estimate=None,
     friction_estimate: FrictionModel | None = None,
     beta=None,
@@ -159,6 +160,11 @@ def build_one_dof_loop(
         kp, kv: Gains instead of ``omega`` (unit-mass for the servo, physical for PD).
         ki: Unit-mass integral gain k'_i (servo only), the PID law (7.43).
         integral_limit: Anti-windup bound of the servo's integral.
+        anti_windup: ``"clamp"`` (default: the integral bounded by
+            ``integral_limit`` only) or ``"conditional"``: the servo's integral
+            stops while the model-based portion's force is beyond the model's
+            ``effort_limit`` and the error would push it further (servo with
+            ``ki`` only).
         mass_estimate: m^ (default: the model's mass, or rigid inertia I_m + I_L).
         friction_estimate: A friction estimate b^(x') of the model-based portion
             (default: none).
@@ -218,6 +224,9 @@ def build_one_dof_loop(
                        or beta is not None):
         raise ValueError("primitives=True builds a linear law: it takes no ki, integral_limit, "
                          "friction_estimate or beta")
+    if anti_windup != "clamp" and (controller != "servo" or ki is None or primitives):
+        raise ValueError("anti_windup='conditional' needs controller='servo' with ki "
+                         "(and primitives=False)")
     if isinstance(beta, str) and beta != "plant":
         raise ValueError(f"beta must be a callable, a sequence of callables or 'plant', got {beta!r}")
     if beta == "plant" and model != "prismatic_1dof":
@@ -264,7 +273,7 @@ def build_one_dof_loop(
 
     info = dict(model=model, params=loaded.params, controller=controller, mass=mass,
                 mass_estimate=m_hat, friction=friction, friction_estimate=friction_estimate,
-                beta=beta,
+                beta=beta, anti_windup=anti_windup,
                 sampling_period=period, delay=delay, delay_steps=delay_steps if delay else None,
                 disturbance=dist)
     if controller is None:
@@ -291,9 +300,12 @@ def build_one_dof_loop(
             info.update(kp=float(kp_), kv=float(kv_), ki=0.0, kp_prime=float(kp_) / m_hat,
                         kv_prime=float(kv_) / m_hat, ki_prime=0.0)
         else:
-            servo = lb.add("servo", UnitMassServo(1, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki,
-                                                  integral_limit=integral_limit,
-                                                  sampling_period=period))
+            conditional = anti_windup == "conditional"
+            servo = lb.add("servo", UnitMassServo(
+                1, omega=omega, zeta=zeta, kp=kp, kv=kv, ki=ki, integral_limit=integral_limit,
+                anti_windup=anti_windup,
+                effort_limit=loaded.params.effort_limit if conditional else None,
+                sampling_period=period))
             lb.connect(state_port, servo.get_input_port_estimated_state())
             lb.connect(source.get_output_port_desired_state(), servo.get_input_port_desired_state())
             if feedforward:
@@ -307,6 +319,8 @@ def build_one_dof_loop(
             lb.log("commanded_acceleration", servo.get_output_port_commanded_acceleration(),
                    ("f_prime",), publish_period=log_period)
             force = comp.get_output_port_generalized_force()
+            if conditional:
+                lb.connect(force, servo.get_input_port_commanded_force())
             kpp, kvp, kip = (float(g[0]) for g in servo.gains)
             info.update(kp_prime=kpp, kv_prime=kvp, ki_prime=kip, kp=m_hat * kpp, kv=m_hat * kvp,
                         ki=m_hat * kip)
