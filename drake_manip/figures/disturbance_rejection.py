@@ -16,6 +16,15 @@ under PID (7.43) the error obeys e''' + k'_v e'' + k'_p e' + k'_i e = 0 (7.45)
 and returns to zero.  The PID gains put the closed-loop roots at the PD
 design's -zeta omega +- i omega sqrt(1 - zeta^2) and at -omega:
 k'_p = (2 zeta + 1) omega^2, k'_v = (2 zeta + 1) omega, k'_i = omega^3.
+
+Fig 7.14's second panel, anti-windup: the same PID from a saturated start (the
+arm at x = 0, the goal x_d, the disturbance from t = 0 and an actuator limited
+to f_max = ``SATURATION_LIMIT``, far below the k_p x_d the servo first asks
+for).  Clamping bounds the integral by z_max = f_max / (m k'_i), the largest
+integral whose term the actuator can still give; conditional integration
+stops the integral while the commanded force is beyond f_max and the error
+would push it further.  Both rest at e = 0 (7.45); conditional integration
+winds up less on the way and comes back within 1 % of x_d sooner.
 """
 
 from __future__ import annotations
@@ -33,13 +42,16 @@ from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
 from ._options import PRECISE, design_options, duration_or_default, integrate_rk4
 
-__all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_servo", "diagram_fig7_13",
-           "diagram_fig7_14", "pid_gains", "run_fig7_13", "run_fig7_14"]
+__all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_saturated_pid", "build_servo",
+           "diagram_fig7_13", "diagram_fig7_14", "pid_gains", "recovery_time", "run_fig7_13",
+           "run_fig7_14"]
 
 MASS = 2.0  # kg
 DAMPING = 0.5  # N s/m (compensated by the model-based portion in Fig 7.13)
 F_DIST = 4.0  # N
 GOAL = 0.5  # m
+SATURATION_LIMIT = 20.0  # N: the actuator's limit in the saturated start of Fig 7.14
+RECOVERY_BAND = 0.01  # |e| <= 1 % of x_d counts as recovered
 
 
 def pid_gains(omega: float, zeta: float):
@@ -69,6 +81,45 @@ def build_pid(omega: float, zeta: float, step_time: float, *, f_dist: float = F_
     return build_one_dof_loop(
         name="Fig 7.14 prismatic arm, PID", controller="servo", plant_params=dict(mass=MASS),
         kp=kp1, kv=kv1, ki=ki1, desired=GOAL, disturbance=(Step(step_time, f_dist),))
+
+
+def build_saturated_pid(omega: float, zeta: float, anti_windup: str, *, f_dist: float = F_DIST,
+                        effort_limit: float = SATURATION_LIMIT):
+    """Fig 7.14's saturated start: the PID of :func:`build_pid` with an actuator limited to f_max.
+
+    The disturbance acts from t = 0.  ``anti_windup="clamp"`` bounds the
+    integral by z_max = f_max / (m k'_i); ``"conditional"`` integrates only
+    while the commanded force is within f_max or the error pulls it back.
+
+    Args:
+        omega, zeta: The design of :func:`pid_gains`.
+        anti_windup: ``"clamp"`` or ``"conditional"``.
+        f_dist: The disturbance [N].
+        effort_limit: f_max [N].
+    """
+    kp1, kv1, ki1 = pid_gains(omega, zeta)
+    limit = effort_limit / (MASS * ki1) if anti_windup == "clamp" else None
+    return build_one_dof_loop(
+        name=f"Fig 7.14 saturated start, PID, anti-windup {anti_windup}", controller="servo",
+        plant_params=dict(mass=MASS, effort_limit=effort_limit), kp=kp1, kv=kv1, ki=ki1,
+        integral_limit=limit, anti_windup=anti_windup, desired=GOAL,
+        disturbance=(Step(0.0, f_dist),))
+
+
+def recovery_time(t, e, band: float) -> float:
+    """The first time after which |e| stays within ``band`` (t[0] if it always does, inf if never).
+
+    Args:
+        t: Sample times [s].
+        e: The error at those times.
+        band: The band's half width.
+    """
+    outside = np.nonzero(np.abs(np.asarray(e)) > band)[0]
+    if outside.size == 0:
+        return float(t[0])
+    if outside[-1] == len(t) - 1:
+        return float("inf")
+    return float(t[outside[-1] + 1])
 
 
 _design = design_options(8.0, 1.0)  # omega [rad/s], zeta
@@ -222,8 +273,25 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
                    "7.45"),
     ]
 
+    res_saturated = {k: build_saturated_pid(omega, zeta, k).simulate(
+        duration, positions=[0.0], velocities=[0.0], **PRECISE) for k in ("clamp", "conditional")}
+    saturated = {k: v["state"] for k, v in res_saturated.items()}
+    band = RECOVERY_BAND * GOAL
+    t_recover = {k: recovery_time(v.time, v["x"] - GOAL, band) for k, v in saturated.items()}
+    comparisons += [
+        Comparison(f"saturated start (f_max = {SATURATION_LIMIT:g} N): time to stay within "
+                   f"|e| <= {band:g} m [s], conditional integration < clamping",
+                   t_recover["clamp"], t_recover["conditional"], 0.0, "<", "7.43"),
+        Comparison("saturated start, clamping: steady-state error [m]", 0.0,
+                   float(saturated["clamp"]["x"][-1] - GOAL), 1e-6, "=", "7.45"),
+        Comparison("saturated start, conditional integration: steady-state error [m]", 0.0,
+                   float(saturated["conditional"]["x"][-1] - GOAL), 1e-6, "=", "7.45"),
+    ]
+
     def plot(fig):
-        ax = fig.add_subplot(1, 1, 1)
+        fig.set_size_inches(12, 6)
+        below = dict(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+        ax = fig.add_subplot(1, 2, 1)
         plot_simulated(ax, s_pd.time, s_pd["x"], f"PD: k_p = {kp:.4g} N/m")
         plot_simulated(ax, s_pid.time, s_pid["x"],
                        f"PID: k'_p = {kp1:.4g}, k'_v = {kv1:.4g}, k'_i = {ki1:.4g}")
@@ -232,16 +300,33 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
         ax.axhline(GOAL, color="gray", linewidth=0.6)
         ax.axhline(x_rest_pd, color="gray", linestyle=":", linewidth=1.0)
         ax.annotate(f"x_d + f_dist / k_p = {x_rest_pd:.5g} m", (s_pd.time[-1], x_rest_pd),
-                    textcoords="offset points", xytext=(-140, 4), fontsize=7)
+                    textcoords="offset points", xytext=(-150, -12), fontsize=8)
         ax.axvline(step_time, color="gray", linewidth=0.6)
-        finish_axes(ax, "position x [m]", fontsize=7, loc="center right",
-                    title=(f"m = {MASS:g} kg at x_d = {GOAL:g} m, f_dist = {F_DIST:g} N from "
-                           f"t = {step_time:g} s, omega = {omega:g} rad/s, zeta = {zeta:g}"))
+        finish_axes(ax, "position x [m]", **below,
+                    title=(f"at rest at x_d = {GOAL:g} m, f_dist = {F_DIST:g} N from t = {step_time:g} s\n"
+                           f"m = {MASS:g} kg, omega = {omega:g} rad/s, zeta = {zeta:g}"))
+        ax = fig.add_subplot(1, 2, 2)
+        z_max = SATURATION_LIMIT / (MASS * ki1)
+        for anti_windup, label in (("clamp", f"clamping |z| <= f_max / (m k'_i) = {z_max:.3g} m s"),
+                                   ("conditional", "conditional integration")):
+            s_aw = saturated[anti_windup]
+            plot_simulated(ax, s_aw.time, s_aw["x"],
+                           f"{label}: within 1 % from t = {t_recover[anti_windup]:.3g} s")
+        ax.axhspan(GOAL - band, GOAL + band, color="gray", alpha=0.3, linewidth=0,
+                   label=f"|e| <= {band:g} m")
+        ax.axhline(GOAL, color="gray", linewidth=0.6)
+        finish_axes(ax, "position x [m]", **{**below, "ncol": 1},
+                    title=(f"PID anti-windup: start at x = 0, f_dist = {F_DIST:g} N from t = 0\n"
+                           f"actuator limit f_max = {SATURATION_LIMIT:g} N"))
 
-    return FigureRun(diagram=pid.diagram, results=dict(pd=res_pd, pid=res_pid), comparisons=comparisons,
+    return FigureRun(diagram=pid.diagram, results=dict(pd=res_pd, pid=res_pid,
+                                                  saturated_clamp=res_saturated["clamp"],
+                                                  saturated_conditional=res_saturated["conditional"]),
+                     comparisons=comparisons,
                      plot=plot,
                      notes=dict(mass=MASS, f_dist=F_DIST, goal=GOAL, omega=omega, zeta=zeta,
                                 step_time=step_time, kp=kp, kp_prime=kp1, kv_prime=kv1, ki_prime=ki1,
+                                saturation_limit=SATURATION_LIMIT, recovery_times=t_recover,
                                 pid_roots=[str(r) for r in roots], poles=[str(p) for p in poles],
                                 **PRECISE))
 
@@ -253,7 +338,7 @@ FIGURE_7_13 = register(Figure(
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
 
 FIGURE_7_14 = register(Figure(
-    name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID",
+    name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID, and PID anti-windup",
     section="7.4.2", equations=("7.41", "7.42", "7.43", "7.44", "7.45"),
     run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_14,
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
