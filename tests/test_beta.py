@@ -130,3 +130,14 @@ def test_loop_refuses_beta_it_cannot_use():
         build_one_dof_loop(controller="servo", omega=4.0, beta=[SpringTerm(1.0)], primitives=True)
     with pytest.raises(ValueError, match="SpringTerm.stiffness"):
         SpringTerm(-1.0)
+
+
+def test_a_friction_model_is_a_beta_term():
+    friction = FrictionModel(viscous=0.5, coulomb=2.0, smoothing_velocity=0.1)
+    system = MassFrictionCompensation(2.0, beta=[friction, SpringTerm(30.0)])
+    context = system.CreateDefaultContext()
+    x, xdot = 0.1, 0.05
+    system.get_input_port_estimated_state().FixValue(context, [x, xdot])
+    system.get_input_port_commanded_acceleration().FixValue(context, [0.0])
+    f = system.get_output_port_generalized_force().Eval(context)[0]
+    assert f == pytest.approx(0.5 * xdot + 2.0 * np.tanh(xdot / 0.1) + 30.0 * x, rel=1e-12)

@@ -13,7 +13,8 @@ of them, summed.  Ready-made terms:
 
 - :class:`SpringTerm` k^ (x - x_0), a spring to ground;
 - :class:`ViscousTerm` b^ x', viscous friction;
-- :class:`FrictionTerm` b^(x') of a :class:`~drake_manip.robots.friction.FrictionModel`;
+- :class:`FrictionTerm` b^(x') of a :class:`~drake_manip.robots.friction.FrictionModel`
+  (a ``FrictionModel`` is itself a term);
 - :class:`GravityTerm` m^ g a_up, the weight along a prismatic axis whose
   upward component is a_up;
 
@@ -38,6 +39,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import as_gain_vector, check_array, check_sampling_period, check_size
 from ..robots.friction import FrictionModel
+from ..robots.parameters import PrismaticParams
 from .law_system import ControlLawSystem
 
 __all__ = ["FrictionTerm", "GravityTerm", "MassFrictionCompensation", "MassFrictionCompensation_",
@@ -148,8 +150,6 @@ def plant_beta(params) -> tuple:
     Returns:
         A tuple of terms (empty for a free mass without damping).
     """
-    from ..robots.parameters import PrismaticParams
-
     if not isinstance(params, PrismaticParams):
         raise ValueError(f"params must be PrismaticParams, got {type(params).__name__}")
     terms = []

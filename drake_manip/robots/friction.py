@@ -71,6 +71,15 @@ class FrictionModel:
         bv, fc = self.coefficients(v.shape[0] if v.ndim else 1)
         return bv * v + fc * np.tanh(v / self.smoothing_velocity)
 
+    def __call__(self, x, xdot):
+        """b(x, x') = b(x'): a term of the model-based portion's beta (7.32).
+
+        Args:
+            x: Joint positions (unused: this friction depends on the rate only).
+            xdot: Joint rates, float or AutoDiffXd.
+        """
+        return self.force(xdot)
+
 
 @TemplateSystem.define("JointFriction_", T_list=[float, AutoDiffXd])
 def JointFriction_(T):
