@@ -10,6 +10,8 @@ integration stops z then, and only then.
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import InputPortSelection, OutputPortSelection
+from pydrake.systems.primitives import Linearize
 
 from drake_manip.control.servo import UnitMassServo
 from drake_manip.figures.disturbance_rejection import (GOAL, MASS, SATURATION_LIMIT, build_saturated_pid,
@@ -137,3 +139,15 @@ def test_recovery_time():
     assert recovery_time(t, e, 0.1) == pytest.approx(0.5)
     assert recovery_time(t, np.zeros(11), 0.1) == 0.0
     assert recovery_time(t, np.ones(11), 0.1) == float("inf")
+
+
+def test_conditional_loop_linearizes_to_the_pid_characteristic_polynomial():
+    # Unsaturated at rest: Linearize (AutoDiffXd) gives s^3 + k'_v s^2 + k'_p s + k'_i (7.45).
+    kp1, kv1, ki1 = pid_gains(8.0, 1.0)
+    loop = build_one_dof_loop(controller="servo", plant_params=dict(mass=MASS), kp=kp1, kv=kv1,
+                              ki=ki1, anti_windup="conditional", desired=GOAL)
+    context = loop.create_context(positions=[GOAL], velocities=[0.0])
+    linear = Linearize(loop.diagram, context, InputPortSelection.kNoInput,
+                       OutputPortSelection.kNoOutput)
+    np.testing.assert_allclose(np.real(np.poly(np.linalg.eigvals(linear.A()))),
+                               [1.0, kv1, kp1, ki1], rtol=1e-9)
