@@ -158,6 +158,12 @@ def UnitMassServo_(T):
             builder.Connect(plant.get_state_output_port(), servo.get_input_port_estimated_state())
             builder.Connect(goal.get_output_port(), servo.get_input_port_desired_state())
             # f' drives a model-based portion, e.g. MassFrictionCompensation
+
+            # PID with conditional integration on an actuator limited to 20 N:
+            pid = builder.AddSystem(UnitMassServo(1, kp=192.0, kv=24.0, ki=512.0,
+                                                  anti_windup="conditional", effort_limit=20.0))
+            builder.Connect(compensation.get_output_port_generalized_force(),
+                            pid.get_input_port_commanded_force())
         """
 
         def _construct(self, num_dofs, *, omega=None, zeta=1.0, kp=None, kv=None,
