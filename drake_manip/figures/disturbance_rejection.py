@@ -338,7 +338,7 @@ FIGURE_7_13 = register(Figure(
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
 
 FIGURE_7_14 = register(Figure(
-    name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID, and PID anti-windup",
+    name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID",
     section="7.4.2", equations=("7.41", "7.42", "7.43", "7.44", "7.45"),
     run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_14,
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
