@@ -258,15 +258,32 @@ def test_demo_runs_every_figure_prints_the_table_and_writes_the_gallery(toys, tm
     assert cli.main(["demo", "--no-studies", "--out", str(tmp_path)]) == 0
     captured = capsys.readouterr()
     lines = captured.out.splitlines()
-    assert lines[0].split() == ["figure", "quantity", "predicted", "measured", "agrees"]
+    assert lines[0].split() == ["figure", "quantity", "predicted", "criterion", "measured", "agrees"]
     rows = [line for line in lines if line.startswith("test_")]
     assert [r.split()[0] for r in rows] == ["test_a", "test_b"]
     predicted = predicted_position(1.0, 4.0, 1.0)
-    assert all(f"{predicted:.6g}" in r and r.endswith("yes") for r in rows)
+    # The fixture's tolerance 1e-5 relative to its prediction, in per cent.
+    relative = f"~ {100 * 1e-5 / predicted:.2g} %"
+    assert all(f"{predicted:.6g}  {relative}" in r and r.endswith("yes") for r in rows)
     assert "2 of 2 predictions met; 2 of 2 figures ran" in captured.out
     assert "2/2 done" in captured.err and "running test_b" in captured.err
     index = (tmp_path / "index.html").read_text()
     assert 'id="test_a"' in index and 'id="test_b"' in index
+
+
+@pytest.mark.parametrize("comparison, text", [
+    (registry.Comparison("peak", 0.048, 6.3e15, relation=">"), ">"),
+    (registry.Comparison("error", 0.1, 0.01, relation="<"), "<"),
+    (registry.Comparison("x", 2.0, 2.01, tolerance=0.02), "~ 1 %"),
+    (registry.Comparison("x", 0.0, 1e-7, tolerance=1e-6), "~ 1e-06"),
+])
+def test_the_criterion_column_names_the_relation_measured_must_have(comparison, text):
+    from drake_manip.cli.figure_commands import criterion, table_lines
+    assert criterion(comparison) == text
+    head, rule, row = table_lines([("f", comparison.quantity, f"{comparison.predicted:.6g}",
+                                    criterion(comparison), f"{comparison.measured:.6g}", "yes")])
+    assert head.split()[3] == "criterion"
+    assert row.split(None, 3)[3].startswith(text)
 
 
 def test_demo_exits_1_on_a_disagreement_or_a_failure_and_runs_the_rest(toys, tmp_path, capsys):

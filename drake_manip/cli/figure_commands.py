@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -10,7 +11,7 @@ from .common import (EXIT_FAILED, EXIT_OK, CommandError, comparison_line, find_f
                      one_line, figure_options, Progress, writable_dir)
 from .study_commands import demo_studies
 
-__all__ = ['cmd_demo', 'cmd_diagram', 'cmd_list', 'cmd_run', 'figures_markdown', 'format_suffix', 'table_lines']
+__all__ = ['cmd_demo', 'cmd_diagram', 'cmd_list', 'cmd_run', 'figures_markdown', 'criterion', 'format_suffix', 'table_lines']
 
 def figures_markdown(figures=None) -> str:
     """The Markdown table of the figures (the one README.md shows).
@@ -108,14 +109,32 @@ def format_suffix(fmt: str) -> str:
     return ".mmd" if fmt == "mermaid" else f".{fmt}"
 
 
+def criterion(comparison) -> str:
+    """How a comparison is judged: ``<`` or ``>`` (measured against predicted) or ``~ tol``.
+
+    A relation ``"="`` reads as the tolerance relative to the prediction (``~ 1 %``), or as
+    the absolute tolerance (``~ 1e-06``) when the prediction is zero.
+    """
+    if comparison.relation in ("<", ">"):
+        return comparison.relation
+    predicted = abs(float(comparison.predicted))
+    if predicted > 0 and math.isfinite(predicted):
+        return f"~ {100.0 * comparison.tolerance / predicted:.2g} %"
+    return f"~ {comparison.tolerance:.2g}"
+
+
 def table_lines(rows) -> list[str]:
-    """The summary table's lines: figure, quantity, predicted, measured, agrees."""
-    head = ("figure", "quantity", "predicted", "measured", "agrees")
+    """The summary table's lines: figure, quantity, predicted, criterion, measured, agrees.
+
+    The criterion is the relation the measured value must have to the predicted one.
+    """
+    head = ("figure", "quantity", "predicted", "criterion", "measured", "agrees")
     cells = [head] + [tuple(r) for r in rows]
-    w = [max(len(c[i]) for c in cells) for i in range(5)]
+    w = [max(len(c[i]) for c in cells) for i in range(6)]
 
     def line(c):
-        return f"{c[0]:<{w[0]}}  {c[1]:<{w[1]}}  {c[2]:>{w[2]}}  {c[3]:>{w[3]}}  {c[4]}".rstrip()
+        return (f"{c[0]:<{w[0]}}  {c[1]:<{w[1]}}  {c[2]:>{w[2]}}  {c[3]:^{w[3]}}  "
+                f"{c[4]:>{w[4]}}  {c[5]}").rstrip()
 
     return [line(head), "  ".join("-" * x for x in w)] + [line(c) for c in cells[1:]]
 
@@ -139,19 +158,19 @@ def cmd_demo(args) -> int:
         except Exception as err:  # one figure's failure is reported, the others still run
             failed.append(figure.name)
             rows.append((figure.name, f"failed: {type(err).__name__}: {one_line(err)}",
-                         "-", "-", "NO"))
+                         "-", "-", "-", "NO"))
             continue
         written.append(figure.name)
         if not output.run.comparisons:
-            rows.append((figure.name, "(no prediction to compare)", "-", "-", "-"))
+            rows.append((figure.name, "(no prediction to compare)", "-", "-", "-", "-"))
         for c in output.run.comparisons:
-            rows.append((figure.name, c.quantity, f"{c.predicted:.6g}", f"{c.measured:.6g}",
-                         "yes" if c.agrees else "NO"))
+            rows.append((figure.name, c.quantity, f"{c.predicted:.6g}", criterion(c),
+                         f"{c.measured:.6g}", "yes" if c.agrees else "NO"))
     progress.finish()
     for line in table_lines(rows):
         print(line)
-    compared = [r for r in rows if r[4] in ("yes", "NO") and not r[1].startswith("failed:")]
-    met = sum(r[4] == "yes" for r in compared)
+    compared = [r for r in rows if r[5] in ("yes", "NO") and not r[1].startswith("failed:")]
+    met = sum(r[5] == "yes" for r in compared)
     print(f"{met} of {len(compared)} predictions met; {len(written)} of {len(figs)} figures ran"
           + (f" (failed: {', '.join(failed)})" if failed else ""))
     studies_ok = True
