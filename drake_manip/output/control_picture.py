@@ -75,7 +75,9 @@ def _graph(topology, sides=None, orders=None):
     ``sides`` maps feedback edge keys to where they enter their block,
     ``orders`` a plant's id to its drawn outputs top to bottom.
     """
-    import pygraphviz
+    from .fontconfig import quiet_pygraphviz
+
+    pygraphviz = quiet_pygraphviz()
 
     graph = pygraphviz.AGraph(directed=True, strict=False, name="control")
     graph.graph_attr.update(rankdir="LR", label=_html_label(topology.title, None, 14),

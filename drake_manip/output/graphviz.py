@@ -67,7 +67,9 @@ def render_dot(dot: str, fmt: str) -> bytes:
     """
     if fmt not in ("svg", "png", "pdf"):
         raise ValueError(f"fmt must be 'svg', 'png' or 'pdf', got {fmt!r}")
-    import pygraphviz  # heavy; only when a picture is wanted
+    from .fontconfig import quiet_pygraphviz
+
+    pygraphviz = quiet_pygraphviz()  # heavy; only when a picture is wanted
 
     graph = pygraphviz.AGraph(string=dot)
     return graph.draw(format=fmt, prog="dot")

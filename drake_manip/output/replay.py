@@ -41,9 +41,18 @@ def shared_meshcat():
     """The process's Meshcat server, started on first use (localhost, no network)."""
     global _MESHCAT
     if _MESHCAT is None:
+        import logging
+
         from pydrake.geometry import StartMeshcat
 
-        _MESHCAT = StartMeshcat()
+        # Drake logs the server's URL at INFO; the replay's HTML file is what a user opens.
+        drake_log = logging.getLogger("drake")
+        level = drake_log.level
+        drake_log.setLevel(max(logging.WARNING, drake_log.getEffectiveLevel()))
+        try:
+            _MESHCAT = StartMeshcat()
+        finally:
+            drake_log.setLevel(level)
     return _MESHCAT
 
 
