@@ -4,8 +4,9 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 BENCH_STAMP := $(VENV)/.installed-bench
+LAB_STAMP   := $(VENV)/.installed-lab
 
-.PHONY: demo test test-fast bench clean
+.PHONY: demo test test-fast bench notebooks clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +21,10 @@ $(BENCH_STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
 	touch $(BENCH_STAMP)
 
+$(LAB_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet jupyterlab
+	touch $(LAB_STAMP)
+
 demo: $(STAMP)
 	$(PY) -m drake_manip demo --out out
 
@@ -33,6 +38,10 @@ test-fast: $(STAMP)
 # Speed against Drake's C++ controllers and bdsim; writes benchmarks/RESULTS.md (several minutes).
 bench: $(BENCH_STAMP)
 	MPLBACKEND=Agg $(PY) -m benchmarks.run
+
+# JupyterLab in .venv, opened on the notebooks folder (its kernel is this .venv's Python).
+notebooks: $(LAB_STAMP)
+	$(PY) -m jupyterlab notebooks
 
 clean:
 	rm -rf out .pytest_cache
