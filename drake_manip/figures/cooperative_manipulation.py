@@ -240,9 +240,8 @@ def run(duration=None, omega=None) -> FigureRun:
             plot_simulated(ax, tm, move["X_WO"].values[:, k], f"bar {axis}")
             plot_prediction(ax, move["desired"].time, move["desired"].values[:, k],
                             f"{axis}_d(t)")
-        finish_axes(ax, "bar position [m]", fontsize=7, title="move: straight line, orientation held")
         ax.plot([], [], " ", label=f"largest |e|: {np.max(np.abs(e_move[:, 3:])) * 1e3:.3f} mm")
-        ax.legend(fontsize=7)
+        finish_axes(ax, "bar position [m]", title="move: straight line, orientation held")
 
     notes = dict(omega=omega, zeta=1.0, time_step=TIME_STEP, bar_mass=BAR.mass,
                  bar_size=list(BAR_SIZE), initial_error=e0.tolist(), lift=LIFT.tolist(),
