@@ -62,6 +62,42 @@ class Signal:
         """The last sample (a copy)."""
         return self.values[-1].copy()
 
+    def plot(self, columns=None, *, ax=None, units=None, ylabel=None, name=None):
+        """Draws columns against time on ``ax``, labelled with their units; returns ``ax``.
+
+        Args:
+            columns: Column labels to draw (default: all).
+            ax: A matplotlib Axes (default: a new pyplot figure's).
+            units: One unit for every column (``"m"``) or ``{label: unit}``.
+            ylabel: The y axis' label (default: the signal's name and the unit
+                when all columns share one).
+            name: The signal's name, for the default y label.
+
+        Example::
+
+            result["state"].plot(["x"], units={"x": "m"})
+        """
+        if ax is None:
+            import matplotlib.pyplot as plt
+
+            ax = plt.subplots()[1]
+        columns = list(self.labels) if columns is None else [columns] if isinstance(columns, str) \
+            else list(columns)
+        unit_of = _units(units, columns)
+        for label in columns:
+            unit = unit_of.get(label)
+            ax.plot(self.time, self[label], label=f"{label} [{unit}]" if unit else label)
+        shared = {unit_of.get(label) for label in columns}
+        unit = shared.pop() if len(shared) == 1 else None
+        if ylabel is None:
+            ylabel = " ".join(filter(None, [name or ", ".join(columns), f"[{unit}]" if unit else None]))
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+        if len(columns) > 1 or not ylabel.startswith(columns[0]):
+            ax.legend(fontsize=8)
+        return ax
+
 
 @dataclass
 class SimulationResult:
@@ -94,6 +130,31 @@ class SimulationResult:
     def names(self) -> list[str]:
         """The signals' names."""
         return list(self.signals)
+
+    def plot(self, names=None, *, fig=None, units=None):
+        """Draws each named signal on its own axes, one under the other; returns the Figure.
+
+        Args:
+            names: Signal names to draw (default: all).
+            fig: A matplotlib Figure (default: a new pyplot figure).
+            units: ``{signal name: units}``, each as :meth:`Signal.plot` takes them.
+
+        Example::
+
+            result.plot(["state", "force"], units={"state": {"x": "m", "xdot": "m/s"},
+                                                   "force": "N"})
+        """
+        names = self.names if names is None else [names] if isinstance(names, str) else list(names)
+        for name in names:
+            self[name]  # an unknown name is a KeyError naming the logged ones
+        if fig is None:
+            import matplotlib.pyplot as plt
+
+            fig = plt.figure(figsize=(7, 2.5 * len(names)))
+        axes = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
+        for ax, name in zip(axes, names):
+            self[name].plot(ax=ax, units=(units or {}).get(name), name=name)
+        return fig
 
     def save_npz(self, path) -> Path:
         """Saves every signal as ``<name>/time``, ``<name>/values``, ``<name>/labels``.
@@ -145,6 +206,17 @@ class SimulationResult:
                     w.writerow([repr(float(t))] + [repr(float(v)) for v in row])
             paths.append(p)
         return paths
+
+
+def _units(units, columns) -> dict:
+    """``{column: unit}`` from one unit for all columns, a mapping, or None."""
+    if units is None:
+        return {}
+    if isinstance(units, str):
+        return {label: units for label in columns}
+    if not hasattr(units, "get"):
+        raise TypeError(f"units must be a string, a mapping or None, got {type(units).__name__}")
+    return dict(units)
 
 
 class SimulationDiverged(RuntimeError):
