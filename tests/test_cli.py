@@ -144,7 +144,7 @@ def test_run_exits_1_when_a_prediction_is_not_met(toys, tmp_path, capsys):
     (["run", "test_pd_goal", "--zeta", "-0.5"], "--zeta: a non-negative number expected, got '-0.5'"),
     (["run", "test_pd_goal", "--omega", "0"], "--omega: a positive number [rad/s] expected, got '0'"),
     (["run", "test_pd_goal", "--period", "-0.01"], "--period: a positive number [s] expected"),
-    (["run", "test_pd_goal", "--model", "two_link_arm"], "figure test_pd_goal does not take model"),
+    (["run", "test_pd_goal", "--model", "two_link_arm"], "unrecognized arguments: --model"),
     (["run"], "the following arguments are required: FIG"),
     (["diagram", "test_pd_goal", "--depth", "-1"], "--depth: a non-negative integer or 'all' expected"),
     (["diagram", "test_pd_goal", "--format", "jpg"], "argument --format: invalid choice: 'jpg'"),

@@ -51,3 +51,23 @@ def test_run_suggests_the_zero_padded_name(tmp_path):
     done = drake_manip("run", "fig7_9", cwd=tmp_path)
     assert done.returncode == 2
     assert "did you mean fig7_09?" in done.stderr
+
+
+def test_options_are_offered_and_taken_exactly_where_a_figure_takes_them(tmp_path):
+    from drake_manip import figures
+
+    help_text = drake_manip("run", "--help", cwd=tmp_path).stdout
+    assert "--omega" in help_text and "--period" in help_text and "--model" not in help_text
+    offered = set(figures.OPTION_NAMES)
+    for figure in figures.all_figures():
+        assert set(figure.options) <= offered
+    assert {o for f in figures.all_figures() for o in f.options} == offered  # each works somewhere
+    takes_period = [f.name for f in figures.all_figures() if "period" in f.options]
+    assert takes_period == ["limit_sampling"]
+    refused = drake_manip("run", "fig7_09", "--period", "0.01", "--out", str(tmp_path), cwd=tmp_path)
+    assert refused.returncode == 2
+    assert refused.stderr.strip().splitlines() == [
+        "drake-manip run: error: figure fig7_09 does not take period (it takes omega, zeta)"]
+    model = drake_manip("run", "fig7_09", "--model", "two_link_arm", cwd=tmp_path)
+    assert model.returncode == 2 and "unrecognized arguments: --model" in model.stderr
+    assert not (tmp_path / "fig7_09").exists()

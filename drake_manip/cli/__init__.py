@@ -5,7 +5,7 @@ Commands:
 
 ``drake-manip list [--format text|markdown]``
     Every registered figure with its title, chapter section and equations.
-``drake-manip run FIG [--duration S] [--out DIR] [--period S] [--omega W] [--zeta Z] [--model NAME] [--csv]``
+``drake-manip run FIG [--duration S] [--out DIR] [--omega W] [--zeta Z] [--period S] [--csv]``
     Builds and simulates one figure, writes ``DIR/FIG/`` (diagram.dot,
     diagram.svg, response.png, the logs as .npz, summary.json) and prints the
     chapter's predictions against the measurements.

@@ -97,20 +97,21 @@ def show_option(text: str):
 
 
 def add_figure_options(parser):
-    """Adds ``--period``, ``--omega``, ``--zeta`` and ``--model`` to ``parser``."""
-    group = parser.add_argument_group("figure options (where the figure takes them)")
+    """Adds ``--omega``, ``--zeta`` and ``--period`` to ``parser``; each figure takes some of them."""
+    group = parser.add_argument_group(
+        "figure options", "each figure takes only some of these ('drake-manip list' shows which); "
+        "an option the figure does not take is refused")
     group.add_argument("--omega", type=positive_option("rad/s"), metavar="W",
                        help="closed-loop natural frequency omega [rad/s] (7.27, 7.28)")
     group.add_argument("--zeta", type=nonnegative_option, metavar="Z",
                        help="closed-loop damping ratio zeta (7.28)")
     group.add_argument("--period", type=positive_option("s"), metavar="S",
                        help="controller sampling period [s] (default: a continuous law)")
-    group.add_argument("--model", metavar="NAME", help="robot model to control")
 
 
 def figure_options(args) -> dict:
     """The figure options given on the command line (None where not given)."""
-    return {k: getattr(args, k) for k in ("omega", "zeta", "period", "model")}
+    return {k: getattr(args, k) for k in ("omega", "zeta", "period")}
 
 
 def find_figure(name: str):

@@ -19,7 +19,7 @@ from typing import Callable
 
 __all__ = ["Comparison", "Figure", "FigureRun", "all_figures", "get_figure", "register"]
 
-OPTION_NAMES = ("omega", "zeta", "period", "model")
+OPTION_NAMES = ("omega", "zeta", "period")
 
 
 @dataclass(frozen=True)
@@ -97,7 +97,7 @@ class Figure:
         section: The chapter section, e.g. "7.3".
         equations: Equation numbers the figure reproduces.
         run: ``run(duration=None, **options) -> FigureRun``.
-        options: Which of ``omega``, ``zeta``, ``period``, ``model`` ``run`` accepts.
+        options: Which of ``omega``, ``zeta``, ``period`` ``run`` accepts.
         default_duration: Simulated time [s] when none is given.
         diagram: ``diagram(**options) -> Diagram``, the figure's Diagram built
             without simulating it (optional: without it the picture comes from
