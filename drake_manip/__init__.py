@@ -28,26 +28,51 @@ Example::
 
 from . import _template_scope  # noqa: F401  (first: before any template system is defined)
 from ._version import __version__
-from .control import (ComputedTorqueController, CooperatingArm, CooperativeController,
-                      EnergyMonitor, ForceServo, GraspedObject, HybridForceMotionController,
-                      HybridTask, InverseKinematicsTransformation, JacobianTransposeController,
-                      JointCoupling, JointSpaceDecoupling, LinearUnitMassServo,
-                      MassFrictionCompensation, OperationalSpaceController,
-                      OperationalSpaceDecoupling, OperationalTask, PDController,
-                      ResolvedMotionRateTransformation, TaskKinematics, TaskSpaceServo,
-                      UnitMassServo, independent_joint_gains, servo_gains)
-from .design import (analyze_second_order, check_gain_limits, effective_inertia, geared_gains,
-                     max_admissible_omega, physical_gains, unit_mass_gains)
-from .figures import all_figures, get_figure
-from .loops import (ControlLoop, DesiredTrajectorySource, LoopBuilder, Signal,
-                    SimulationDiverged, SimulationResult, TaskTrajectorySource,
-                    build_one_dof_loop, circle, connect_actuation, connect_applied_forces,
-                    cubic_segment, quintic_segment, set_point, straight_line, via_points)
-from .output import diagram_dot, save_diagram
-from .robots import (Constant, ContactForceSensor, DisturbanceSource, FrictionModel,
-                     GearReduction, JointFriction, Noise, Sinusoid, Step, WristForceSensor,
-                     add_model_to_builder, add_user_robot, make_control_model, make_plant,
-                     make_user_plant)
+# Each public name and the subpackage it is imported from on first use (module __getattr__).
+_HOMES = {
+    "ComputedTorqueController": "control", "CooperatingArm": "control",
+    "CooperativeController": "control", "EnergyMonitor": "control", "ForceServo": "control",
+    "GraspedObject": "control", "HybridForceMotionController": "control", "HybridTask": "control",
+    "InverseKinematicsTransformation": "control", "JacobianTransposeController": "control",
+    "JointCoupling": "control", "JointSpaceDecoupling": "control", "LinearUnitMassServo": "control",
+    "MassFrictionCompensation": "control", "OperationalSpaceController": "control",
+    "OperationalSpaceDecoupling": "control", "OperationalTask": "control",
+    "PDController": "control", "ResolvedMotionRateTransformation": "control",
+    "TaskKinematics": "control", "TaskSpaceServo": "control", "UnitMassServo": "control",
+    "independent_joint_gains": "control", "servo_gains": "control",
+    "analyze_second_order": "design", "check_gain_limits": "design", "effective_inertia": "design",
+    "geared_gains": "design", "max_admissible_omega": "design", "physical_gains": "design",
+    "unit_mass_gains": "design",
+    "all_figures": "figures", "get_figure": "figures",
+    "ControlLoop": "loops", "DesiredTrajectorySource": "loops", "LoopBuilder": "loops",
+    "Signal": "loops", "SimulationDiverged": "loops", "SimulationResult": "loops",
+    "TaskTrajectorySource": "loops", "build_one_dof_loop": "loops", "circle": "loops",
+    "connect_actuation": "loops", "connect_applied_forces": "loops", "cubic_segment": "loops",
+    "quintic_segment": "loops", "set_point": "loops", "straight_line": "loops",
+    "via_points": "loops",
+    "diagram_dot": "output", "save_diagram": "output",
+    "Constant": "robots", "ContactForceSensor": "robots", "DisturbanceSource": "robots",
+    "FrictionModel": "robots", "GearReduction": "robots", "JointFriction": "robots",
+    "Noise": "robots", "Sinusoid": "robots", "Step": "robots", "WristForceSensor": "robots",
+    "add_model_to_builder": "robots", "add_user_robot": "robots", "make_control_model": "robots",
+    "make_plant": "robots", "make_user_plant": "robots",
+}
+
+
+def __getattr__(name):
+    """Imports a public name's subpackage on first use, so that a command imports only what it needs."""
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_HOMES))
 
 
 __all__ = [

@@ -1,0 +1,36 @@
+# `import drake_manip` loads no subpackage until one of its names is used; every public name resolves.
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+CHECK = """
+import sys
+import drake_manip
+before = sorted(m for m in sys.modules if m.startswith("drake_manip."))
+from drake_manip import PDController, build_one_dof_loop
+print(before)
+print("drake_manip.control" in sys.modules, "drake_manip.figures" in sys.modules)
+"""
+
+
+def test_importing_the_package_loads_only_what_a_name_needs():
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    out = subprocess.run([sys.executable, "-c", CHECK], capture_output=True, text=True, env=env,
+                         timeout=300, check=True).stdout.splitlines()
+    assert out[0] == "['drake_manip._template_scope', 'drake_manip._version']"
+    assert out[1] == "True False"
+
+
+def test_every_public_name_resolves_to_its_subpackage_object():
+    import importlib
+
+    import drake_manip
+
+    for name in drake_manip.__all__:
+        value = getattr(drake_manip, name)
+        home = importlib.import_module(f"drake_manip.{drake_manip._HOMES[name]}")
+        assert value is getattr(home, name), name
+    assert set(drake_manip._HOMES) == set(drake_manip.__all__)
