@@ -34,3 +34,21 @@ def test_every_public_name_resolves_to_its_subpackage_object():
         home = importlib.import_module(f"drake_manip.{drake_manip._HOMES[name]}")
         assert value is getattr(home, name), name
     assert set(drake_manip._HOMES) == set(drake_manip.__all__)
+
+
+def test_a_figure_is_found_by_importing_only_its_own_module():
+    code = ("import sys\nfrom drake_manip.figures import get_figure\nget_figure('fig7_09')\n"
+            "print(sorted(m for m in sys.modules if m.startswith('drake_manip.figures.')"
+            " and not m.split('.')[-1].startswith('_')))")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                         timeout=300, check=True).stdout.strip()
+    assert out == "['drake_manip.figures.pd_goal']"
+
+
+def test_the_source_scan_names_the_module_of_every_registered_figure():
+    from drake_manip import figures
+
+    for figure in figures.all_figures():
+        assert figures._module_registering(figure.name) == figure.run.__module__.rsplit(".", 1)[-1]
+        assert figures.get_figure(figure.name) is figure

@@ -167,10 +167,31 @@ def register(figure: Figure) -> Figure:
     return figure
 
 
+def _figure_modules() -> list[str]:
+    return [info.name for info in pkgutil.iter_modules(__path__)
+            if info.name not in ("runner",) and not info.name.startswith("_")]
+
+
 def _load_all():
-    for info in pkgutil.iter_modules(__path__):
-        if info.name not in ("runner",) and not info.name.startswith("_"):
-            importlib.import_module(f"{__name__}.{info.name}")
+    for name in _figure_modules():
+        importlib.import_module(f"{__name__}.{name}")
+
+
+def _module_registering(name: str) -> str | None:
+    """The figure module whose source registers a ``Figure(name=<name>, ...)``, read without importing it."""
+    import ast
+    from pathlib import Path
+
+    for module in _figure_modules():
+        source = Path(__path__[0], f"{module}.py")
+        if not source.is_file() or f'"{name}"' not in (text := source.read_text()):
+            continue
+        for node in ast.walk(ast.parse(text)):
+            if (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "Figure"
+                    and any(k.arg == "name" and isinstance(k.value, ast.Constant)
+                            and k.value.value == name for k in node.keywords)):
+                return module
+    return None
 
 
 def all_figures() -> list[Figure]:
@@ -185,7 +206,10 @@ def get_figure(name: str) -> Figure:
     Raises:
         ValueError: No such figure; the message lists the figures there are.
     """
-    _load_all()
+    if name not in _REGISTRY and (module := _module_registering(name)) is not None:
+        importlib.import_module(f"{__name__}.{module}")  # only the module that holds it
+    if name not in _REGISTRY:
+        _load_all()
     try:
         return _REGISTRY[name]
     except KeyError:
