@@ -1,0 +1,146 @@
+# Time of `drake-manip list` and a short `run` as whole processes against importing Drake's MultibodyPlant.
+"""The start-up benchmark of the command line.
+
+Each repetition runs, as separate processes and in a shuffled order,
+``python -c "import pydrake.multibody.plant"`` (the reference),
+``python -m drake_manip list`` and ``python -m drake_manip run fig7_09
+--duration 3``.  The ratio of each command's time to the reference of the
+same repetition is the measurement (median and quartiles over the
+repetitions), against :data:`TARGETS`.  One more process measures where the
+time of ``run`` goes.
+
+Usage::
+
+    python -m benchmarks.startup_timing                      # 5 repetitions, RESULTS.md section
+    python -m benchmarks.startup_timing --repetitions 3 --out /tmp/bench
+    python -m benchmarks.startup_timing --render-only         # the section again from its JSON
+
+Writes ``startup_timing.json`` and the section between the
+``<!-- startup timing -->`` markers of ``RESULTS.md`` in the output directory.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .diagram_timing import REFERENCE, _env, _summary, _timed, _write_section
+
+__all__ = ["COMMANDS", "TARGETS", "main", "measure", "phases", "render_section"]
+
+HERE = Path(__file__).resolve().parent
+COMMANDS = {"list": ["list"], "run fig7_09 --duration 3": ["run", "fig7_09", "--duration", "3",
+                                                          "--out", "out"]}
+TARGETS = {"list": 1.5, "run fig7_09 --duration 3": 3.0}
+"""Largest accepted ratio (command) / (import pydrake.multibody.plant)."""
+BEGIN, END = "<!-- startup timing: begin -->", "<!-- startup timing: end -->"
+
+_PHASES = r"""
+import json, time
+from pathlib import Path
+t0 = time.perf_counter()
+import pydrake.multibody.plant
+t1 = time.perf_counter()
+import drake_manip
+t2 = time.perf_counter()
+from drake_manip.figures import get_figure
+figure = get_figure("fig7_09")
+t3 = time.perf_counter()
+run = figure.run(3.0)
+t4 = time.perf_counter()
+from drake_manip.figures.runner import run_figure
+t5 = time.perf_counter()
+run_figure(figure, Path(OUT), duration=3.0)
+t6 = time.perf_counter()
+print(json.dumps({"import pydrake.multibody.plant": t1 - t0, "import drake_manip (the rest)": t2 - t1,
+                  "load the figure registry": t3 - t2, "build and simulate (figure.run)": t4 - t3,
+                  "run again and write diagram, plot, logs, summary (run_figure)": t6 - t5}))
+"""
+
+
+def measure(repetitions: int = 5, seed: int = 0) -> dict:
+    """Times the reference and each command, paired per repetition (one untimed warm-up first)."""
+    if repetitions < 1:
+        raise ValueError(f"repetitions must be at least 1, got {repetitions!r}")
+    rng = random.Random(seed)
+    commands = {"reference": REFERENCE}
+    commands.update({n: [sys.executable, "-m", "drake_manip", *a] for n, a in COMMANDS.items()})
+    seconds = {name: [] for name in commands}
+    with tempfile.TemporaryDirectory() as cwd:
+        for command in commands.values():
+            _timed(command, cwd)
+        for _ in range(repetitions):
+            order = list(commands)
+            rng.shuffle(order)
+            for name in order:
+                seconds[name].append(_timed(commands[name], cwd))
+    ratios = {n: [t / r for t, r in zip(seconds[n], seconds["reference"])] for n in COMMANDS}
+    return dict(repetitions=repetitions, seconds={n: _summary(v) for n, v in seconds.items()},
+                ratios={n: _summary(v) for n, v in ratios.items()}, load=list(os.getloadavg()))
+
+
+def phases() -> dict:
+    """Seconds of each phase of ``run fig7_09 --duration 3``, measured inside one process."""
+    with tempfile.TemporaryDirectory() as out:
+        text = subprocess.run([sys.executable, "-c", f"OUT = {out!r}\n" + _PHASES], env=_env(),
+                              check=True, capture_output=True, text=True).stdout
+    return json.loads(text.strip().splitlines()[-1])
+
+
+def render_section(results: dict) -> str:
+    """The RESULTS.md section of a run."""
+    lines = [BEGIN, "## Start-up of the command line (issue 15)", "",
+             f"`python -m benchmarks.startup_timing`, {results['finished']}, "
+             f"{results['timing']['repetitions']} repetitions, load average before "
+             f"{', '.join(f'{x:.2f}' for x in results['load_before'])}. Each repetition runs every "
+             "command as its own process in a shuffled order; a ratio divides a command's time by "
+             "the reference `python -c \"import pydrake.multibody.plant\"` of the same repetition.", "",
+             "| command | seconds, median (q1-q3) | ratio to the reference, median (q1-q3) | target | met |",
+             "|---|---|---|---|---|"]
+    s, r = results["timing"]["seconds"], results["timing"]["ratios"]
+    ref = s["reference"]
+    lines.append(f"| `python -c \"import pydrake.multibody.plant\"` | {ref['median']:.2f} "
+                 f"({ref['q1']:.2f}-{ref['q3']:.2f}) | 1 | | |")
+    for name, ratio in r.items():
+        met = "met" if ratio["median"] <= TARGETS[name] else "NOT met"
+        lines.append(f"| `drake-manip {name}` | {s[name]['median']:.2f} "
+                     f"({s[name]['q1']:.2f}-{s[name]['q3']:.2f}) | {ratio['median']:.2f} "
+                     f"({ratio['q1']:.2f}-{ratio['q3']:.2f}) | <= {TARGETS[name]:g} | {met} |")
+    lines += ["", "Where the time of `drake-manip run fig7_09 --duration 3` goes (one process):", "",
+              "| phase | seconds |", "|---|---|"]
+    lines += [f"| {k} | {v:.3f} |" for k, v in results["phases"].items()]
+    lines += ["", END]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.startup_timing",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("--repetitions", type=int, default=5)
+    parser.add_argument("--out", default=str(HERE), help="folder of RESULTS.md (default: benchmarks/)")
+    parser.add_argument("--render-only", action="store_true",
+                        help="rewrite the RESULTS.md section from startup_timing.json")
+    args = parser.parse_args(argv)
+    out = Path(args.out)
+    if args.render_only:
+        results = json.loads((out / "startup_timing.json").read_text())
+    else:
+        load_before = list(os.getloadavg())
+        results = dict(timing=measure(args.repetitions), phases=phases(), load_before=load_before,
+                       finished=time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()))
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "startup_timing.json").write_text(json.dumps(results, indent=2) + "\n")
+    _write_section(out / "RESULTS.md", render_section(results))
+    print(render_section(results))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
