@@ -290,7 +290,7 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
 
     def plot(fig):
         fig.set_size_inches(12, 6)
-        below = dict(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+        below = dict(ncol=2)  # finish_axes puts the legend under the axes
         ax = fig.add_subplot(1, 2, 1)
         plot_simulated(ax, s_pd.time, s_pd["x"], f"PD: k_p = {kp:.4g} N/m")
         plot_simulated(ax, s_pid.time, s_pid["x"],
