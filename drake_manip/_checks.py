@@ -47,12 +47,18 @@ __all__ = [
     "check_nonnegative",
     "check_number",
     "check_per_joint",
+    "check_period",
     "check_positive",
     "check_result",
     "check_sampling_period",
     "check_size",
     "overflow_checked",
+    "MIN_PERIOD",
 ]
+
+#: The shortest period [s] a sampler, delay, logger or noise source may have: below it a
+#: simulated second would take over a million discrete updates.
+MIN_PERIOD = 1e-6
 
 DOMAINS = ("finite", "positive", "nonnegative")
 """The domains a real argument can be checked against."""
@@ -240,16 +246,36 @@ def check_size(name: str, value, *, owner: str | None = None) -> int:
     return int(value)
 
 
-def check_sampling_period(value, *, owner: str | None = None) -> float | None:
-    """Returns ``None`` (a continuous law) or a positive sampling period in s.
+def check_period(name: str, value, *, owner: str | None = None, minimum: float = MIN_PERIOD) -> float:
+    """Returns a period (sampling period, delay, log or noise period) in s, at least ``minimum``.
+
+    A period far below the simulation's resolution is refused with the reason: it would make
+    the simulation take over 1/``minimum`` discrete updates per simulated second.
 
     Args:
-        value: ``None`` or the period in s, > 0.
+        name: The argument's name, used in the message.
+        value: The period in s.
+        owner: What the period belongs to, prefixed to ``name``.
+        minimum: The shortest accepted period in s (default :data:`MIN_PERIOD`).
+    """
+    period = check_positive(name, value, unit="s", owner=owner)
+    if period < minimum:
+        raise ValueError(
+            f"{_label(name, owner)} must be at least {minimum:g} s, got {period!r}: a shorter period "
+            f"would take over {1 / minimum:.0e} updates per simulated second")
+    return period
+
+
+def check_sampling_period(value, *, owner: str | None = None) -> float | None:
+    """Returns ``None`` (a continuous law) or a sampling period in s (see :func:`check_period`).
+
+    Args:
+        value: ``None`` or the period in s, at least :data:`MIN_PERIOD`.
         owner: What the period belongs to, prefixed to ``sampling_period``.
     """
     if value is None:
         return None
-    return check_positive("sampling_period", value, unit="s", owner=owner)
+    return check_period("sampling_period", value, owner=owner)
 
 
 def check_choice(name: str, value, choices: tuple, *, owner: str | None = None):
