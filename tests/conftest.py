@@ -74,6 +74,8 @@ SLOW = frozenset([
     "test_cli_quiet.py::test_demo_of_one_figure_is_quiet_and_its_table_has_the_criterion_column",
     "test_cli_quiet.py::test_run_suggests_the_zero_padded_name",
     "test_cli_quiet.py::test_options_are_offered_and_taken_exactly_where_a_figure_takes_them",
+    "test_discrete_damping.py::test_computed_torque_tracks_the_damped_wrist_at_1khz",
+    "test_discrete_damping.py::test_operational_space_control_tracks_the_circle_on_the_damped_wrist_at_1khz",
     "test_loop_report.py::test_analyze_json_has_poles_design_and_margins",
     "test_actuation.py::test_gains_with_reflected_inertia_give_the_designed_response",
     "test_actuation.py::test_gains_without_reflected_inertia_do_not",

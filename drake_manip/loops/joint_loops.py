@@ -339,7 +339,8 @@ def build_computed_torque_loop(
     estimates = None
     if control_model is None:
         control_model, est = make_control_model(model, mass_scale=mass_scale,
-                                                include_damping=include_damping, **params)
+                                                include_damping=include_damping,
+                                                time_step=time_step, **params)
         estimates = est.params
     if controller is None:
         controller = ComputedTorqueController(

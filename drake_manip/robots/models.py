@@ -49,7 +49,8 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PrismaticSpring, RevoluteSpring
 
-from .._checks import check_nonnegative, check_positive
+from .._checks import check_nonnegative, check_period, check_positive
+from .control_model import add_implicit_damping
 from .parameters import FlexibleJointParams, Iiwa14Params, ModelParams, PrismaticParams, RPParams, TwoLinkParams
 # The catalogue's constants and the resonance helper stay importable from this module too.
 from .parameters import DEFAULT_EFFORT_LIMIT, IIWA14_JOINTS, PLANES, flexible_joint_resonance  # noqa: F401
@@ -297,6 +298,7 @@ def make_control_model(
     *,
     mass_scale: float = 1.0,
     include_damping: bool = True,
+    time_step: float = 0.0,
     params: ModelParams | None = None,
     **overrides: Any,
 ) -> tuple[MultibodyPlant, LoadedModel]:
@@ -307,11 +309,19 @@ def make_control_model(
     the estimation errors of (7.65). The returned parameters are the estimates (their masses
     and inertias scaled, friction zeroed if dropped). Springs are kept.
 
+    For a discrete simulated plant of step h (Drake's default SAP-family solvers) pass
+    ``time_step=h``: the plant applies joint damping implicitly, (M + h D) a = tau - h - D v,
+    and the model's actuators get the reflected inertia h D^ on top of their own
+    (:func:`~drake_manip.robots.control_model.add_implicit_damping`), so M^ + h D^ is what
+    the controllers use. The returned parameters keep the physical rotor inertias.
+
     Args:
         name: One of :func:`model_names`.
         mass_scale: Positive factor on every mass and rotational inertia.
         include_damping: False drops the friction estimates: viscous joint damping (and, for
             ``prismatic_1dof``, the recorded Coulomb friction) become 0.
+        time_step: The simulated plant's step h [s] when it applies damping implicitly
+            (0: a continuous or TAMSI plant, nothing added).
         params: Base (true) parameters (default: the model's defaults).
         **overrides: Fields of the model's parameter class to change, before scaling.
 
@@ -319,9 +329,16 @@ def make_control_model(
         ``(plant, loaded_model)``.
 
     Raises:
-        ValueError: As :func:`add_model`, or a non-positive ``mass_scale``.
+        ValueError: As :func:`add_model`, a non-positive ``mass_scale``, a negative or too
+            short ``time_step``, or a damped joint without an actuator when ``time_step > 0``.
+
+    Example::
+
+        model, est = make_control_model("iiwa14", mass_scale=1.1, time_step=1e-3)
     """
     s = check_positive("mass_scale", mass_scale, owner="make_control_model")
+    if check_nonnegative("time_step", time_step, unit="s", owner="make_control_model") > 0.0:
+        check_period("time_step", time_step, owner="make_control_model")
     p = _resolve_params(name, params, overrides)
     # Friction is dropped in the parameters the file is built from; masses are scaled in the
     # URDF text (every mass in the file, including ones no parameter names).
@@ -329,6 +346,7 @@ def make_control_model(
     plant = MultibodyPlant(time_step=0.0)
     loaded = _add(plant, name, unscaled, None, mass_scale=s)
     plant.Finalize()
+    add_implicit_damping(plant, time_step)
     estimates = _scaled_params(unscaled, s, True)
     return plant, dataclasses.replace(loaded, params=estimates)
 
