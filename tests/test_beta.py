@@ -127,7 +127,8 @@ def test_loop_refuses_beta_it_cannot_use():
     with pytest.raises(ValueError, match="beta"):
         build_one_dof_loop(controller="servo", omega=4.0, beta="spring")
     with pytest.raises(ValueError, match="beta"):
-        build_one_dof_loop(controller="servo", omega=4.0, beta=[SpringTerm(1.0)], primitives=True)
+        build_one_dof_loop(controller="servo", omega=4.0, primitives=True,
+                           beta=[FrictionTerm(FrictionModel(coulomb=1.0))])
     with pytest.raises(ValueError, match="SpringTerm.stiffness"):
         SpringTerm(-1.0)
 

@@ -19,7 +19,8 @@ of them, summed.  Ready-made terms:
   upward component is a_up;
 
 and :func:`plant_beta` gives the terms of a ``prismatic_1dof`` model's own
-spring, damping and Coulomb friction.
+spring, damping and Coulomb friction.  A beta of linear terms is
+beta = K [x; x'] + c (:func:`linear_beta`), which Drake's ``MatrixGain`` computes.
 
 Example::
 
@@ -37,13 +38,13 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import as_gain_vector, check_array, check_sampling_period, check_size
+from .._checks import as_gain_vector, check_array, check_per_joint, check_sampling_period, check_size
 from ..robots.friction import FrictionModel
 from ..robots.parameters import PrismaticParams
 from .law_system import ControlLawSystem
 
 __all__ = ["FrictionTerm", "GravityTerm", "MassFrictionCompensation", "MassFrictionCompensation_",
-           "SpringTerm", "ViscousTerm", "as_beta", "plant_beta"]
+           "SpringTerm", "ViscousTerm", "as_beta", "linear_beta", "plant_beta"]
 
 STANDARD_GRAVITY = 9.81
 """|g| [m/s^2], MultibodyPlant's default gravity field."""
@@ -68,7 +69,7 @@ class SpringTerm:
     def __call__(self, x, xdot):
         n = np.size(x)
         return (as_gain_vector("stiffness", self.stiffness, n)
-                * (np.asarray(x) - as_gain_vector("reference", self.reference, n)))
+                * (np.asarray(x) - check_per_joint("reference", self.reference, n, "finite")))
 
 
 @dataclass(frozen=True)
@@ -134,7 +135,7 @@ class GravityTerm:
 
     def __call__(self, x, xdot):
         n = np.size(x)
-        return (as_gain_vector("mass", self.mass, n) * as_gain_vector("axis_up", self.axis_up, n)
+        return (as_gain_vector("mass", self.mass, n) * check_per_joint("axis_up", self.axis_up, n, "finite")
                 * float(self.gravity)) + 0.0 * np.asarray(x)
 
 
@@ -208,6 +209,57 @@ def as_beta(beta, num_dofs: int, *, friction=None):
     if value.shape not in ((num_dofs,), ()):
         raise ValueError(f"beta must give a force of size {num_dofs}, got shape {value.shape}")
     return summed
+
+
+def linear_beta(beta, num_dofs: int):
+    """beta = K [x; x'] + c for a beta of linear terms: returns (K, c).
+
+    :class:`SpringTerm` adds diag(k^) to K's x columns and -k^ x_0 to c,
+    :class:`ViscousTerm` diag(b^) to its x' columns, :class:`GravityTerm`
+    m^ |g| a_up to c, and a :class:`FrictionTerm` (or ``FrictionModel``) without
+    Coulomb friction its viscous b_v to the x' columns.
+
+    Args:
+        beta: None, one term or a sequence of terms (as :func:`as_beta`).
+        num_dofs: n: K is n x 2n, c has n entries.
+
+    Returns:
+        ``(K, c)`` as float arrays.
+
+    Raises:
+        ValueError: beta holds a term that is not linear in (x, x'): a callable,
+            or friction with a Coulomb level (its tanh).
+
+    Example::
+
+        K, c = linear_beta([ViscousTerm(12.0), SpringTerm(30.0)], 1)   # [[30, 12]], [0]
+    """
+    n = check_size("num_dofs", num_dofs)
+    if beta is None:
+        terms = []
+    elif isinstance(beta, Sequence) and not isinstance(beta, str):
+        terms = list(beta)
+    else:
+        terms = [beta]
+    as_beta(terms, n)  # the checks of any beta
+    K, c = np.zeros((n, 2 * n)), np.zeros(n)
+    for term in terms:
+        friction = term.friction if isinstance(term, FrictionTerm) else term
+        if isinstance(term, SpringTerm):
+            k = as_gain_vector("stiffness", term.stiffness, n)
+            K[:, :n] += np.diag(k)
+            c -= k * check_per_joint("reference", term.reference, n, "finite")
+        elif isinstance(term, ViscousTerm):
+            K[:, n:] += np.diag(as_gain_vector("damping", term.damping, n))
+        elif isinstance(term, GravityTerm):
+            c += np.asarray(term(np.zeros(n), np.zeros(n)), dtype=float)
+        elif isinstance(friction, FrictionModel) and not np.any(friction.coefficients(n)[1] > 0.0):
+            K[:, n:] += np.diag(friction.coefficients(n)[0])
+        else:
+            raise ValueError(
+                f"beta must be linear in (x, x') here (SpringTerm, ViscousTerm, GravityTerm, or "
+                f"friction without a Coulomb level); its term {term!r} is not")
+    return K, c
 
 
 @TemplateSystem.define("MassFrictionCompensation_", T_list=[float, AutoDiffXd])

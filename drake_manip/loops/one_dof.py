@@ -38,12 +38,12 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from pydrake.systems.primitives import (ConstantVectorSource, DiscreteTimeDelay, MatrixGain,
+from pydrake.systems.primitives import (Adder, ConstantVectorSource, DiscreteTimeDelay, MatrixGain,
                                         Multiplexer, TrajectorySource, ZeroOrderHold)
 from pydrake.trajectories import PiecewisePolynomial
 
 from .._checks import check_positive, check_sampling_period, check_size
-from ..control.compensation import MassFrictionCompensation, as_beta, plant_beta
+from ..control.compensation import MassFrictionCompensation, as_beta, linear_beta, plant_beta
 from ..robots.disturbance import DisturbanceSource
 from ..robots.friction import FrictionModel, JointFriction
 from ..design.gains import physical_gains
@@ -188,14 +188,19 @@ def build_one_dof_loop(
             or ``TrajectorySource``, ``Multiplexer``, ``MatrixGain``,
             ``ZeroOrderHold`` for a sampled law), so that a simulation step
             costs no Python call; the laws and the logs are the same.  Needs a
-            linear law: no ``ki``, ``integral_limit``, ``friction_estimate`` or ``beta``.
+            linear law: no ``ki``, ``integral_limit`` or ``friction_estimate``, and a
+            ``beta`` of linear terms only (``SpringTerm``, ``ViscousTerm``,
+            ``GravityTerm``, friction without a Coulomb level), computed by a
+            ``MatrixGain`` as beta = K [x; x'] + c
+            (:func:`~drake_manip.control.compensation.linear_beta`).
 
     Returns:
         The :class:`~drake_manip.loops.simulation.ControlLoop`.
 
     Raises:
         ValueError: Unknown model or controller, gains for the wrong controller,
-            a non-positive mass estimate, delay or sampling period.
+            a non-positive mass estimate, delay or sampling period, or with
+            ``primitives=True`` a beta that is not linear in (x, x').
     """
     if model not in ONE_DOF_MODELS:
         raise ValueError(f"model must be one of {ONE_DOF_MODELS}, got {model!r}")
@@ -220,10 +225,9 @@ def build_one_dof_loop(
     if controller == "pd" and (ki is not None or integral_limit is not None
                                or friction_estimate is not None or beta is not None):
         raise ValueError("ki, integral_limit, friction_estimate and beta need controller='servo'")
-    if primitives and (ki is not None or integral_limit is not None or friction_estimate is not None
-                       or beta is not None):
-        raise ValueError("primitives=True builds a linear law: it takes no ki, integral_limit, "
-                         "friction_estimate or beta")
+    if primitives and (ki is not None or integral_limit is not None or friction_estimate is not None):
+        raise ValueError("primitives=True builds a linear law: it takes no ki, integral_limit "
+                         "or friction_estimate (a linear beta goes in beta=)")
     if anti_windup != "clamp" and (controller != "servo" or ki is None or primitives):
         raise ValueError("anti_windup='conditional' needs controller='servo' with ki "
                          "(and primitives=False)")
@@ -239,6 +243,12 @@ def build_one_dof_loop(
         beta = plant_beta(loaded.params)
     if beta is not None:
         as_beta(beta, 1)  # checks it at construction
+    linear = None
+    if primitives and beta is not None:
+        try:
+            linear = linear_beta(beta, 1)
+        except ValueError as err:
+            raise ValueError(f"primitives=True computes beta with MatrixGain blocks: {err}") from None
 
     lb = LoopBuilder(name)
     lb.add("plant", plant)
@@ -283,7 +293,7 @@ def build_one_dof_loop(
         force = _primitive_controller(lb, state_port, info, controller=controller, desired=desired,
                                       omega=omega, zeta=zeta, kp=kp, kv=kv, m_hat=m_hat,
                                       period=period, feedforward=feedforward,
-                                      log_period=log_period)
+                                      log_period=log_period, beta=linear)
     else:
         source, source_name = _desired_source(desired)
         lb.add(source_name, source)
@@ -349,13 +359,14 @@ def _pd_gains(m_hat, omega, zeta, kp, kv) -> tuple[float, float]:
 
 
 def _primitive_controller(lb, state_port, info, *, controller, desired, omega, zeta, kp, kv, m_hat,
-                          period, feedforward, log_period):
+                          period, feedforward, log_period, beta=None):
     """Adds the source and the linear law from Drake's blocks; returns the force port.
 
     The servo is f' = K [x; x'; x_d; x'_d; x''_d] with K = [-k'_p, -k'_v, k'_p, k'_v, 1]
-    (7.35) and the model-based portion f = m^ f' (7.30-7.32, beta = 0); the PD is
-    f = [-k_p, -k_v, k_p, k_v] [x; x'; x_d; x'_d] (7.20).  A sampled law holds its
-    output in a ``ZeroOrderHold`` sampled from t = 0.
+    (7.35) and the model-based portion f = m^ f' + beta (7.30-7.32), beta = K_b [x; x'] + c
+    (``beta = (K_b, c)`` from :func:`~drake_manip.control.compensation.linear_beta`, or None
+    for beta = 0); the PD is f = [-k_p, -k_v, k_p, k_v] [x; x'; x_d; x'_d] (7.20).  A sampled
+    law holds its output in a ``ZeroOrderHold`` sampled from t = 0.
     """
     if isinstance(desired, PiecewisePolynomial):
         _desired_source(desired)  # checks the shape
@@ -395,7 +406,22 @@ def _primitive_controller(lb, state_port, info, *, controller, desired, omega, z
         lb.connect(command, hold.get_input_port())
         command = hold.get_output_port()
     lb.log("commanded_acceleration", command, ("f_prime",), publish_period=log_period)
-    comp = lb.add("model-based portion", MatrixGain(np.array([[m_hat]])))
-    lb.connect(command, comp.get_input_port())
     info.update(kp_prime=kpp, kv_prime=kvp, ki_prime=0.0, kp=m_hat * kpp, kv=m_hat * kvp, ki=0.0)
-    return comp.get_output_port()
+    if beta is None:
+        comp = lb.add("model-based portion", MatrixGain(np.array([[m_hat]])))
+        lb.connect(command, comp.get_input_port())
+        return comp.get_output_port()
+    # f = [m^, K_b] [f'; x; x'] + c: one MatrixGain, and the constant through an Adder.
+    K, c = beta
+    stacked = lb.add("[f'; x; x']", Multiplexer([1, 2]))
+    lb.connect(command, stacked.get_input_port(0))
+    lb.connect(state_port, stacked.get_input_port(1))
+    comp = lb.add("model-based portion", MatrixGain(np.hstack([[[m_hat]], K])))
+    lb.connect(stacked.get_output_port(), comp.get_input_port())
+    if not np.any(c):
+        return comp.get_output_port()
+    constant = lb.add("beta^ constant", ConstantVectorSource(c))
+    total = lb.add("m^ f' + beta^", Adder(2, 1))
+    lb.connect(comp.get_output_port(), total.get_input_port(0))
+    lb.connect(constant.get_output_port(), total.get_input_port(1))
+    return total.get_output_port()
