@@ -53,6 +53,10 @@ def test_linear_beta_is_the_matrix_of_its_terms():
     np.testing.assert_allclose(K @ np.concatenate([x, xdot]) + c, as_beta(terms, 2)(x, xdot),
                                rtol=1e-14)
     np.testing.assert_allclose(c, [-1.0 + 2 * 9.81, 4.0 + 9.81], rtol=1e-14)
+    # An axis pointing down (a_up < 0) carries a negative weight term.
+    K, c = linear_beta(GravityTerm(2.0, axis_up=-0.5), 1)
+    np.testing.assert_array_equal(K, [[0.0, 0.0]])
+    np.testing.assert_allclose(c, [-0.5 * 2.0 * 9.81], rtol=1e-15)
 
 
 @pytest.mark.parametrize("beta", [[ViscousTerm(DAMPING), SpringTerm(STIFFNESS)], "plant"],

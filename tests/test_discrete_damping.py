@@ -129,6 +129,11 @@ def test_added_inertia_is_h_times_the_models_damping():
     added = add_implicit_damping(model, 2e-3)
     np.testing.assert_allclose(added, 2e-3 * np.array([0.5] * 6 + [2.0]), rtol=1e-15)
     np.testing.assert_allclose(_mass_matrix(model, Q) - before, np.diag(added), atol=1e-15)
+    # The same step again adds nothing more; another step is refused.
+    np.testing.assert_array_equal(add_implicit_damping(model, 2e-3), added)
+    np.testing.assert_allclose(_mass_matrix(model, Q) - before, np.diag(added), atol=1e-15)
+    with pytest.raises(ValueError, match=r"already carries h D for time_step = 0\.002 s.*0\.001"):
+        add_implicit_damping(model, 1e-3)
     # A model without damping (include_damping=False: D^ = 0) gets nothing.
     undamped, _ = make_control_model("iiwa14", include_damping=False, time_step=H)
     reference, _ = make_control_model("iiwa14", include_damping=False)
@@ -146,6 +151,14 @@ def test_bad_time_steps_and_unactuated_damped_joints_are_refused():
     # flexible_joint's passive deflection joint is damped and has no actuator.
     with pytest.raises(ValueError, match=r"joint 'deflection' has damping .* no 1-DOF actuator"):
         make_control_model("flexible_joint", time_step=H)
+    flexible = MultibodyPlant(time_step=0.0)
+    add_model(flexible, "flexible_joint")
+    flexible.GetJointByName("motor").set_default_damping(0.3)  # a damped, actuated joint first
+    flexible.Finalize()
+    before = _mass_matrix(flexible, [0.0, 0.0])
+    with pytest.raises(ValueError, match="deflection"):
+        add_implicit_damping(flexible, H)
+    np.testing.assert_array_equal(_mass_matrix(flexible, [0.0, 0.0]), before)  # left unchanged
     with pytest.raises(ValueError, match="finalized"):
         add_implicit_damping(MultibodyPlant(time_step=0.0), H)
     with pytest.raises(ValueError, match="MultibodyPlant"):

@@ -20,6 +20,13 @@ is Drake's ``Multiplexer`` and ``MatrixGain`` when k'_i = 0 (the blocks of
 :class:`~drake_manip.control.servo.LinearUnitMassServo`) and a
 :class:`~drake_manip.control.servo.UnitMassServo` (the LeafSystem with the PID
 integral and anti-windup) otherwise.
+
+On a discrete plant of step h (Drake's default SAP-family solvers) the step
+applies joint damping implicitly, (M + h D) a = tau - v - g - D v, so (7.64)
+needs M^ + h D^: build the control model with
+``make_control_model(..., time_step=h)`` or pass it to
+:func:`~drake_manip.robots.control_model.match_discrete_plant` before the
+controller is built.
 """
 
 from __future__ import annotations

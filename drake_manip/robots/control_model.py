@@ -35,6 +35,8 @@ Example::
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from .._checks import check_nonnegative, check_period
@@ -44,6 +46,9 @@ __all__ = ["IMPLICIT_DAMPING_APPROXIMATIONS", "actuation_pseudoinverse", "add_im
 
 IMPLICIT_DAMPING_APPROXIMATIONS = ("sap", "lagged", "similar")
 """Discrete contact approximations whose solver applies joint damping implicitly (SAP's)."""
+
+# The step each control model's reflected inertias already carry, and the inertia added.
+_CARRIED = weakref.WeakKeyDictionary()
 
 
 def check_control_model(control_model, plant=None, *, name="control_model"):
@@ -132,8 +137,9 @@ def add_implicit_damping(control_model, time_step) -> np.ndarray:
     Afterwards the model's inverse dynamics is the discrete plant's,
     tau = (M^ + h D^) a + v^ + g^ + D^ v (see the module's equation), for
     every controller built on it.  Contexts created before the call keep the
-    old value: call it before the controllers are built, once.  A time step
-    of 0 (a continuous or TAMSI plant) changes nothing.
+    old value: call it before the controllers are built.  A time step of 0
+    (a continuous or TAMSI plant) changes nothing; a second call with the
+    same step adds nothing more.
 
     Args:
         control_model: The controller's finalized MultibodyPlant; its joints'
@@ -145,9 +151,9 @@ def add_implicit_damping(control_model, time_step) -> np.ndarray:
         The inertia added per velocity, h D^ [kg m^2 or kg].
 
     Raises:
-        ValueError: A negative or too short ``time_step``, or a damped joint
-            without an actuator (there is no reflected inertia to carry h D), or a
-            model that is not finalized.
+        ValueError: A negative or too short ``time_step``, a damped joint
+            without an actuator (there is no reflected inertia to carry h D), a
+            model that is not finalized, or one that already carries another step.
 
     Example::
 
@@ -161,10 +167,18 @@ def add_implicit_damping(control_model, time_step) -> np.ndarray:
     if h == 0.0:
         return added
     check_period("time_step", h, owner="add_implicit_damping")
+    if control_model in _CARRIED:
+        carried, carried_added = _CARRIED[control_model]
+        if carried != h:
+            raise ValueError(
+                f"add_implicit_damping: control_model already carries h D for time_step = {carried!r} s, "
+                f"got time_step = {h!r} s; build a fresh control model for another step")
+        return carried_added.copy()
     actuators = {}
     for i in control_model.GetJointActuatorIndices():
         actuator = control_model.get_joint_actuator(i)
         actuators[actuator.joint().index()] = actuator
+    changes = []  # all checked before any actuator changes
     for joint, damping in _joint_damping(control_model):
         if not np.any(damping > 0.0):
             continue
@@ -173,10 +187,12 @@ def add_implicit_damping(control_model, time_step) -> np.ndarray:
             raise ValueError(
                 f"joint {joint.name()!r} has damping {damping.tolist()} N m s/rad but no 1-DOF "
                 "actuator whose reflected inertia could carry time_step * damping")
+        changes.append((joint, actuator, h * float(damping[0])))
+    for joint, actuator, extra in changes:
         eta = actuator.default_gear_ratio()
-        extra = h * float(damping[0])
         actuator.set_default_rotor_inertia(actuator.default_rotor_inertia() + extra / eta**2)
         added[joint.velocity_start()] = extra
+    _CARRIED[control_model] = (h, added.copy())
     return added
 
 
