@@ -1,13 +1,13 @@
-# Tests of the control model on discrete plants: joint damping applied implicitly, (M + h D) a = tau - h - D v.
+# Tests of the control model on discrete plants: joint damping applied implicitly, (M + h D) a = tau - c - D v.
 """Joint damping on a discrete plant.
 
 A discrete MultibodyPlant of step h solved by SAP (Drake's default ``lagged``)
-applies joint damping implicitly: M (v+ - v)/h = tau - h(q, v) - D v+, so one
-step realizes a = (v+ - v)/h with (M + h D) a = tau - h(q, v) - D v.  A
-continuous control model's tau = M a_d + h + D v therefore gives
+applies joint damping implicitly: M (v+ - v)/h = tau - c(q, v) - D v+ (c = v + g of
+7.64), so one step realizes a = (v+ - v)/h with (M + h D) a = tau - c(q, v) - D v.  A
+continuous control model's tau = M a_d + c + D v therefore gives
 (M + h D) a = M a_d; the control model of
 :func:`~drake_manip.robots.control_model.add_implicit_damping` gives a = a_d.
-TAMSI applies the damping explicitly (M a = tau - h - D v).
+TAMSI applies the damping explicitly (M a = tau - c - D v).
 
 The targets run on tests/data/damped_wrist/damped_wrist_arm.urdf: the library's
 7-DOF arm with joint 7 (inertia 0.001 kg m^2 about its axis) damped by
@@ -112,7 +112,7 @@ def test_tamsi_and_continuous_plants_need_no_correction():
     plant = _discrete_plant("tamsi", **GEARED)
     assert implicit_damping_step(plant) == 0.0
     plain, _ = make_control_model("iiwa14", **GEARED)
-    # TAMSI: M a = tau - h - D v, so the continuous model's torque realizes a_d.
+    # TAMSI: M a = tau - c - D v, so the continuous model's torque realizes a_d.
     a = _step_acceleration(plant, _inverse_dynamics(plain, A_D))
     np.testing.assert_allclose(a, A_D, rtol=0, atol=1e-9)
     continuous, _ = make_plant("iiwa14")

@@ -22,7 +22,7 @@ is Drake's ``Multiplexer`` and ``MatrixGain`` when k'_i = 0 (the blocks of
 integral and anti-windup) otherwise.
 
 On a discrete plant of step h (Drake's default SAP-family solvers) the step
-applies joint damping implicitly, (M + h D) a = tau - v - g - D v, so (7.64)
+applies joint damping implicitly, (M + h D) a = tau - v(q, q') - g(q) - D q', so (7.64)
 needs M^ + h D^: build the control model with
 ``make_control_model(..., time_step=h)`` or pass it to
 :func:`~drake_manip.robots.control_model.match_discrete_plant` before the

@@ -12,10 +12,11 @@ A discrete MultibodyPlant of step h whose solver is one of the SAP
 approximations (Drake's default ``lagged``, ``similar``, ``sap``) applies the
 joint damping D implicitly,
 
-.. math::  M (v^+ - v)/h = \\tau - h(q, v) - D v^+
-           \\iff (M + h D)\\, a = \\tau - h(q, v) - D v, \\quad a = (v^+ - v)/h,
+.. math::  M (v^+ - v)/h = \\tau - c(q, v) - D v^+
+           \\iff (M + h D)\\, a = \\tau - c(q, v) - D v, \\quad a = (v^+ - v)/h,
 
-so the inverse dynamics of the step is tau = (M + h D) a + h(q, v) + D v:
+with c(q, v) = v(q, q') + g(q) the Coriolis, centrifugal and gravity terms of
+(7.64), so the inverse dynamics of the step is tau = (M + h D) a + c(q, v) + D v:
 a continuous model's M^ a + v^ + g^ + D^ v (7.64) falls short by h D a,
 which is large on a light, damped joint (h D comparable with its inertia).
 :func:`add_implicit_damping` gives a control model that term: it adds h D_j
@@ -23,7 +24,7 @@ to the reflected inertia of joint j's actuator (``JointActuator`` rotor
 inertia I_m, reflected as eta^2 I_m on M's diagonal, 7.50), so that
 ``CalcMassMatrix`` and Drake's ``InverseDynamics`` of the control model, and
 with them every model-based law, see M^ + h D^.  TAMSI applies the damping
-explicitly (M a = tau - h - D v) and needs nothing; :func:`implicit_damping_step`
+explicitly (M a = tau - c - D v) and needs nothing; :func:`implicit_damping_step`
 says which step a plant calls for, :func:`match_discrete_plant` applies it.
 
 Example::
@@ -135,7 +136,7 @@ def add_implicit_damping(control_model, time_step) -> np.ndarray:
     reflected inertia h D_j (its rotor inertia grows by h D_j / eta_j^2).
 
     Afterwards the model's inverse dynamics is the discrete plant's,
-    tau = (M^ + h D^) a + v^ + g^ + D^ v (see the module's equation), for
+    tau = (M^ + h D^) a + c^(q, v) + D^ v (see the module's equation), for
     every controller built on it.  Contexts created before the call keep the
     old value: call it before the controllers are built.  A time step of 0
     (a continuous or TAMSI plant) changes nothing; a second call with the

@@ -310,7 +310,7 @@ def make_control_model(
     and inertias scaled, friction zeroed if dropped). Springs are kept.
 
     For a discrete simulated plant of step h (Drake's default SAP-family solvers) pass
-    ``time_step=h``: the plant applies joint damping implicitly, (M + h D) a = tau - h - D v,
+    ``time_step=h``: the plant applies joint damping implicitly, (M + h D) a = tau - c - D v,
     and the model's actuators get the reflected inertia h D^ on top of their own
     (:func:`~drake_manip.robots.control_model.add_implicit_damping`), so M^ + h D^ is what
     the controllers use. The returned parameters keep the physical rotor inertias.

@@ -4,7 +4,7 @@
      with joint 7's viscous damping raised from 0.5 to 2.0 N m s/rad. Joint 7 carries only
      link 7 (1.2 kg, izz = 0.001 kg m^2 about its axis, centre of mass on the axis), so at a
      1 kHz step h D = 0.002 kg m^2 is twice the joint's own inertia: a discrete plant that applies
-     the damping implicitly, (M + h D) a = tau - h(q, v) - D v, then answers a continuous
+     the damping implicitly, (M + h D) a = tau - c(q, v) - D v, then answers a continuous
      model's torque with a third of the commanded wrist acceleration.
      Units: m, kg, kg m^2, rad, N m, rad/s, N m s/rad. -->
 <robot xmlns:drake="http://drake.mit.edu" name="damped_wrist_arm">
