@@ -129,6 +129,12 @@ def test_added_inertia_is_h_times_the_models_damping():
     added = add_implicit_damping(model, 2e-3)
     np.testing.assert_allclose(added, 2e-3 * np.array([0.5] * 6 + [2.0]), rtol=1e-15)
     np.testing.assert_allclose(_mass_matrix(model, Q) - before, np.diag(added), atol=1e-15)
+    # A scalar-converted copy (AutoDiffXd: Linearize, the AutoDiff laws) carries it too.
+    ad = model.ToAutoDiffXd()
+    ad_context = ad.CreateDefaultContext()
+    ad.SetPositions(ad_context, Q)
+    M_ad = np.array([[e.value() for e in row] for row in ad.CalcMassMatrix(ad_context)])
+    np.testing.assert_allclose(M_ad - before, np.diag(added), atol=1e-15)
     # The same step again adds nothing more; another step is refused.
     np.testing.assert_array_equal(add_implicit_damping(model, 2e-3), added)
     np.testing.assert_allclose(_mass_matrix(model, Q) - before, np.diag(added), atol=1e-15)
