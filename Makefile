@@ -28,12 +28,13 @@ $(LAB_STAMP): $(STAMP)
 demo: $(STAMP)
 	$(PY) -m drake_manip demo --out out
 
+# The whole suite, one test file per worker on every core (pytest-xdist).
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 # The tests without the long simulations (marked slow in tests/conftest.py): under a minute.
 test-fast: $(STAMP)
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q -n auto --dist loadfile -m "not slow"
 
 # Speed against Drake's C++ controllers and bdsim; writes benchmarks/RESULTS.md (several minutes).
 bench: $(BENCH_STAMP)
