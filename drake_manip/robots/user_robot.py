@@ -1,30 +1,40 @@
 # Loading a user's own arm (URDF or SDF, e.g. a vendor's file) into a MultibodyPlant ready for control.
 """Load any fully actuated arm a user brings, for control.
 
-Vendor robot descriptions are written for ROS tools, and three habits of
-theirs stop Drake from controlling them as they are:
+Vendor robot descriptions are written for ROS tools, and their habits stop
+Drake from controlling them as they are:
 
 - no ``<transmission>`` elements, so Drake creates no actuators and the plant
   has no ``actuation`` input to drive;
 - visual and collision meshes Drake cannot use (STL or COLLADA collision
   meshes; STL visuals, which Meshcat does not draw), or ``package://`` URIs of
-  ROS packages that are not installed here;
-- a root link left free (a floating base) where the arm is bolted down.
+  ROS packages that are not installed here, or whose name differs from what the
+  package's ``package.xml`` declares;
+- a root link left free (a floating base, or an explicit ``floating`` joint from
+  ``world``) where the arm is bolted down;
+- gripper fingers coupled by ``<mimic>`` (coupler constraints, which a continuous
+  plant cannot simulate), and materials defined twice.
 
-:func:`add_user_robot` edits the file's XML before parsing: it drops the
-geometry Drake cannot read (``geometry="readable"``, the default) or all
-geometry (``geometry="none"``: a dynamics-only load, enough for a control
-model), makes the remaining relative mesh paths absolute, and after parsing
-adds an actuator ``<joint>_actuator`` to every single-degree-of-freedom joint
-that has none (its effort limit taken from the file's ``<limit effort>`` /
-``<effort>``, infinite when absent) and welds a free root link to the world.
-The inertial parameters are untouched, unless ``mass_scale`` multiplies
-every mass and rotational inertia (a control model with estimation errors,
-7.65).
+:func:`add_user_robot` edits the file's XML before parsing, keeping every
+element on its line so that Drake's messages cite the user's file and line: it
+locks the joints named in ``lock_joints`` (fixed joints at the given values, see
+:mod:`~drake_manip.robots.joint_locking`), drops the geometry Drake cannot read
+(``geometry="readable"``, the default) or all geometry (``geometry="none"``: a
+dynamics-only load, enough for a control model), makes the remaining mesh paths
+absolute (``package://`` resolved as :class:`~drake_manip.robots.urdf_sources.PackageResolver`
+says), keeps the first definition of a material defined twice (with a warning),
+and after parsing adds an actuator ``<joint>_actuator`` to every
+single-degree-of-freedom joint that has none (its effort limit taken from the
+file's ``<limit effort>`` / ``<effort>``, else ``default_effort_limit``) and welds
+a free root link to the world. A file with coupled joints is refused on a plant
+that cannot simulate the coupling. The inertial parameters are untouched (a
+negative mass is refused), unless ``mass_scale`` multiplies every mass and
+rotational inertia (a control model with estimation errors, 7.65).
 
 Example::
 
     plant, robot = make_user_plant("ur5.urdf")           # dynamics only, continuous
+    arm, panda = make_user_plant("panda.urdf", lock_joints={"panda_finger_joint1": 0.02})
     print(robot.added_actuators, robot.dropped_geometry)
     controller = OperationalSpaceController(plant, OperationalTask.pose(frame="tool0"), omega=10)
 """
@@ -33,19 +43,24 @@ from __future__ import annotations
 
 import math
 import os
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, DiscreteContactApproximation, MultibodyPlant
 
-from .._checks import check_choice, check_nonnegative, check_positive
+from .._checks import ArgumentTypeError, check_choice, check_nonnegative, check_positive
+from .frame_names import find_frame
+from .joint_locking import constrained_joints, weld_floating_joints
+from .joint_locking import lock_joints as _lock_joints
+from .urdf_sources import (PackageResolver, UserRobotWarning, check_masses, local_name,
+                           merge_duplicate_materials, parse_models, read_source, write_source)
 
 __all__ = [
     "COLLISION_MESH_EXTENSIONS",
     "GEOMETRY_MODES",
     "UserRobot",
+    "UserRobotWarning",
     "VISUAL_MESH_EXTENSIONS",
     "add_user_robot",
     "add_user_robot_to_builder",
@@ -53,7 +68,7 @@ __all__ = [
 ]
 
 GEOMETRY_MODES = ("readable", "none", "keep")
-"""``readable``: drop what Drake cannot read; ``none``: drop all geometry; ``keep``: parse as is."""
+"""``readable``: drop what Drake cannot read; ``none``: drop all geometry; ``keep``: keep all geometry."""
 
 COLLISION_MESH_EXTENSIONS = (".obj", ".vtk", ".gltf")
 """Mesh files Drake's proximity geometry accepts."""
@@ -61,7 +76,8 @@ COLLISION_MESH_EXTENSIONS = (".obj", ".vtk", ".gltf")
 VISUAL_MESH_EXTENSIONS = (".obj", ".gltf", ".dae")
 """Mesh files Drake's Meshcat draws."""
 
-_DRAKE_NS = "http://drake.mit.edu"
+_SAP_APPROXIMATIONS = (DiscreteContactApproximation.kSap, DiscreteContactApproximation.kSimilar,
+                       DiscreteContactApproximation.kLagged)
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 
@@ -76,6 +92,7 @@ class UserRobot:
         added_actuators: Names of the actuators added (joints without a transmission).
         dropped_geometry: One line per visual or collision element left out, with the reason.
         welded_base: Name of the root link welded to the world, or None.
+        locked_joints: The joints locked (fixed in the model), name to value [rad, m].
     """
 
     instance: object
@@ -84,6 +101,7 @@ class UserRobot:
     added_actuators: tuple
     dropped_geometry: tuple
     welded_base: str | None
+    locked_joints: dict = field(default_factory=dict)
 
     def frame(self, plant, name: str):
         """The frame (or body frame) called ``name`` in this model instance.
@@ -95,10 +113,17 @@ class UserRobot:
         Raises:
             ValueError: No such frame; the message lists the model's frames.
         """
-        if plant.HasFrameNamed(name, self.instance):
-            return plant.GetFrameByName(name, self.instance)
-        names = sorted(plant.get_frame(i).name() for i in plant.GetFrameIndices(self.instance))
-        raise ValueError(f"frame {name!r} is not in robot {self.name!r}; its frames are {names}")
+        return find_frame(plant, name, instance=self.instance, where=f"in robot {self.name!r}")
+
+
+def _check_path(path) -> Path:
+    if not isinstance(path, (str, os.PathLike)) or isinstance(path, bytes):
+        raise ArgumentTypeError(f"path must be a file path (str or os.PathLike) of a .urdf or .sdf file, "
+                                f"got {path!r}")
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"path must be an existing URDF or SDF file, got {str(path)!r}")
+    return path
 
 
 def _file_type(path: Path) -> str:
@@ -108,32 +133,30 @@ def _file_type(path: Path) -> str:
     return suffix[1:]
 
 
-def _local(tag: str) -> str:
-    return tag.rsplit("}", 1)[-1]
+def _check_root(root, file_type, path):
+    expected = ("robot",) if file_type == "urdf" else ("sdf",)
+    if local_name(root.tag) not in expected:
+        raise ValueError(f"path {str(path)!r} is not a {file_type.upper()} file: its root element is "
+                         f"<{root.tag}>, not <{expected[0]}>")
 
 
-def _resolve_uri(uri: str, base_dir: Path, package_map) -> tuple[str | None, str]:
-    """(absolute file path or None, reason) for a mesh URI."""
-    for scheme in ("package://", "model://"):
-        if uri.startswith(scheme):
-            package, _, rest = uri[len(scheme):].partition("/")
-            if not package_map.Contains(package):
-                return None, f"unknown package {package!r}"
-            path = Path(package_map.GetPath(package)) / rest
-            return (str(path), "") if path.is_file() else (None, f"no file {path}")
-    if uri.startswith("file://"):
-        path = Path(uri[len("file://"):])
-    elif "://" in uri:
-        return None, f"unsupported URI scheme in {uri!r}"
-    else:
-        path = Path(uri) if os.path.isabs(uri) else base_dir / uri
-    return (str(path), "") if path.is_file() else (None, f"no file {path}")
+def _check_package_map(package_map) -> dict:
+    if package_map is None:
+        return {}
+    if not hasattr(package_map, "items"):
+        raise ValueError(f"package_map must be a mapping of package name to folder, got {package_map!r}")
+    for name, folder in package_map.items():
+        if not isinstance(name, str) or not name or "/" in name:
+            raise ValueError(f"package_map keys must be package names, got {name!r}")
+        if not isinstance(folder, (str, os.PathLike)) or not Path(folder).is_dir():
+            raise ValueError(f"package_map[{name!r}] must be an existing folder, got {folder!r}")
+    return dict(package_map)
 
 
 def _mesh_elements(geometry_owner, file_type):
     """(element, uri, set_uri) of the mesh inside a <visual>/<collision>, or None."""
     for element in geometry_owner.iter():
-        if _local(element.tag) != "mesh":
+        if local_name(element.tag) != "mesh":
             continue
         if file_type == "urdf":
             uri = element.get("filename")
@@ -141,19 +164,23 @@ def _mesh_elements(geometry_owner, file_type):
                 return element, uri, lambda value, e=element: e.set("filename", value)
         else:
             for child in element:
-                if _local(child.tag) == "uri" and child.text:
+                if local_name(child.tag) == "uri" and child.text:
                     return element, child.text.strip(), lambda value, c=child: setattr(c, "text", value)
     return None
 
 
-def _edit_geometry(root, file_type, mode, base_dir, package_map):
-    """Drops unreadable (or all) visual/collision elements; returns the dropped descriptions."""
+def _edit_geometry(root, file_type, mode, resolver):
+    """Drops unreadable (or all) visual/collision elements and makes mesh URIs absolute.
+
+    Returns the dropped descriptions and whether a URI was rewritten.
+    """
     dropped = []
+    rewritten = False
     for link in root.iter():
-        if _local(link.tag) != "link":
+        if local_name(link.tag) != "link":
             continue
         for element in list(link):
-            role = _local(element.tag)
+            role = local_name(element.tag)
             if role not in ("visual", "collision"):
                 continue
             label = f"{link.get('name')}/{role}" + (f" {element.get('name')!r}" if element.get("name") else "")
@@ -165,9 +192,13 @@ def _edit_geometry(root, file_type, mode, base_dir, package_map):
             if mesh is None:
                 continue  # a primitive shape
             _, uri, set_uri = mesh
-            path, reason = _resolve_uri(uri, base_dir, package_map)
+            path, reason = resolver.resolve(uri)
             allowed = COLLISION_MESH_EXTENSIONS if role == "collision" else VISUAL_MESH_EXTENSIONS
-            if path is None:
+            if mode == "keep":
+                if path is not None:
+                    set_uri("file://" + path)
+                    rewritten = rewritten or "://" in uri and not uri.startswith("file://")
+            elif path is None:
                 link.remove(element)
                 dropped.append(f"{label}: {uri} ({reason})")
             elif Path(path).suffix.lower() not in allowed:
@@ -175,15 +206,26 @@ def _edit_geometry(root, file_type, mode, base_dir, package_map):
                 dropped.append(f"{label}: {uri} (Drake reads {', '.join(allowed)} for {role} meshes)")
             else:
                 set_uri("file://" + path)
-    return dropped
+    if file_type == "urdf" and mode != "none":
+        for material in root.iter("material"):
+            for texture in [t for t in material if t.tag == "texture" and t.get("filename")]:
+                path, reason = resolver.resolve(texture.get("filename"))
+                if path is not None:
+                    texture.set("filename", "file://" + path)
+                    rewritten = True
+                elif mode != "keep":
+                    material.remove(texture)
+                    dropped.append(f"material {material.get('name')!r} texture: "
+                                   f"{texture.get('filename')} ({reason})")
+    return dropped, rewritten
 
 
 def _scale_inertias(root, scale):
     for inertial in root.iter():
-        if _local(inertial.tag) != "inertial":
+        if local_name(inertial.tag) != "inertial":
             continue
         for element in inertial.iter():
-            tag = _local(element.tag)
+            tag = local_name(element.tag)
             if tag == "mass":
                 if element.get("value") is not None:
                     element.set("value", repr(float(element.get("value")) * scale))
@@ -195,14 +237,14 @@ def _scale_inertias(root, scale):
                         element.set(key, repr(float(element.get(key)) * scale))
             elif tag in _INERTIA_KEYS and element.text:
                 element.text = repr(float(element.text) * scale)
-    for element in root.iter(f"{{{_DRAKE_NS}}}rotor_inertia"):
+    for element in [e for e in root.iter() if e.tag.startswith("drake:") and local_name(e.tag) == "rotor_inertia"]:
         element.set("value", repr(float(element.get("value", "0")) * scale))
 
 
 def _effort_limits(root, file_type) -> dict:
     limits = {}
     for joint in root.iter():
-        if _local(joint.tag) != "joint" or joint.get("name") is None:
+        if local_name(joint.tag) != "joint" or joint.get("name") is None:
             continue
         value = None
         if file_type == "urdf":
@@ -227,7 +269,7 @@ def _root_link(root, file_type):
         children = {j.find("child").get("link") for j in joints if j.find("child") is not None}
         links = [link.get("name") for link in model.findall("link")]
     else:
-        model = root.find("model") if _local(root.tag) == "sdf" else root
+        model = root.find("model") if local_name(root.tag) == "sdf" else root
         if model is None:
             return None
         joints = model.findall("joint")
@@ -240,9 +282,32 @@ def _root_link(root, file_type):
     return free[0] if len(free) == 1 else None
 
 
+def _check_constraints(plant, couplings, path):
+    """Refuses couplings the plant cannot simulate, naming the joints and the two remedies."""
+    if not couplings:
+        return
+    if plant.time_step() == 0.0:
+        reason = "a continuous plant (time_step=0) does not support constraints"
+    elif plant.get_discrete_contact_approximation() not in _SAP_APPROXIMATIONS:
+        reason = ("a discrete plant with the TAMSI contact approximation does not support constraints "
+                  "(it needs kSap, kSimilar or kLagged)")
+    else:
+        return
+    leaders = [c.split(" mimics ")[1].strip("'") for c in couplings if " mimics " in c]
+    example = ", ".join(f"{name!r}: 0.0" for name in dict.fromkeys(leaders)) or "'<joint>': 0.0"
+    raise ValueError(
+        f"{path} couples joints ({'; '.join(couplings)}), and {reason}. Either lock the joints "
+        f"(lock_joints={{{example}}}) or use a discrete plant (time_step > 0, e.g. 1e-3, whose "
+        "default contact approximation kLagged supports them)")
+
+
 def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuators=True,
-                   weld_base=True, mass_scale=1.0, default_effort_limit=math.inf) -> UserRobot:
+                   weld_base=True, mass_scale=1.0, default_effort_limit=math.inf, lock_joints=None,
+                   package_map=None) -> UserRobot:
     """Adds a user's URDF or SDF arm to an unfinalized plant, ready for control.
+
+    Drake's warnings about the file become :class:`UserRobotWarning` and its errors
+    ``ValueError``, both citing the user's file and line.
 
     Args:
         plant: An unfinalized MultibodyPlant (registered with a SceneGraph for visuals).
@@ -251,28 +316,37 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
             ``package://`` URIs (default: a new Parser).
         geometry: ``"readable"`` (drop meshes Drake cannot read or find),
             ``"none"`` (dynamics only: drop every visual and collision), or
-            ``"keep"`` (parse the file unchanged).
+            ``"keep"`` (keep every visual and collision; resolvable URIs made absolute).
         add_actuators: Add ``<joint>_actuator`` to every 1-DOF joint without one.
-        weld_base: Weld the root link to the world when the file leaves it free.
+        weld_base: Weld the root link to the world when the file leaves it free
+            (a URDF ``floating`` joint from ``world`` is made fixed).
         mass_scale: Factor on every mass and rotational inertia (> 0).
-        default_effort_limit: Effort limit of an added actuator whose joint has none [N m, N].
+        default_effort_limit: Effort limit of an added actuator whose joint has none
+            (> 0 or ``math.inf``) [N m, N].
+        lock_joints: Mapping of joint name to the value it is locked at [rad, m]; those
+            joints (and the mimic followers of locked leaders) become fixed joints.
+        package_map: Mapping of package name to folder for ``package://`` URIs,
+            consulted before the parser's package map and the package folders around
+            the file.
 
     Returns:
         A :class:`UserRobot`.
 
     Raises:
-        ValueError: A missing file, a wrong suffix or geometry mode, a finalized
-            plant, or a robot that cannot be fully actuated (a joint with
-            several degrees of freedom).
+        TypeError: ``path`` is not a path.
+        ValueError: A missing file, a wrong suffix, root element or geometry mode, a
+            finalized plant, a negative mass, an unknown or out-of-range locked joint,
+            joint couplings (``<mimic>``) on a plant that cannot simulate them, a floating
+            joint between two links, a robot without movable joints, or one that
+            cannot be fully actuated (a joint with several degrees of freedom).
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"path must be an existing URDF or SDF file, got {str(path)!r}")
+    path = _check_path(path)
     file_type = _file_type(path)
     check_choice("geometry", geometry, GEOMETRY_MODES)
     scale = check_positive("mass_scale", mass_scale)
     if not (default_effort_limit == math.inf):
-        check_nonnegative("default_effort_limit", default_effort_limit, unit="N m or N")
+        check_positive("default_effort_limit", default_effort_limit, unit="N m or N")
+    packages = _check_package_map(package_map)
     if plant.is_finalized():
         raise ValueError("plant must not be finalized to add a robot")
     if parser is None:
@@ -280,40 +354,46 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
     elif parser.plant() is not plant:
         raise ValueError("parser must be a Parser of the given plant (parser.plant() is plant)")
 
-    try:
-        root = ET.fromstring(path.read_text())
-    except ET.ParseError as err:
-        raise ValueError(f"{path} is not valid XML: {err}") from None
-    dropped = []
-    if geometry != "keep":
-        dropped = _edit_geometry(root, file_type, geometry, path.parent.resolve(),
-                                 parser.package_map())
+    root, lines = read_source(path)
+    _check_root(root, file_type, path)
+    check_masses(root, lines, file_type, path)
+    locked = _lock_joints(root, lines, file_type, lock_joints, path) if lock_joints else {}
+    welded = weld_floating_joints(root, lines, file_type, weld_base, path)
+    resolver = PackageResolver(path, parser.package_map(), packages)
+    dropped, rewritten = _edit_geometry(root, file_type, geometry, resolver)
+    merged = merge_duplicate_materials(root, lines, path) if file_type == "urdf" else []
     if scale != 1.0:
         _scale_inertias(root, scale)
-    ET.register_namespace("drake", _DRAKE_NS)
-    if geometry == "keep" and scale == 1.0:
-        instances = parser.AddModels(str(path))
-    else:
-        instances = parser.AddModelsFromString(ET.tostring(root, encoding="unicode"), file_type)
+    _check_constraints(plant, constrained_joints(root, file_type), path)
+    edited = geometry != "keep" or rewritten or locked or welded or merged or scale != 1.0
+    before = plant.num_constraints()
+    instances = parse_models(parser, write_source(root, lines) if edited else None, file_type, path)
     if len(instances) != 1:
         raise ValueError(f"{path} must hold one model, it holds {len(instances)}")
     instance = instances[0]
+    if plant.num_constraints() > before:
+        _check_constraints(plant, [f"{plant.num_constraints() - before} constraint(s) added by Drake"], path)
 
-    welded = None
     base = _root_link(root, file_type) if weld_base else None
     if base is not None:
         body = plant.GetBodyByName(base, instance)
         plant.WeldFrames(plant.world_frame(), body.body_frame())
         welded = base
 
+    movable = [plant.get_joint(i) for i in plant.GetJointIndices(instance)
+               if plant.get_joint(i).num_velocities() > 0]
+    if not movable:
+        how = f" (locked: {sorted(locked)})" if locked else ""
+        raise ValueError(f"robot {plant.GetModelInstanceName(instance)!r} in {path} has no movable joints"
+                         f"{how}: every joint is fixed, so there is nothing to control")
+
     added = []
     if add_actuators:
         limits = _effort_limits(root, file_type)
         actuated = {plant.get_joint_actuator(i).joint().index()
                     for i in plant.GetJointActuatorIndices()}
-        for index in plant.GetJointIndices(instance):
-            joint = plant.get_joint(index)
-            if joint.num_velocities() == 0 or joint.index() in actuated:
+        for joint in movable:
+            if joint.index() in actuated:
                 continue
             if joint.num_velocities() != 1:
                 raise ValueError(
@@ -324,7 +404,7 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
             added.append(name)
     return UserRobot(instance=instance, name=plant.GetModelInstanceName(instance), path=path,
                      added_actuators=tuple(added), dropped_geometry=tuple(dropped),
-                     welded_base=welded)
+                     welded_base=welded, locked_joints=dict(locked))
 
 
 def make_user_plant(path, *, time_step=0.0, geometry="none", **kwargs):
