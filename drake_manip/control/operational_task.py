@@ -37,6 +37,7 @@ from pydrake.math import RigidTransform_, RotationMatrix_
 from pydrake.multibody.plant import MultibodyPlant_
 from pydrake.multibody.tree import JacobianWrtVariable
 
+from ..robots.frame_names import frame_not_found_message
 from .orientation import _offset_rotation_vector_floats, relative_rotation_vector
 
 __all__ = [
@@ -168,7 +169,8 @@ class OperationalTask:
         """The task frame in ``plant``.
 
         Raises:
-            ValueError: The plant has no such frame (the message names it).
+            ValueError: The plant has no such frame (the message names it and lists the
+                plant's frames, the closest matches first).
         """
         try:
             if self.model_instance is not None:
@@ -176,12 +178,10 @@ class OperationalTask:
                     raise ValueError(f"{name}.model_instance {self.model_instance!r} is not in the plant")
                 instance = plant.GetModelInstanceByName(self.model_instance)
                 if not plant.HasFrameNamed(self.frame, instance):
-                    raise ValueError(
-                        f"{name}.frame {self.frame!r} is not a frame of model instance "
-                        f"{self.model_instance!r}")
+                    raise ValueError(frame_not_found_message(plant, f"{name}.frame", self.frame, instance))
                 return plant.GetFrameByName(self.frame, instance)
             if not plant.HasFrameNamed(self.frame):
-                raise ValueError(f"{name}.frame {self.frame!r} is not a frame of the plant")
+                raise ValueError(frame_not_found_message(plant, f"{name}.frame", self.frame))
             return plant.GetFrameByName(self.frame)
         except RuntimeError as err:  # e.g. the name is in several model instances
             raise ValueError(f"{name}.frame {self.frame!r}: {err}") from None

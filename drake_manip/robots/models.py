@@ -50,6 +50,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PrismaticSpring, RevoluteSpring
 
 from .._checks import check_nonnegative, check_positive
+from .frame_names import find_frame
 from .parameters import FlexibleJointParams, Iiwa14Params, ModelParams, PrismaticParams, RPParams, TwoLinkParams
 # The catalogue's constants and the resonance helper stay importable from this module too.
 from .parameters import DEFAULT_EFFORT_LIMIT, IIWA14_JOINTS, PLANES, flexible_joint_resonance  # noqa: F401
@@ -375,10 +376,15 @@ def frame_pose(plant, positions, frame: str = END_EFFECTOR_FRAME):
         positions: Its q [rad or m], of length ``plant.num_positions()``.
         frame: The frame's name (default: the catalogue's ``end_effector``).
 
+    Raises:
+        ValueError: The plant has no frame ``frame`` (the message lists its frames,
+            closest first).
+
     Example:
         >>> model, _ = make_plant("iiwa14")
         >>> X0 = frame_pose(model, [0.1, 0.6, -0.1, -1.3, 0.2, 0.9, 0.3])
     """
+    frame_F = find_frame(plant, frame, name="frame_pose.frame")
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, positions)
-    return plant.GetFrameByName(frame).CalcPoseInWorld(context)
+    return frame_F.CalcPoseInWorld(context)

@@ -254,7 +254,8 @@ def parse_models(parser, text: str | None, file_type: str, path: Path) -> list:
             return parser.AddModels(str(path))
         return parser.AddModelsFromString(text, file_type)
     except RuntimeError as err:
-        raise ValueError(_LITERAL.sub(str(path), str(err))) from None
+        message = _LITERAL.sub(str(path), str(err))
+        raise ValueError(message if str(path) in message else f"{path}: {message}") from None
     finally:
         logger.removeFilter(capture)
         for record in capture.records:
@@ -327,5 +328,5 @@ def check_masses(root, lines, file_type: str, path) -> None:
             raise ValueError(f"{cite(path, lines, mass)}: link {link.get('name')!r} has mass {text!r}; "
                              "a mass must be a number >= 0 (kg)") from None
         if not (value >= 0.0 and value != float("inf")):
-            raise ValueError(f"{cite(path, lines, mass)}: link {link.get('name')!r} in {path} has mass "
+            raise ValueError(f"{cite(path, lines, mass)}: link {link.get('name')!r} has mass "
                              f"{value!r}; a mass must be finite and >= 0 (kg)")

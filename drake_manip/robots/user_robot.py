@@ -51,6 +51,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, DiscreteContact
 
 from .._checks import ArgumentTypeError, check_choice, check_nonnegative, check_positive
 from .frame_names import find_frame
+from .geometry_edits import COLLISION_MESH_EXTENSIONS, GEOMETRY_MODES, VISUAL_MESH_EXTENSIONS, edit_geometry
 from .joint_locking import constrained_joints, weld_floating_joints
 from .joint_locking import lock_joints as _lock_joints
 from .urdf_sources import (PackageResolver, UserRobotWarning, check_masses, local_name,
@@ -66,15 +67,6 @@ __all__ = [
     "add_user_robot_to_builder",
     "make_user_plant",
 ]
-
-GEOMETRY_MODES = ("readable", "none", "keep")
-"""``readable``: drop what Drake cannot read; ``none``: drop all geometry; ``keep``: keep all geometry."""
-
-COLLISION_MESH_EXTENSIONS = (".obj", ".vtk", ".gltf")
-"""Mesh files Drake's proximity geometry accepts."""
-
-VISUAL_MESH_EXTENSIONS = (".obj", ".gltf", ".dae")
-"""Mesh files Drake's Meshcat draws."""
 
 _SAP_APPROXIMATIONS = (DiscreteContactApproximation.kSap, DiscreteContactApproximation.kSimilar,
                        DiscreteContactApproximation.kLagged)
@@ -151,73 +143,6 @@ def _check_package_map(package_map) -> dict:
         if not isinstance(folder, (str, os.PathLike)) or not Path(folder).is_dir():
             raise ValueError(f"package_map[{name!r}] must be an existing folder, got {folder!r}")
     return dict(package_map)
-
-
-def _mesh_elements(geometry_owner, file_type):
-    """(element, uri, set_uri) of the mesh inside a <visual>/<collision>, or None."""
-    for element in geometry_owner.iter():
-        if local_name(element.tag) != "mesh":
-            continue
-        if file_type == "urdf":
-            uri = element.get("filename")
-            if uri is not None:
-                return element, uri, lambda value, e=element: e.set("filename", value)
-        else:
-            for child in element:
-                if local_name(child.tag) == "uri" and child.text:
-                    return element, child.text.strip(), lambda value, c=child: setattr(c, "text", value)
-    return None
-
-
-def _edit_geometry(root, file_type, mode, resolver):
-    """Drops unreadable (or all) visual/collision elements and makes mesh URIs absolute.
-
-    Returns the dropped descriptions and whether a URI was rewritten.
-    """
-    dropped = []
-    rewritten = False
-    for link in root.iter():
-        if local_name(link.tag) != "link":
-            continue
-        for element in list(link):
-            role = local_name(element.tag)
-            if role not in ("visual", "collision"):
-                continue
-            label = f"{link.get('name')}/{role}" + (f" {element.get('name')!r}" if element.get("name") else "")
-            if mode == "none":
-                link.remove(element)
-                dropped.append(f"{label}: dynamics-only load")
-                continue
-            mesh = _mesh_elements(element, file_type)
-            if mesh is None:
-                continue  # a primitive shape
-            _, uri, set_uri = mesh
-            path, reason = resolver.resolve(uri)
-            allowed = COLLISION_MESH_EXTENSIONS if role == "collision" else VISUAL_MESH_EXTENSIONS
-            if mode == "keep":
-                if path is not None:
-                    set_uri("file://" + path)
-                    rewritten = rewritten or "://" in uri and not uri.startswith("file://")
-            elif path is None:
-                link.remove(element)
-                dropped.append(f"{label}: {uri} ({reason})")
-            elif Path(path).suffix.lower() not in allowed:
-                link.remove(element)
-                dropped.append(f"{label}: {uri} (Drake reads {', '.join(allowed)} for {role} meshes)")
-            else:
-                set_uri("file://" + path)
-    if file_type == "urdf" and mode != "none":
-        for material in root.iter("material"):
-            for texture in [t for t in material if t.tag == "texture" and t.get("filename")]:
-                path, reason = resolver.resolve(texture.get("filename"))
-                if path is not None:
-                    texture.set("filename", "file://" + path)
-                    rewritten = True
-                elif mode != "keep":
-                    material.remove(texture)
-                    dropped.append(f"material {material.get('name')!r} texture: "
-                                   f"{texture.get('filename')} ({reason})")
-    return dropped, rewritten
 
 
 def _scale_inertias(root, scale):
@@ -360,7 +285,7 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
     locked = _lock_joints(root, lines, file_type, lock_joints, path) if lock_joints else {}
     welded = weld_floating_joints(root, lines, file_type, weld_base, path)
     resolver = PackageResolver(path, parser.package_map(), packages)
-    dropped, rewritten = _edit_geometry(root, file_type, geometry, resolver)
+    dropped, rewritten = edit_geometry(root, file_type, geometry, resolver)
     merged = merge_duplicate_materials(root, lines, path) if file_type == "urdf" else []
     if scale != 1.0:
         _scale_inertias(root, scale)
