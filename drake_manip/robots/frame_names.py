@@ -8,14 +8,14 @@ message lists the frames that are there, the closest matches first
 Example::
 
     frame = find_frame(plant, "tool0", name="task.frame")
-    # ValueError: task.frame 'tool' is not a frame of the plant; closest: 'tool0', ...
+    # ValueError: task.frame 'tool' is not a frame of the plant; its frames, closest first: 'tool0', ...
 """
 
 from __future__ import annotations
 
 import difflib
 
-from pydrake.multibody.tree import FrameIndex
+from pydrake.multibody.tree import FrameIndex, JointIndex
 
 __all__ = ["find_frame", "frame_names", "frame_not_found_message"]
 
@@ -23,7 +23,10 @@ _SHOWN = 12
 
 
 def frame_names(plant, instance=None) -> list[str]:
-    """The names of the frames of ``plant`` (of model instance ``instance`` if given), sorted.
+    """The names of the frames of ``plant`` (of model instance ``instance`` if given).
+
+    The body frames and the file's own frames come first, then those Drake makes
+    for joints and model instances, each group in alphabetical order.
 
     Args:
         plant: A MultibodyPlant.
@@ -33,7 +36,14 @@ def frame_names(plant, instance=None) -> list[str]:
         indices = [FrameIndex(i) for i in range(plant.num_frames())]
     else:
         indices = plant.GetFrameIndices(instance)
-    return sorted({plant.get_frame(i).name() for i in indices})
+    joint_frames = set()
+    for j in range(plant.num_joints()):
+        joint = plant.get_joint(JointIndex(j))
+        joint_frames |= {joint.frame_on_parent().index(), joint.frame_on_child().index()}
+    frames = [plant.get_frame(i) for i in indices]
+    implicit = {f.name() for f in frames if not f.is_body_frame()
+                and (f.index() in joint_frames or f.name().startswith("__model__"))}
+    return sorted({f.name() for f in frames} - implicit) + sorted(implicit)
 
 
 def frame_not_found_message(plant, name: str, frame, instance=None, *, where: str | None = None) -> str:
@@ -48,8 +58,8 @@ def frame_not_found_message(plant, name: str, frame, instance=None, *, where: st
             ``"a frame of model instance '<name>'"``).
 
     Returns:
-        ``"<name> '<frame>' is not a frame of <where>; closest: ...; its frames are ..."``,
-        the closest matches first.
+        ``"<name> '<frame>' is not a frame of the plant; its frames, closest first: ..."``
+        (the closest matches, then the order of :func:`frame_names`; at most 12 shown).
     """
     names = frame_names(plant, instance)
     if where is None:
@@ -59,8 +69,8 @@ def frame_not_found_message(plant, name: str, frame, instance=None, *, where: st
     ordered = close + [n for n in names if n not in close]
     shown = ", ".join(repr(n) for n in ordered[:_SHOWN])
     more = f" and {len(ordered) - _SHOWN} more" if len(ordered) > _SHOWN else ""
-    closest = f"; closest: {', '.join(repr(n) for n in close)}" if close else ""
-    return f"{name} {frame!r} is not {where}{closest}; its frames are {shown}{more}"
+    listed = "its frames, closest first:" if close else "its frames are"
+    return f"{name} {frame!r} is not {where}; {listed} {shown}{more}"
 
 
 def find_frame(plant, frame: str, *, name: str = "frame", instance=None, where: str | None = None):
