@@ -321,3 +321,30 @@ def test_files_that_are_not_urdf_or_sdf_are_named(tmp_path):
     binary.write_bytes(b"\x00\x01solid binary stl")
     with pytest.raises(ValueError, match=rf"{binary} is not a valid XML file"):
         make_user_plant(binary)
+
+
+def test_a_closed_chain_is_refused_on_a_continuous_plant_and_holds_on_a_discrete_one():
+    path = CASES / "four_bar.urdf"
+    with pytest.raises(ValueError, match=r"couples joints \(a closed chain \(drake:ball_constraint between links "
+                                         r"'coupler', 'rocker'\)\), and a continuous plant .* Use a discrete plant"):
+        make_user_plant(path)
+    plant = MultibodyPlant(1e-3)
+    add_user_robot(plant, path)
+    plant.Finalize()
+    assert plant.num_constraints() == 1 and plant.num_positions() == 3
+    context = plant.CreateDefaultContext()
+    tau = np.zeros(3)
+    tau[plant.GetJointActuatorByName("crank_joint_actuator").input_start()] = 1.0
+    plant.get_actuation_input_port().FixValue(context, tau)
+    Simulator(plant, context).AdvanceTo(0.3)
+    coupler_end = plant.GetFrameByName("coupler").CalcPoseInWorld(context).multiply([1.0, 0.0, 0.0])
+    rocker_end = plant.GetFrameByName("rocker").CalcPoseInWorld(context).multiply([1.0, 0.0, 0.0])
+    crank = plant.GetJointByName("crank_joint").get_angle(context)
+    # A parallelogram: the rocker turns with the crank, the coupler translates (its centre on a
+    # 1 m circle), so the inertia about the crank is 2 (I_c + m (l/2)^2) + m l^2 and, from rest,
+    # theta = tau t^2 / (2 I) (the discrete steps add (n + 1) / n).
+    inertia = 2 * (0.08 + 1.0 * 0.5 ** 2) + 1.0 * 1.0 ** 2
+    assert crank == pytest.approx(1.0 * 0.3 ** 2 / (2 * inertia) * 301 / 300, rel=0.02)
+    np.testing.assert_allclose(coupler_end, rocker_end, atol=1e-3)
+    assert plant.GetJointByName("rocker_joint").get_angle(context) == pytest.approx(crank, abs=1e-3)
+    assert plant.GetJointByName("coupler_joint").get_angle(context) == pytest.approx(-crank, abs=1e-3)

@@ -229,7 +229,7 @@ def weld_floating_joints(root, lines, file_type: str, weld_base: bool, path) -> 
 
 
 def constrained_joints(root, file_type: str) -> list[str]:
-    """The couplings a file asks for, one description each (mimic joints, drake constraints).
+    """The couplings a file asks for, one description each (mimic joints, closed chains).
 
     Args:
         root: The file's (edited) XML tree.
@@ -242,6 +242,7 @@ def constrained_joints(root, file_type: str) -> list[str]:
             found.append(f"{name!r} mimics {mimic.get('joint')!r}")
     for element in root.iter():
         if element.tag.startswith("drake:") and element.tag.endswith("_constraint"):
-            bodies = [e.text.strip() for e in element if e.text and e.text.strip()]
-            found.append(f"{element.tag} between {bodies}")
+            bodies = [e.get("name") or (e.text or "").strip() for e in element
+                      if "_body_" in local_name(e.tag)]
+            found.append(f"a closed chain ({element.tag} between links {', '.join(map(repr, bodies))})")
     return found

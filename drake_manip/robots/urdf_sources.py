@@ -259,7 +259,7 @@ def parse_models(parser, text: str | None, file_type: str, path: Path) -> list:
     finally:
         logger.removeFilter(capture)
         for record in capture.records:
-            warnings.warn(_LITERAL.sub(str(path), record.getMessage()), UserRobotWarning, stacklevel=4)
+            warnings.warn(_LITERAL.sub(str(path), record.getMessage()), UserRobotWarning, stacklevel=3)
 
 
 def _material_signature(material):

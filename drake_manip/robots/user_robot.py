@@ -219,11 +219,12 @@ def _check_constraints(plant, couplings, path):
     else:
         return
     leaders = [c.split(" mimics ")[1].strip("'") for c in couplings if " mimics " in c]
-    example = ", ".join(f"{name!r}: 0.0" for name in dict.fromkeys(leaders)) or "'<joint>': 0.0"
-    raise ValueError(
-        f"{path} couples joints ({'; '.join(couplings)}), and {reason}. Either lock the joints "
-        f"(lock_joints={{{example}}}) or use a discrete plant (time_step > 0, e.g. 1e-3, whose "
-        "default contact approximation kLagged supports them)")
+    example = ", ".join(f"{name!r}: 0.0" for name in dict.fromkeys(leaders))
+    discrete = ("a discrete plant (time_step > 0, e.g. 1e-3, whose default contact approximation "
+                "kLagged supports them)")
+    remedies = (f"Either lock the joints (lock_joints={{{example}}}) or use {discrete}" if leaders
+                else f"Use {discrete}")
+    raise ValueError(f"{path} couples joints ({'; '.join(couplings)}), and {reason}. {remedies}")
 
 
 def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuators=True,
