@@ -348,3 +348,25 @@ def test_a_closed_chain_is_refused_on_a_continuous_plant_and_holds_on_a_discrete
     np.testing.assert_allclose(coupler_end, rocker_end, atol=1e-3)
     assert plant.GetJointByName("rocker_joint").get_angle(context) == pytest.approx(crank, abs=1e-3)
     assert plant.GetJointByName("coupler_joint").get_angle(context) == pytest.approx(-crank, abs=1e-3)
+
+
+def test_wrong_plants_builders_parsers_flags_and_periods_are_named():
+    arm = CASES / "floating_joint.urdf"
+    with pytest.raises(TypeError, match="builder must be a DiagramBuilder, got None"):
+        add_user_robot_to_builder(None, arm)
+    with pytest.raises(TypeError, match="plant must be a MultibodyPlant, got None"):
+        add_user_robot(None, arm)
+    with pytest.raises(TypeError, match="parser must be a Parser of the given plant, got 1"):
+        add_user_robot(MultibodyPlant(0.0), arm, parser=1)
+    with pytest.raises(TypeError, match="parser is not accepted"):
+        make_user_plant(arm, parser=Parser(MultibodyPlant(0.0)))
+    with pytest.raises(TypeError, match="weld_base must be True or False, got 'yes'"):
+        make_user_plant(arm, weld_base="yes")
+    with pytest.raises(ValueError, match="make_user_plant.time_step must be at least 1e-06 s, got 1e-300"):
+        make_user_plant(arm, time_step=1e-300)
+    builder = DiagramBuilder()
+    with pytest.raises(ValueError, match="package_xml must name existing package.xml files, got 'missing.xml'"):
+        add_user_robot_to_builder(builder, arm, package_xml="missing.xml")
+    with pytest.raises(ValueError, match="path must be an existing URDF or SDF file"):
+        add_user_robot_to_builder(builder, CASES / "missing.urdf")
+    assert builder.GetSystems() == []  # refused before the builder got a plant

@@ -46,10 +46,13 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, DiscreteContactApproximation, MultibodyPlant
+from pydrake.systems.framework import DiagramBuilder
 
-from .._checks import ArgumentTypeError, check_choice, check_nonnegative, check_positive
+from .._checks import ArgumentTypeError, check_choice, check_nonnegative, check_period, check_positive
 from .frame_names import find_frame
 from .geometry_edits import COLLISION_MESH_EXTENSIONS, GEOMETRY_MODES, VISUAL_MESH_EXTENSIONS, edit_geometry
 from .joint_locking import constrained_joints, weld_floating_joints
@@ -106,6 +109,18 @@ class UserRobot:
             ValueError: No such frame; the message lists the model's frames.
         """
         return find_frame(plant, name, instance=self.instance, where=f"in robot {self.name!r}")
+
+
+def _check_time_step(time_step, owner) -> float:
+    """0 (a continuous plant) or a discrete step of at least MIN_PERIOD."""
+    dt = check_nonnegative("time_step", time_step, unit="s", owner=owner)
+    return 0.0 if dt == 0.0 else check_period("time_step", dt, owner=owner)
+
+
+def _check_flag(name, value) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise ArgumentTypeError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
 
 
 def _check_path(path) -> Path:
@@ -259,16 +274,20 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
         A :class:`UserRobot`.
 
     Raises:
-        TypeError: ``path`` is not a path.
+        TypeError: ``plant``, ``path`` or ``parser`` of the wrong type, or a flag that is not a bool.
         ValueError: A missing file, a wrong suffix, root element or geometry mode, a
             finalized plant, a negative mass, an unknown or out-of-range locked joint,
             joint couplings (``<mimic>``) on a plant that cannot simulate them, a floating
             joint between two links, a robot without movable joints, or one that
             cannot be fully actuated (a joint with several degrees of freedom).
     """
+    if not isinstance(plant, MultibodyPlant):
+        raise ArgumentTypeError(f"plant must be a MultibodyPlant, got {plant!r}")
     path = _check_path(path)
     file_type = _file_type(path)
     check_choice("geometry", geometry, GEOMETRY_MODES)
+    add_actuators = _check_flag("add_actuators", add_actuators)
+    weld_base = _check_flag("weld_base", weld_base)
     scale = check_positive("mass_scale", mass_scale)
     if not (default_effort_limit == math.inf):
         check_positive("default_effort_limit", default_effort_limit, unit="N m or N")
@@ -277,13 +296,15 @@ def add_user_robot(plant, path, *, parser=None, geometry="readable", add_actuato
         raise ValueError("plant must not be finalized to add a robot")
     if parser is None:
         parser = Parser(plant)
+    elif not isinstance(parser, Parser):
+        raise ArgumentTypeError(f"parser must be a Parser of the given plant, got {parser!r}")
     elif parser.plant() is not plant:
         raise ValueError("parser must be a Parser of the given plant (parser.plant() is plant)")
 
     root, lines = read_source(path)
     _check_root(root, file_type, path)
     check_masses(root, lines, file_type, path)
-    locked = _lock_joints(root, lines, file_type, lock_joints, path) if lock_joints else {}
+    locked = _lock_joints(root, lines, file_type, lock_joints, path) if lock_joints is not None else {}
     welded = weld_floating_joints(root, lines, file_type, weld_base, path)
     resolver = PackageResolver(path, parser.package_map(), packages)
     dropped, rewritten = edit_geometry(root, file_type, geometry, resolver)
@@ -345,7 +366,11 @@ def make_user_plant(path, *, time_step=0.0, geometry="none", **kwargs):
     Returns:
         ``(plant, robot)``.
     """
-    dt = check_nonnegative("time_step", time_step, unit="s")
+    if "parser" in kwargs:
+        raise ArgumentTypeError("make_user_plant makes its own plant and parser; parser is not accepted "
+                                "(use add_user_robot with a plant of your own)")
+    dt = _check_time_step(time_step, "make_user_plant")
+    _file_type(_check_path(path))
     plant = MultibodyPlant(time_step=dt)
     robot = add_user_robot(plant, path, geometry=geometry, **kwargs)
     plant.Finalize()
@@ -361,13 +386,21 @@ def add_user_robot_to_builder(builder, path, *, time_step=0.0, geometry="readabl
         path: The .urdf or .sdf file.
         time_step: 0 for a continuous plant, else the discrete step [s].
         geometry: As :func:`add_user_robot` (default ``"readable"``).
-        package_xml: package.xml files to register, so ``package://`` URIs resolve.
+        package_xml: package.xml files (or one) to register, so ``package://`` URIs resolve.
         **kwargs: Other arguments of :func:`add_user_robot`.
 
     Returns:
         ``(plant, scene_graph, robot)``.
     """
-    dt = check_nonnegative("time_step", time_step, unit="s")
+    if not isinstance(builder, DiagramBuilder):
+        raise ArgumentTypeError(f"builder must be a DiagramBuilder, got {builder!r}")
+    dt = _check_time_step(time_step, "add_user_robot_to_builder")
+    _file_type(_check_path(path))
+    if isinstance(package_xml, (str, os.PathLike)):
+        package_xml = (package_xml,)
+    for xml in package_xml:
+        if not isinstance(xml, (str, os.PathLike)) or not Path(xml).is_file():
+            raise ValueError(f"package_xml must name existing package.xml files, got {xml!r}")
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=dt)
     parser = Parser(plant)
     for xml in package_xml:
