@@ -370,3 +370,35 @@ def test_wrong_plants_builders_parsers_flags_and_periods_are_named():
     with pytest.raises(ValueError, match="path must be an existing URDF or SDF file"):
         add_user_robot_to_builder(builder, CASES / "missing.urdf")
     assert builder.GetSystems() == []  # refused before the builder got a plant
+
+
+def test_material_textures_resolve_in_the_package_folder_or_are_dropped(tmp_path):
+    text = (CASES / "floating_joint.urdf").read_text()
+    text = text.replace('<robot name="floating_arm">', '<robot name="floating_arm">\n  <material name="skin">'
+                        '<texture filename="package://vendor_skins/textures/skin.png"/></material>')
+    text = text.replace('<link name="base_link">', '<link name="base_link"><visual><geometry><box size="0.1 0.1 0.1"/>'
+                        '</geometry><material name="skin"/></visual>')
+    loose = tmp_path / "loose.urdf"
+    loose.write_text(text)
+    plant, robot = make_user_plant(loose, geometry="readable")
+    assert robot.dropped_geometry == ("material 'skin' texture: package://vendor_skins/textures/skin.png "
+                                      "(unknown package 'vendor_skins'); drawn white",)
+    plant, robot = make_user_plant(loose)  # dynamics only: the materials go with the visuals
+    assert robot.dropped_geometry == ("base_link/visual: dynamics-only load",)
+    package = tmp_path / "skins_package"
+    (package / "textures").mkdir(parents=True)
+    (package / "urdf").mkdir()
+    (package / "package.xml").write_text("<package format='2'><name>skins</name></package>")
+    (package / "textures" / "skin.png").write_bytes(b"")
+    (package / "urdf" / "arm.urdf").write_text(text)
+    builder = DiagramBuilder()
+    with warnings.catch_warnings():  # SceneGraph: illustration does not draw diffuse maps (once per process)
+        warnings.filterwarnings("ignore", "Explicitly defined values for the .'phong', 'diffuse_map'.",
+                                UserRobotWarning)
+        plant, scene_graph, robot = add_user_robot_to_builder(builder, package / "urdf" / "arm.urdf")
+    assert robot.dropped_geometry == ()
+    inspector = scene_graph.model_inspector()
+    (visual,) = inspector.GetGeometries(plant.GetBodyFrameIdOrThrow(plant.GetBodyByName("base_link").index()),
+                                        Role.kIllustration)
+    diffuse_map = inspector.GetIllustrationProperties(visual).GetProperty("phong", "diffuse_map")
+    assert Path(diffuse_map) == (package / "textures" / "skin.png").resolve()

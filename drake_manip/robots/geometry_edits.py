@@ -5,7 +5,9 @@
 (:data:`COLLISION_MESH_EXTENSIONS`, :data:`VISUAL_MESH_EXTENSIONS`) and can find,
 with their URIs made absolute ``file://`` paths; ``"none"`` drops every visual
 and collision (a dynamics-only load); ``"keep"`` keeps everything, with the URIs
-that resolve made absolute. A URDF material's texture is resolved the same way.
+that resolve made absolute. A URDF material's texture is resolved the same way
+(one that cannot be found is dropped, the material drawn in its colour, or
+white); a dynamics-only load drops the file's materials with its visuals.
 
 Example::
 
@@ -14,6 +16,7 @@ Example::
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from .urdf_sources import local_name
@@ -91,7 +94,9 @@ def edit_geometry(root, file_type: str, mode: str, resolver):
                 dropped.append(f"{label}: {uri} (Drake reads {', '.join(allowed)} for {role} meshes)")
             else:
                 set_uri("file://" + path)
-    if file_type == "urdf" and mode != "none":
+    if file_type == "urdf":
+        for material in [m for m in root if m.tag == "material"] if mode == "none" else []:
+            root.remove(material)  # no visual is left to use it
         for material in root.iter("material"):
             for texture in [t for t in material if t.tag == "texture" and t.get("filename")]:
                 path, reason = resolver.resolve(texture.get("filename"))
@@ -100,6 +105,9 @@ def edit_geometry(root, file_type: str, mode: str, resolver):
                     rewritten = True
                 elif mode != "keep":
                     material.remove(texture)
-                    dropped.append(f"material {material.get('name')!r} texture: "
-                                   f"{texture.get('filename')} ({reason})")
+                    plain = material.find("color") is None
+                    if plain:
+                        ET.SubElement(material, "color", rgba="1 1 1 1")
+                    dropped.append(f"material {material.get('name')!r} texture: {texture.get('filename')} "
+                                   f"({reason})" + ("; drawn white" if plain else ""))
     return dropped, rewritten
