@@ -19,3 +19,8 @@ from .scenes import (ContactParams, CooperativeScene, WallScene, add_arm, add_to
 from .user_robot import (COLLISION_MESH_EXTENSIONS, GEOMETRY_MODES, UserRobot, VISUAL_MESH_EXTENSIONS, add_user_robot, add_user_robot_to_builder, make_user_plant)
 
 __all__ = ['COLLISION_MESH_EXTENSIONS', 'Constant', 'ContactForceSensor', 'ContactForceSensor_', 'ContactParams', 'CooperativeScene', 'DEFAULT_EFFORT_LIMIT', 'DisturbanceSource', 'DisturbanceSource_', 'END_EFFECTOR_FRAME', 'FlexibleJointParams', 'FrictionModel', 'GEOMETRY_MODES', 'GearReduction', 'GearReduction_', 'IIWA14_JOINTS', 'Iiwa14Params', 'JointFriction', 'JointFriction_', 'LoadedModel', 'MODELS_DIR', 'ModelParams', 'Noise', 'PACKAGE_NAME', 'PLANES', 'PrismaticParams', 'RPParams', 'Sinusoid', 'Step', 'TwoLinkParams', 'UserRobot', 'VISUAL_MESH_EXTENSIONS', 'WallScene', 'WristForceSensor', 'WristForceSensor_', 'actuation_pseudoinverse', 'actuator_gear_ratios', 'actuator_rotor_inertias', 'add_arm', 'add_model', 'add_model_to_builder', 'add_tool', 'add_user_robot', 'add_user_robot_to_builder', 'add_wall', 'check_control_model', 'default_params', 'flexible_joint_resonance', 'frame_pose', 'make_arm_control_model', 'make_control_model', 'make_cooperative_scene', 'make_plant', 'make_user_plant', 'make_wall_scene', 'model_names', 'model_path', 'model_urdf', 'reflected_inertias', 'scale_inertias_in_urdf']
+
+from .frame_names import (find_frame, frame_names, frame_not_found_message)
+from .urdf_sources import (PackageResolver, UserRobotWarning)
+
+__all__ += ['PackageResolver', 'UserRobotWarning', 'find_frame', 'frame_names', 'frame_not_found_message']
