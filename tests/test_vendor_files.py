@@ -317,6 +317,11 @@ def test_files_that_are_not_urdf_or_sdf_are_named(tmp_path):
     with pytest.raises(ValueError, match=rf"path '{wrong_root}' is not a URDF file: its root element is "
                                          r"<sdf>, not <robot>"):
         make_user_plant(wrong_root)
+    macro = tmp_path / "panda.urdf.xacro"
+    macro.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="panda"/>')
+    with pytest.raises(ValueError, match=r"got the xacro macro file .*: expand it first \(xacro panda.urdf.xacro "
+                                         r"> panda.urdf\)"):
+        make_user_plant(macro)
     binary = tmp_path / "mesh.sdf"
     binary.write_bytes(b"\x00\x01solid binary stl")
     with pytest.raises(ValueError, match=rf"{binary} is not a valid XML file"):

@@ -135,6 +135,9 @@ def _check_path(path) -> Path:
 
 def _file_type(path: Path) -> str:
     suffix = path.suffix.lower()
+    if suffix == ".xacro":
+        raise ValueError(f"path must be a .urdf or .sdf file, got the xacro macro file {str(path)!r}: "
+                         f"expand it first (xacro {path.name} > {path.stem.removesuffix('.urdf')}.urdf)")
     if suffix not in (".urdf", ".sdf"):
         raise ValueError(f"path must be a .urdf or .sdf file, got {str(path)!r}")
     return suffix[1:]
