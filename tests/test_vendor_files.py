@@ -407,3 +407,13 @@ def test_material_textures_resolve_in_the_package_folder_or_are_dropped(tmp_path
                                         Role.kIllustration)
     diffuse_map = inspector.GetIllustrationProperties(visual).GetProperty("phong", "diffuse_map")
     assert Path(diffuse_map) == (package / "textures" / "skin.png").resolve()
+
+
+def test_sdformats_messages_cite_the_users_sdf_and_line(tmp_path):
+    text = (DATA / "vendor_arm" / "sdf" / "two_link.sdf").read_text()
+    path = tmp_path / "two_link_extra.sdf"
+    path.write_text(text.replace('<link name="link1">', '<link name="link1"><vendor_extension/>'))
+    line = _line_of(path, "<vendor_extension/>")
+    with pytest.raises(ValueError, match=rf"^{path}:{line}: error: .*XML Element\[vendor_extension\], child of "
+                                         r"element\[link\], not defined in SDF"):
+        make_user_plant(path, geometry="readable")  # its model:// meshes are dropped: an edited text

@@ -15,7 +15,7 @@
 - :func:`parse_models` hands the text to Drake's parser and turns Drake's
   warnings (its ``drake`` logger) into Python warnings and its errors into a
   ``ValueError``, both citing ``<user file>:<line>`` instead of
-  ``<literal-string>.urdf``.
+  ``<literal-string>.urdf`` (or sdformat's ``<data-string>``).
 
 Example::
 
@@ -215,7 +215,7 @@ class PackageResolver:
         return (str(path), "") if path.is_file() else (None, f"no file {path}")
 
 
-_LITERAL = re.compile(r"<literal-string>\.(urdf|sdf)")
+_LITERAL = re.compile(r"<literal-string>\.(urdf|sdf)|<data-string>")
 
 
 class _Capture(logging.Filter):
@@ -234,8 +234,8 @@ def parse_models(parser, text: str | None, file_type: str, path: Path) -> list:
     """Drake's ``AddModels`` of ``text`` (or of ``path`` itself when ``text`` is None).
 
     Drake's warnings are re-issued as :class:`UserRobotWarning` and its errors as
-    ``ValueError``, with ``<literal-string>.urdf`` replaced by ``path`` (the text keeps
-    the file's line numbers, see :func:`write_source`).
+    ``ValueError``, with ``<literal-string>.urdf`` (``<data-string>`` for SDF) replaced
+    by ``path`` (the text keeps the file's line numbers, see :func:`write_source`).
 
     Args:
         parser: A Drake Parser.
