@@ -219,13 +219,15 @@ _LITERAL = re.compile(r"<literal-string>\.(urdf|sdf)|<data-string>")
 
 
 class _Capture(logging.Filter):
-    """Holds back the ``drake`` logger's records while a file is parsed."""
+    """Holds back the ``drake`` logger's warnings and errors while a file is parsed."""
 
     def __init__(self):
         super().__init__()
         self.records = []
 
     def filter(self, record):
+        if record.levelno < logging.WARNING:
+            return True
         self.records.append(record)
         return False
 
