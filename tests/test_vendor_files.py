@@ -417,3 +417,14 @@ def test_sdformats_messages_cite_the_users_sdf_and_line(tmp_path):
     with pytest.raises(ValueError, match=rf"^{path}:{line}: error: .*XML Element\[vendor_extension\], child of "
                                          r"element\[link\], not defined in SDF"):
         make_user_plant(path, geometry="readable")  # its model:// meshes are dropped: an edited text
+
+
+def test_an_sdf_joint_locks_at_zero_only():
+    sdf = DATA / "vendor_arm" / "sdf" / "two_link.sdf"
+    plant, robot = make_user_plant(sdf, lock_joints={"elbow": 0.0})
+    assert plant.num_positions() == 1 and robot.locked_joints == {"elbow": 0.0}
+    context = plant.CreateDefaultContext()
+    # Point masses m1 = 2 kg at 1 m and m2 = 1 kg at 2 m on one rigid link: I = m1 l1^2 + m2 (l1 + l2)^2.
+    np.testing.assert_allclose(plant.CalcMassMatrix(context), [[2.0 * 1.0 + 1.0 * 2.0 ** 2]], atol=1e-5)
+    with pytest.raises(ValueError, match=r"lock_joints\['elbow'\] must be 0 for an SDF file .*got 0.3"):
+        make_user_plant(sdf, lock_joints={"elbow": 0.3})
