@@ -362,12 +362,21 @@ def make_user_plant(path, *, time_step=0.0, geometry="none", **kwargs):
 
     Args:
         path: The .urdf or .sdf file.
-        time_step: 0 for a continuous plant, else the discrete step [s].
+        time_step: 0 for a continuous plant, else the discrete step (at least 1 us) [s].
         geometry: As :func:`add_user_robot` (default ``"none"``: dynamics only).
-        **kwargs: ``parser`` is not accepted; other arguments of :func:`add_user_robot`.
+        **kwargs: ``parser`` is not accepted; other arguments of :func:`add_user_robot`
+            (``lock_joints``, ``package_map``, ``mass_scale``, ...).
 
     Returns:
         ``(plant, robot)``.
+
+    Raises:
+        TypeError, ValueError: As :func:`add_user_robot`; a time step below 1 us.
+
+    Example::
+
+        hand_locked, panda = make_user_plant("panda.urdf", lock_joints={"panda_finger_joint1": 0.0})
+        with_fingers, _ = make_user_plant("panda.urdf", time_step=1e-3)  # mimic: a coupler constraint
     """
     if "parser" in kwargs:
         raise ArgumentTypeError("make_user_plant makes its own plant and parser; parser is not accepted "
@@ -387,7 +396,7 @@ def add_user_robot_to_builder(builder, path, *, time_step=0.0, geometry="readabl
     Args:
         builder: A DiagramBuilder.
         path: The .urdf or .sdf file.
-        time_step: 0 for a continuous plant, else the discrete step [s].
+        time_step: 0 for a continuous plant, else the discrete step (at least 1 us) [s].
         geometry: As :func:`add_user_robot` (default ``"readable"``).
         package_xml: package.xml files (or one) to register, so ``package://`` URIs resolve.
         **kwargs: Other arguments of :func:`add_user_robot`.
