@@ -60,6 +60,7 @@ _HOMES = {
     "Noise": "robots", "Sinusoid": "robots", "Step": "robots", "WristForceSensor": "robots",
     "add_model_to_builder": "robots", "add_user_robot": "robots", "make_control_model": "robots",
     "make_plant": "robots", "make_user_plant": "robots", "match_discrete_plant": "robots",
+    "UserRobotWarning": "robots",
 }
 
 
@@ -147,6 +148,7 @@ __all__ = [
     "make_plant",
     "make_user_plant",
     "match_discrete_plant",
+    "UserRobotWarning",
     "max_admissible_omega",
     "physical_gains",
     "plant_beta",
