@@ -160,14 +160,18 @@ def check_gain_limits(
         GainLimitError: In mode ``"raise"``, if omega exceeds a limit. The message names every
             violated limit, e.g. ``omega = 8 rad/s exceeds omega_sampling/5 = 5 rad/s
             (sampling_period = 0.04 s)``, and the largest admissible omega.
-        ValueError: If ``omega`` or a limit is outside its domain, no limit is given, or ``mode``
+        ValueError: If ``omega`` is empty, ``omega`` or a limit is outside its domain, no limit is
+            given, or ``mode``
             is not ``"raise"`` or ``"warn"``.
     """
     if mode not in ("raise", "warn"):
         raise ValueError(f"mode must be 'raise' or 'warn', got {mode!r}")
     w_arr = check_array("omega", omega, "positive", unit="rad/s")
+    if w_arr.size == 0:
+        raise ValueError(f"omega must be a frequency or one per joint (rad/s), got {omega!r}: "
+                         "an empty list has no frequency to check")
     rows = _limits(resonant_frequency, delay, sampling_period)
-    w = float(np.max(w_arr)) if w_arr.size else 0.0
+    w = float(np.max(w_arr))
     what = "omega" if w_arr.ndim == 0 else "max(omega)"
     limits = [
         GainLimit(name=n, label=lab, value=v, frequency=f, divisor=d, omega_max=f / d, satisfied=w <= f / d)

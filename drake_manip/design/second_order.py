@@ -175,7 +175,7 @@ class SecondOrderResponse:
         elif self.kind == "critically damped":
             y = (y0 + (v0_ + wn * y0) * tt) * np.exp(-wn * tt)
         else:  # overdamped
-            mu = wn * math.sqrt(self.zeta**2 - 1.0)
+            mu = wn * _sqrt_zeta2_minus_1(self.zeta)
             s1 = self.poles[0].real
             one_minus_e = -np.expm1(-2.0 * mu * tt)  # 1 - E, accurate for small mu t
             y = np.exp(s1 * tt) * (
@@ -217,7 +217,7 @@ class SecondOrderResponse:
             b = v0_ + wn * y0
             v = (b - wn * (y0 + b * tt)) * np.exp(-wn * tt)
         else:
-            mu = wn * math.sqrt(self.zeta**2 - 1.0)
+            mu = wn * _sqrt_zeta2_minus_1(self.zeta)
             s1 = self.poles[0].real
             one_minus_e = -np.expm1(-2.0 * mu * tt)
             v = np.exp(s1 * tt) * (
@@ -226,6 +226,30 @@ class SecondOrderResponse:
         return check_result("v", v, {"t": t, "x0": x0, "v0": v0, "x_eq": x_eq})
 
 
+def _sqrt_zeta2_minus_1(zeta: float) -> float:
+    """sqrt(zeta^2 - 1) for zeta >= 1, without overflowing zeta^2 for a very large zeta."""
+    return math.sqrt(zeta**2 - 1.0) if zeta < 1e150 else zeta
+
+
+def _sqrt_of(a: float, b: float, *, divide: bool) -> float:
+    """sqrt(a / b) or sqrt(a b), taken apart as sqrt(a) / sqrt(b) or sqrt(a) sqrt(b) only when the
+    quotient or product itself would leave the normal floating-point range."""
+    value = a / b if divide else a * b
+    if 1e-300 < value < 1e300:
+        return math.sqrt(value)
+    return math.sqrt(a) / math.sqrt(b) if divide else math.sqrt(a) * math.sqrt(b)
+
+
+def _positive_result(name: str, value: float, inputs: dict) -> float:
+    """``value`` after checking it is finite and has not underflowed to 0 (see ``check_result``)."""
+    value = check_result(name, value, inputs)
+    if value <= 0.0:
+        given = ", ".join(f"{k} = {v!r}" for k, v in inputs.items())
+        raise ValueError(f"{name} must be positive, got {value!r} from {given} (the arguments underflow)")
+    return value
+
+
+@overflow_checked
 def analyze_second_order(m: float, b: float, k: float) -> SecondOrderResponse:
     """Natural frequency, damping ratio, kind and poles of m x'' + b x' + k x = 0 (7.4-7.14).
 
@@ -250,7 +274,8 @@ def analyze_second_order(m: float, b: float, k: float) -> SecondOrderResponse:
 
     Raises:
         ValueError: If ``m`` or ``k`` is not positive and finite, or ``b`` is negative or not
-            finite, or an argument is not a scalar.
+            finite, or an argument is not a scalar, or a result (omega_n, zeta, omega_d, the
+            period or a pole) overflows or underflows to 0.
     """
     m_ = check_number("m", m, "positive", unit="kg")
     b_ = check_number("b", b, "nonnegative", unit="N s/m")
@@ -260,8 +285,9 @@ def analyze_second_order(m: float, b: float, k: float) -> SecondOrderResponse:
             "natural frequency or damping ratio"
         )
     k_ = check_number("k", k, "positive", unit="N/m")
-    omega_n = math.sqrt(k_ / m_)
-    zeta = b_ / (2.0 * math.sqrt(k_ * m_))
+    given = {"m": m, "b": b, "k": k}
+    omega_n = _positive_result("omega_n", _sqrt_of(k_, m_, divide=True), given)
+    zeta = check_result("zeta", b_ / (2.0 * _sqrt_of(k_, m_, divide=False)), given)
     sigma = zeta * omega_n
     if zeta == 0.0:
         kind = "undamped"
@@ -272,16 +298,18 @@ def analyze_second_order(m: float, b: float, k: float) -> SecondOrderResponse:
     else:
         kind = "overdamped"
     if kind in ("undamped", "oscillatory"):
-        omega_d = omega_n * math.sqrt(1.0 - zeta**2)
-        period = 2.0 * math.pi / omega_d
+        omega_d = _positive_result("omega_d", omega_n * math.sqrt(1.0 - zeta**2), given)
+        period = _positive_result("period", 2.0 * math.pi / omega_d, given)
         poles = np.array([complex(-sigma, omega_d), complex(-sigma, -omega_d)])
     elif kind == "critically damped":
         omega_d = period = None
         poles = np.array([complex(-omega_n), complex(-omega_n)])
     else:
         omega_d = period = None
-        root = math.sqrt(zeta**2 - 1.0)
-        poles = np.array([complex(-omega_n / (zeta + root)), complex(-omega_n * (zeta + root))])
+        root = _sqrt_zeta2_minus_1(zeta)
+        fast = check_result("poles", -omega_n * (zeta + root), given)
+        slow = _positive_result("poles", omega_n / (zeta + root), given)
+        poles = np.array([complex(-slow), complex(fast)])
     poles.setflags(write=False)
     return SecondOrderResponse(
         omega_n=omega_n, zeta=zeta, omega_d=omega_d, period=period, kind=kind, poles=poles
@@ -394,12 +422,44 @@ def pid_characteristic_roots(kp_prime: float, kv_prime: float, ki_prime: float) 
         The three roots as a complex array, sorted by real part then imaginary part.
 
     Raises:
-        ValueError: If a gain is negative, not finite, or not a scalar.
+        ValueError: If a gain is negative, not finite, or not a scalar, or the gains span so
+            many orders of magnitude that the roots computed in double precision do not give
+            the coefficients back (Vieta's formulas, relative tolerance ``VIETA_RTOL``).
     """
     kp_, kv_, ki_ = _pid_coefficients(kp_prime, kv_prime, ki_prime)
     roots = np.roots([1.0, kv_, kp_, ki_]).astype(complex)
     roots = np.concatenate([roots, np.zeros(3 - roots.size, dtype=complex)])  # np.roots drops zero roots
+    _check_vieta(roots, kv_, kp_, ki_)
     return np.sort_complex(roots)
+
+
+#: Relative tolerance of the check that computed PID roots reproduce the polynomial's coefficients.
+VIETA_RTOL = 1e-8
+
+
+@overflow_checked
+def _check_vieta(roots: np.ndarray, kv: float, kp: float, ki: float) -> None:
+    """Raise if the roots do not give back k'v, k'p, k'i by Vieta's formulas (double precision lost them).
+
+    For s^3 + k'v s^2 + k'p s + k'i: r1 + r2 + r3 = -k'v, r1 r2 + r1 r3 + r2 r3 = k'p and
+    r1 r2 r3 = -k'i, each within ``VIETA_RTOL`` of the size of its terms.
+    """
+    r1, r2, r3 = roots
+    pairs = (r1 * r2, r1 * r3, r2 * r3)
+    checks = (
+        ("kv_prime", kv, -(r1 + r2 + r3), sum(abs(r) for r in roots)),
+        ("kp_prime", kp, sum(pairs), sum(abs(p) for p in pairs)),
+        ("ki_prime", ki, -(r1 * r2 * r3), abs(r1) * abs(r2) * abs(r3)),
+    )
+    for name, coefficient, value, size in checks:
+        scale = size + abs(coefficient)
+        if not (np.isfinite(value) and np.isfinite(scale)
+                and abs(value - coefficient) <= VIETA_RTOL * scale):
+            raise ValueError(
+                f"{name} = {coefficient!r}: the roots of s^3 + {kv!r} s^2 + {kp!r} s + {ki!r} "
+                f"cannot be resolved in double precision (the computed roots {roots} give "
+                f"{name} = {complex(value).real + 0.0!r}); kv_prime, kp_prime and ki_prime must keep "
+                "the roots' magnitudes within the floating-point range")
 
 
 def pid_is_stable(kp_prime: float, kv_prime: float, ki_prime: float) -> bool:
@@ -426,4 +486,5 @@ def pid_is_stable(kp_prime: float, kv_prime: float, ki_prime: float) -> bool:
         ValueError: If a gain is negative, not finite, or not a scalar.
     """
     kp_, kv_, ki_ = _pid_coefficients(kp_prime, kv_prime, ki_prime)
-    return bool(kp_ > 0 and kv_ > 0 and ki_ > 0 and kv_ * kp_ > ki_)
+    # k'v > k'i / k'p is k'v k'p > k'i without the product overflowing.
+    return bool(kp_ > 0 and kv_ > 0 and ki_ > 0 and kv_ > ki_ / kp_)
