@@ -39,7 +39,8 @@ from typing import ClassVar, Union
 
 import numpy as np
 
-from .._checks import check_array, check_choice, check_fields, check_nonnegative
+from .._checks import ArgumentTypeError, check_array, check_choice, check_fields, check_nonnegative
+from .magnitudes import check_magnitudes
 
 __all__ = ["DEFAULT_EFFORT_LIMIT", "PLANES", "STANDARD_GRAVITY", "TwoLinkParams", "TwoLinkTerms",
            "two_link_terms", "two_link_position", "two_link_jacobian", "two_link_potential_energy"]
@@ -60,6 +61,9 @@ FloatOrSeq = Union[float, Sequence[float]]
 @dataclass(frozen=True)
 class TwoLinkParams:
     """Parameters of ``two_link_arm``: the planar RR arm of Fig 7.16 with point masses.
+
+    Masses, lengths, the rotor inertia and the gear ratio are held to the physical ranges of
+    :mod:`~drake_manip.design.magnitudes` (e.g. 1e-6 to 1e6 kg), which keep M(q) finite.
 
     Args:
         m1: Point mass at the end of link 1, kg (> 0).
@@ -101,6 +105,9 @@ class TwoLinkParams:
 
     def __post_init__(self) -> None:
         check_fields(self, self._FIELDS, per_joint=self._PER_JOINT, size=2)
+        check_magnitudes(self, {"m1": "mass", "m2": "mass", "l1": "length", "l2": "length",
+                                "rotor_inertia": "inertia", "gear_ratio": "gear_ratio"},
+                         zero_allowed=("rotor_inertia",))
         check_choice("plane", self.plane, PLANES, owner="TwoLinkParams")
 
 
@@ -135,7 +142,7 @@ def _params(params):
     if params is None:
         return TwoLinkParams()
     if not isinstance(params, TwoLinkParams):
-        raise ValueError(f"params must be a TwoLinkParams, got {type(params).__name__}")
+        raise ArgumentTypeError(f"params must be a TwoLinkParams, got {type(params).__name__}")
     return params
 
 

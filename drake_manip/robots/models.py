@@ -49,7 +49,9 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PrismaticSpring, RevoluteSpring
 
-from .._checks import check_nonnegative, check_positive
+from pydrake.systems.framework import DiagramBuilder_
+
+from .._checks import ArgumentTypeError, check_array, check_nonnegative, check_period, check_positive
 from .parameters import FlexibleJointParams, Iiwa14Params, ModelParams, PrismaticParams, RPParams, TwoLinkParams
 # The catalogue's constants and the resonance helper stay importable from this module too.
 from .parameters import DEFAULT_EFFORT_LIMIT, IIWA14_JOINTS, PLANES, flexible_joint_resonance  # noqa: F401
@@ -107,7 +109,8 @@ def _params_type(name: str) -> type:
         return _CATALOG[name]
     except (KeyError, TypeError):
         raise ValueError(
-            f"unknown model {name!r}; the models are: {', '.join(model_names())}"
+            f"unknown model {name!r}; the models are: {', '.join(model_names())} "
+            "(name must be one of them)"
         ) from None
 
 
@@ -191,6 +194,19 @@ def _scaled_params(params: ModelParams, mass_scale: float, include_damping: bool
 
 
 
+def _time_step(value, owner: str) -> float:
+    """0 (a continuous plant) or a discrete plant's period, at least ``MIN_PERIOD``."""
+    dt = check_nonnegative("time_step", value, unit="s", owner=owner)
+    return dt if dt == 0.0 else check_period("time_step", dt, owner=owner)
+
+
+def _check_plant(plant, owner: str, *, finalized: bool) -> None:
+    if not isinstance(plant, MultibodyPlant):
+        raise ArgumentTypeError(f"{owner}.plant must be a MultibodyPlant, got {type(plant).__name__}")
+    if finalized and not plant.is_finalized():
+        raise ValueError(f"{owner}.plant must be finalized (call plant.Finalize())")
+
+
 def _add(
     plant: MultibodyPlant,
     name: str,
@@ -261,6 +277,7 @@ def add_model(
             (the message lists the valid keys), invalid parameter value, finalized plant, or a
             parser of another plant.
     """
+    _check_plant(plant, "add_model", finalized=False)
     p = _resolve_params(name, params, overrides)
     return _add(plant, name, p, parser)
 
@@ -282,9 +299,10 @@ def make_plant(
         ``(plant, loaded_model)``.
 
     Raises:
-        ValueError: As :func:`add_model`, or a negative ``time_step``.
+        ValueError: As :func:`add_model`, or a ``time_step`` that is negative or positive but
+            below ``MIN_PERIOD`` (1e-6 s).
     """
-    dt = check_nonnegative("time_step", time_step, unit="s", owner="make_plant")
+    dt = _time_step(time_step, "make_plant")
     p = _resolve_params(name, params, overrides)
     plant = MultibodyPlant(time_step=dt)
     loaded = _add(plant, name, p, None)
@@ -358,8 +376,12 @@ def add_model_to_builder(
 
     Raises:
         ValueError: As :func:`make_plant`.
+        TypeError: ``builder`` is not a ``DiagramBuilder`` (an ``ArgumentTypeError``).
     """
-    dt = check_nonnegative("time_step", time_step, unit="s", owner="add_model_to_builder")
+    dt = _time_step(time_step, "add_model_to_builder")
+    if not isinstance(builder, tuple(DiagramBuilder_[T] for T in DiagramBuilder_.param_list)):
+        raise ArgumentTypeError(
+            f"add_model_to_builder.builder must be a DiagramBuilder, got {type(builder).__name__}")
     p = _resolve_params(name, params, overrides)
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=dt)
     loaded = _add(plant, name, p, None)
@@ -375,10 +397,22 @@ def frame_pose(plant, positions, frame: str = END_EFFECTOR_FRAME):
         positions: Its q [rad or m], of length ``plant.num_positions()``.
         frame: The frame's name (default: the catalogue's ``end_effector``).
 
+    Raises:
+        ValueError: ``positions`` is not finite or has the wrong length, or ``frame`` is not a
+            frame of the plant (``ArgumentTypeError``, also a ``TypeError``, for a ``plant``
+            that is not a MultibodyPlant).
+
     Example:
         >>> model, _ = make_plant("iiwa14")
         >>> X0 = frame_pose(model, [0.1, 0.6, -0.1, -1.3, 0.2, 0.9, 0.3])
     """
+    _check_plant(plant, "frame_pose", finalized=True)
+    q = check_array("positions", positions, unit="rad or m", owner="frame_pose")
+    if q.shape != (plant.num_positions(),):
+        raise ValueError(f"frame_pose.positions must have length {plant.num_positions()} "
+                         f"(plant.num_positions()), got shape {q.shape}")
+    if not isinstance(frame, str) or not plant.HasFrameNamed(frame):
+        raise ValueError(f"frame_pose.frame must be the name of a frame of the plant, got {frame!r}")
     context = plant.CreateDefaultContext()
-    plant.SetPositions(context, positions)
+    plant.SetPositions(context, q)
     return plant.GetFrameByName(frame).CalcPoseInWorld(context)

@@ -2,7 +2,9 @@
 """Parameters of the model catalogue, one frozen dataclass per model.
 
 Every field is checked at construction (``ValueError`` naming the field, e.g.
-``PrismaticParams.mass must be positive (kg), got 0.0``); per-joint fields take a scalar for
+``PrismaticParams.mass must be positive (kg), got 0.0``), masses, lengths, inertias and gear
+ratios also against the physical ranges of :mod:`~drake_manip.design.magnitudes` that keep the
+mass matrix finite; per-joint fields take a scalar for
 every joint or one value per joint and are stored as tuples. :class:`TwoLinkParams` lives in
 :mod:`drake_manip.design.two_link` beside the arm's closed forms and is re-exported here.
 
@@ -18,7 +20,8 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar, Union
 
-from .._checks import check_choice, check_fields
+from .._checks import ArgumentTypeError, check_choice, check_fields, check_result
+from ..design.magnitudes import check_magnitudes
 from ..design.two_link import DEFAULT_EFFORT_LIMIT, PLANES, FloatOrSeq, TwoLinkParams
 
 __all__ = [
@@ -75,7 +78,9 @@ class PrismaticParams:
 
     def __post_init__(self) -> None:
         check_fields(self, self._FIELDS)
-
+        check_magnitudes(self, {"mass": "mass", "spring_reference": "position",
+                                "rotor_inertia": "inertia", "gear_ratio": "gear_ratio"},
+                         zero_allowed=("rotor_inertia",))
 
 
 @dataclass(frozen=True)
@@ -127,6 +132,10 @@ class RPParams:
 
     def __post_init__(self) -> None:
         check_fields(self, self._FIELDS, per_joint=_PER_JOINT, size=2)
+        check_magnitudes(self, {"m1": "mass", "m2": "mass", "l1": "length", "izz1": "inertia",
+                                "izz2": "inertia", "d2_min": "position", "d2_max": "position",
+                                "rotor_inertia": "inertia", "gear_ratio": "gear_ratio"},
+                         zero_allowed=("rotor_inertia",))
         if not self.d2_min < self.d2_max:
             raise ValueError(
                 f"RPParams.d2_max must be greater than d2_min = {self.d2_min!r} (m), "
@@ -169,6 +178,7 @@ class FlexibleJointParams:
 
     def __post_init__(self) -> None:
         check_fields(self, self._FIELDS)
+        check_magnitudes(self, {"motor_inertia": "inertia", "link_inertia": "inertia"})
 
     @property
     def resonant_frequency(self) -> float:
@@ -211,6 +221,8 @@ class Iiwa14Params:
 
     def __post_init__(self) -> None:
         check_fields(self, self._FIELDS, per_joint=_PER_JOINT, size=7)
+        check_magnitudes(self, {"rotor_inertia": "inertia", "gear_ratio": "gear_ratio"},
+                         zero_allowed=("rotor_inertia",))
 
 
 ModelParams = Union[PrismaticParams, TwoLinkParams, RPParams, FlexibleJointParams, Iiwa14Params]
@@ -240,9 +252,11 @@ def flexible_joint_resonance(
     if params is None:
         params = FlexibleJointParams()
     if not isinstance(params, FlexibleJointParams):
-        raise ValueError(f"params must be a FlexibleJointParams, got {type(params).__name__}")
+        raise ArgumentTypeError(f"params must be a FlexibleJointParams, got {type(params).__name__}")
     k, i_m, i_l = params.stiffness, params.motor_inertia, params.link_inertia
+    given = {"stiffness": k, "motor_inertia": i_m, "link_inertia": i_l}
     if clamped_motor:
-        return math.sqrt(k / i_l)
-    return math.sqrt(k * (i_m + i_l) / (i_m * i_l))
+        return check_result("resonant_frequency", math.sqrt(k / i_l), given)
+    # k / I_m + k / I_L is k (I_m + I_L) / (I_m I_L) without the product of the inertias.
+    return check_result("resonant_frequency", math.sqrt(k / i_m + k / i_l), given)
 
