@@ -32,9 +32,12 @@ from pydrake.systems.primitives import AffineSystem, TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial, PiecewiseQuaternionSlerp
 
-from .._checks import check_positive
+from .._checks import ArgumentTypeError, check_array, check_period, check_positive, check_size
 from ..control.task_space import POSE_SIZE
-from .trajectories import quintic_segment
+from .trajectories import check_breaks, check_trajectory, quintic_segment
+
+#: The most spline knots :func:`circle` builds (250 revolutions at 80 knots each; about 10 s to build).
+MAX_CIRCLE_KNOTS = 20_000
 
 __all__ = ["TaskTrajectorySource", "TaskTrajectorySource_", "circle", "straight_line"]
 
@@ -44,9 +47,19 @@ def straight_line(t0, t1, p0, p1) -> PiecewisePolynomial:
 
     Every point of it lies on the line through p0 and p1: p(t) = p0 + s(t) (p1 - p0)
     with s a quintic from 0 to 1 with zero end velocity and acceleration.
+
+    Args:
+        t0: Start time [s].
+        t1: End time [s], at least ``MIN_SEGMENT_DURATION`` after ``t0``.
+        p0: Start point, 3 finite numbers [m].
+        p1: End point, 3 finite numbers [m].
+
+    Raises:
+        ValueError: As :func:`~drake_manip.loops.trajectories.quintic_segment`, or a point
+            that is not 3 numbers.
     """
-    p0 = np.asarray(p0, dtype=float)
-    p1 = np.asarray(p1, dtype=float)
+    p0 = check_array("p0", p0, unit="m")
+    p1 = check_array("p1", p1, unit="m")
     if p0.shape != (3,) or p1.shape != (3,):
         raise ValueError(f"p0 and p1 must be 3 numbers each, got shapes {p0.shape} and {p1.shape}")
     return quintic_segment(t0, t1, p0, p1)
@@ -70,19 +83,38 @@ def circle(center, radius, *, period, duration, axes=((1.0, 0.0, 0.0), (0.0, 1.0
         axes: Two orthonormal vectors (u, w) spanning the circle's plane.
         t0: Start time [s].
         ramp_time: Time to reach full speed (default: one period / 2).
-        knots_per_period: Spline knots per revolution.
+        knots_per_period: Spline knots per revolution, a positive integer; the whole circle
+            has at most ``MAX_CIRCLE_KNOTS`` knots.
+
+    Raises:
+        ValueError: An argument not finite or out of range, axes that are not orthonormal,
+            more than ``MAX_CIRCLE_KNOTS`` knots or knots closer than ``MIN_SEGMENT_DURATION``
+            in time.
     """
-    c = np.asarray(center, dtype=float)
-    r = check_positive("radius", radius)
-    T = check_positive("period", period)
-    D = check_positive("duration", duration)
-    u, w = (np.asarray(a, dtype=float) for a in axes)
+    c = check_array("center", center, unit="m")
+    r = check_positive("radius", radius, unit="m")
+    T = check_period("period", period)
+    D = check_positive("duration", duration, unit="s")
+    t0 = check_array("t0", t0, unit="s")
+    if t0.ndim:
+        raise ValueError(f"t0 must be a scalar (s), got shape {t0.shape}")
+    t0 = float(t0)
+    knots_per_period = check_size("knots_per_period", knots_per_period)
+    if isinstance(axes, (str, bytes)) or len(np.shape(axes)) == 0 or len(axes) != 2:
+        raise ValueError(f"axes must be two orthonormal 3-vectors (u, w), got {axes!r}")
+    u, w = (check_array("axes", a) for a in axes)
     if c.shape != (3,) or u.shape != (3,) or w.shape != (3,):
         raise ValueError("center and the two axes must be 3 numbers each")
     if not np.allclose([u @ u, w @ w, u @ w], [1.0, 1.0, 0.0], atol=1e-9):
         raise ValueError(f"axes must be two orthonormal vectors, got {axes!r}")
-    Tr = 0.5 * T if ramp_time is None else check_positive("ramp_time", ramp_time)
+    Tr = 0.5 * T if ramp_time is None else check_positive("ramp_time", ramp_time, unit="s")
     Omega = 2.0 * np.pi / T
+    knots = knots_per_period * D / T
+    if not knots <= MAX_CIRCLE_KNOTS:
+        raise ValueError(
+            f"duration must be at most {MAX_CIRCLE_KNOTS / knots_per_period * T:.6g} s for period = "
+            f"{T!r} s and knots_per_period = {knots_per_period}, got {D!r}: the circle would "
+            f"need {knots:.3g} spline knots, more than MAX_CIRCLE_KNOTS = {MAX_CIRCLE_KNOTS}")
 
     def angle(t):
         s = np.clip((t - t0) / Tr, 0.0, 1.0)
@@ -93,14 +125,16 @@ def circle(center, radius, *, period, duration, axes=((1.0, 0.0, 0.0), (0.0, 1.0
         s = np.clip((t - t0) / Tr, 0.0, 1.0)
         return Omega * (3 * s**2 - 2 * s**3)
 
-    n = max(int(np.ceil(knots_per_period * D / T)), 4)
-    times = np.linspace(t0, t0 + D, n + 1)
+    n = max(int(np.ceil(knots)), 4)
+    times = check_breaks("duration", np.linspace(t0, t0 + D, n + 1))
     th = angle(times)
     samples = c[:, None] + r * (np.cos(th)[None, :] * u[:, None] + np.sin(th)[None, :] * w[:, None])
     end_speed = speed(times[-1])
     v0 = np.zeros((3, 1))
     v1 = (r * end_speed * (-np.sin(th[-1]) * u + np.cos(th[-1]) * w)).reshape(3, 1)
-    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, samples, v0, v1)
+    spline = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(times, samples, v0, v1)
+    return check_trajectory("circle", spline, given={"center": center, "radius": radius,
+                                                     "period": period, "duration": duration})
 
 
 def _rotation(orientation):
@@ -108,10 +142,17 @@ def _rotation(orientation):
         return orientation
     if isinstance(orientation, Quaternion):
         return RotationMatrix(orientation)
-    R = np.asarray(orientation, dtype=float)
+    R = check_array("orientation", orientation)
     if R.shape == (4,):
-        return RotationMatrix(Quaternion(R / np.linalg.norm(R)))
+        norm = float(np.linalg.norm(R))
+        if not np.isfinite(norm) or norm < 1e-6:
+            raise ValueError(f"orientation as a quaternion (w, x, y, z) must have a norm between "
+                             f"1e-6 and the float range, got {orientation!r} (norm {norm!r})")
+        return RotationMatrix(Quaternion(R / norm))
     if R.shape == (3, 3):
+        if not (np.allclose(R.T @ R, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0.0):
+            raise ValueError(f"orientation as a 3x3 matrix must be a rotation (R^T R = I, det R = +1 "
+                             f"to 1e-9), got {orientation!r}")
         return RotationMatrix(R)
     raise ValueError(
         "orientation must be a PiecewiseQuaternionSlerp, a RotationMatrix, a Quaternion, "
@@ -120,15 +161,21 @@ def _rotation(orientation):
 
 def _position_trajectory(position) -> PiecewisePolynomial:
     if not isinstance(position, PiecewisePolynomial):
-        p = np.asarray(position, dtype=float)
-        if p.shape != (3,) or not np.all(np.isfinite(p)):
+        try:
+            p = check_array("position", position, unit="m")
+        except ArgumentTypeError:
+            raise ArgumentTypeError(
+                f"position must be a 3-row PiecewisePolynomial or 3 numbers, got {position!r}") from None
+        except ValueError:
+            p = None
+        if p is None or p.shape != (3,):
             raise ValueError(
                 f"position must be a 3-row PiecewisePolynomial or 3 numbers, got {position!r}")
         position = PiecewisePolynomial(p.reshape(3, 1))
     if position.rows() != 3 or position.cols() != 1:
         raise ValueError(
             f"position must have 3 rows and 1 column, got {position.rows()} x {position.cols()}")
-    return position
+    return check_trajectory("position", position)
 
 
 class _DesiredMotion:
