@@ -17,6 +17,7 @@ sets the nearest design pole beside each.
 
 from __future__ import annotations
 
+import cmath
 import math
 from dataclasses import dataclass, field
 
@@ -25,6 +26,7 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Diagram
 
+from .._checks import ArgumentTypeError, check_nonnegative
 from ..loops import ControlLoop
 from .linearization import _diagram_of, closed_loop, find_plant, operating_context
 
@@ -47,8 +49,25 @@ class Mode:
 
 
 def mode_of(pole, dt=0.0) -> Mode:
-    """The :class:`Mode` of a pole (a discrete pole z of period dt as s = ln(z) / dt)."""
-    p = complex(pole)
+    """The :class:`Mode` of a pole (a discrete pole z of period dt as s = ln(z) / dt).
+
+    Args:
+        pole: The pole, a finite complex number (s, or z when ``dt`` > 0).
+        dt: 0 for a continuous pole, else the sampling period [s] of a discrete one.
+
+    Raises:
+        ValueError: ``pole`` is not finite or ``dt`` is negative or not finite
+            (ArgumentTypeError, also a TypeError, for a ``pole`` that is not a number).
+    """
+    if pole is None or isinstance(pole, (bool, str, bytes)):
+        raise ArgumentTypeError(f"pole must be a complex number, got {pole!r}")
+    try:
+        p = complex(pole)
+    except (TypeError, ValueError):
+        raise ArgumentTypeError(f"pole must be a complex number, got {pole!r}") from None
+    if not cmath.isfinite(p):
+        raise ValueError(f"pole must be finite, got {pole!r}")
+    dt = check_nonnegative("dt", dt, unit="s", owner="mode_of")
     if dt:
         p = complex(np.log(p)) / dt if p != 0 else complex(-math.inf, 0.0)
     w = abs(p)

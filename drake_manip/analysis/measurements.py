@@ -22,6 +22,8 @@ import math
 
 import numpy as np
 
+from .._checks import check_array, check_number, check_result, overflow_checked
+
 __all__ = [
     "crossing_times",
     "damped_frequency",
@@ -32,11 +34,12 @@ __all__ = [
 ]
 
 
-def _series(t, y):
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
+def _series(t, y, y_name="y"):
+    t = check_array("t", t, unit="s")
+    y = check_array(y_name, y)
     if t.ndim != 1 or y.shape != t.shape:
-        raise ValueError(f"t and y must be 1-D arrays of the same length, got shapes {t.shape} and {y.shape}")
+        raise ValueError(f"t and {y_name} must be 1-D arrays of the same length, got shapes "
+                         f"{t.shape} and {y.shape}")
     if t.size < 4:
         raise ValueError(f"t must have at least 4 samples, got {t.size}")
     if np.any(np.diff(t) <= 0):
@@ -57,6 +60,7 @@ def _local_cubic(t, y, i):
     return coeffs, t0, scale
 
 
+@overflow_checked
 def interpolate_cubic(t, y, tq) -> np.ndarray:
     """Values of ``y`` at times ``tq`` from the cubic through the four nearest samples.
 
@@ -67,15 +71,21 @@ def interpolate_cubic(t, y, tq) -> np.ndarray:
 
     Returns:
         The interpolated values, one per query time.
+
+    Raises:
+        ValueError: An argument not finite, ``t`` not increasing or shorter than 4 samples,
+            or a value that overflows (a query far outside the samples).
     """
     t, y = _series(t, y)
-    tq = np.atleast_1d(np.asarray(tq, dtype=float))
+    tq = np.atleast_1d(check_array("tq", tq, unit="s"))
+    if tq.ndim != 1:
+        raise ValueError(f"tq must be a scalar or a 1-D array of times (s), got shape {tq.shape}")
     out = np.empty_like(tq)
     for j, tj in enumerate(tq):
         i = int(np.clip(np.searchsorted(t, tj) - 1, 0, t.size - 2))
         coeffs, t0, scale = _local_cubic(t, y, i)
         out[j] = np.polyval(coeffs, (tj - t0) / scale)
-    return out
+    return check_result("the interpolated values", out, {"tq": tq})
 
 
 def crossing_times(t, y, level: float = 0.0, *, direction: int = 0) -> np.ndarray:
@@ -92,9 +102,9 @@ def crossing_times(t, y, level: float = 0.0, *, direction: int = 0) -> np.ndarra
         interval, of the cubic through the four samples around it.
     """
     t, y = _series(t, y)
-    if direction not in (-1, 0, 1):
+    if isinstance(direction, bool) or direction not in (-1, 0, 1):
         raise ValueError(f"direction must be -1, 0 or 1, got {direction!r}")
-    d = y - float(level)
+    d = y - check_number("level", level)
     sign = np.sign(d)
     # A sample exactly on the level counts as belonging to the side it leaves to.
     for i in range(sign.size - 2, -1, -1):
@@ -130,11 +140,12 @@ def extrema(t, y, dy) -> tuple[np.ndarray, np.ndarray]:
         ``(times, values)`` of the extrema, in time order.
     """
     t, y = _series(t, y)
-    _, dy = _series(t, dy)
+    _, dy = _series(t, dy, "dy")
     times = crossing_times(t, dy)
     return times, (interpolate_cubic(t, y, times) if times.size else np.empty(0))
 
 
+@overflow_checked
 def damped_frequency(crossings) -> float:
     """omega_d from successive crossings of the rest position, half a period apart (7.14).
 
@@ -147,14 +158,21 @@ def damped_frequency(crossings) -> float:
 
     Returns:
         omega_d [rad/s].
+
+    Raises:
+        ValueError: Fewer than 2 crossings, a crossing not finite, crossings that do not
+            increase, or an omega_d that overflows.
     """
-    c = np.asarray(crossings, dtype=float)
+    c = check_array("crossings", crossings, unit="s")
     if c.ndim != 1 or c.size < 2:
         raise ValueError(f"crossings must hold at least 2 times, got {c.size}")
     slope = np.polyfit(np.arange(c.size), c, 1)[0]
-    return math.pi / slope
+    if not slope > 0.0:
+        raise ValueError(f"crossings must increase (successive crossing times), got {crossings!r}")
+    return check_result("omega_d", math.pi / slope, {"crossings": crossings})
 
 
+@overflow_checked
 def damping_ratio_from_extrema(values, rest: float = 0.0) -> float:
     """zeta from the logarithmic decrement of successive extrema (half a period apart).
 
@@ -170,14 +188,21 @@ def damping_ratio_from_extrema(values, rest: float = 0.0) -> float:
 
     Returns:
         zeta.
+
+    Raises:
+        ValueError: Fewer than 2 values, a value not finite or at the rest position, or a
+            ratio of extrema that overflows.
     """
-    v = np.abs(np.asarray(values, dtype=float) - float(rest))
+    v = np.abs(check_array("values", values) - check_number("rest", rest))
     if v.ndim != 1 or v.size < 2 or np.any(v <= 0):
         raise ValueError("values must hold at least 2 extrema away from the rest position")
-    delta = math.log(v[0] / v[-1]) / (v.size - 1)
-    return delta / math.sqrt(math.pi**2 + delta**2)
+    ratio = check_result("the ratio of the first to the last extremum", v[0] / v[-1],
+                         {"values": values, "rest": rest})
+    delta = math.log(ratio) / (v.size - 1)
+    return delta / math.sqrt(math.pi**2 + delta**2) if abs(delta) < 1e150 else math.copysign(1.0, delta)
 
 
+@overflow_checked
 def overshoot(y, start: float, target: float) -> float:
     """Largest excursion past ``target``, as a fraction of the step target - start.
 
@@ -189,13 +214,21 @@ def overshoot(y, start: float, target: float) -> float:
     Returns:
         max((y - target) / (target - start)), or 0 if y never passes the target.
 
+    Raises:
+        ValueError: ``y`` empty or not finite, ``start`` or ``target`` not finite, equal, or an
+            overshoot that overflows.
+
     Example::
 
         overshoot([0.0, 0.8, 1.2, 0.95, 1.0], 0.0, 1.0)  # 0.2
     """
-    y = np.asarray(y, dtype=float)
-    step = float(target) - float(start)
+    y = check_array("y", y)
+    if y.size == 0:
+        raise ValueError(f"y must hold at least one sample, got {y.tolist()!r}")
+    target = check_number("target", target)
+    step = target - check_number("start", start)
     if step == 0.0:
         raise ValueError("target must differ from start")
-    return max(0.0, float(np.max((y - target) / step)))
+    return check_result("overshoot", max(0.0, float(np.max((y - target) / step))),
+                        {"start": start, "target": target})
 

@@ -29,7 +29,7 @@ from pydrake.multibody.tree import MultibodyForces_
 from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import as_gain_vector
+from .._checks import as_gain_vector, check_array, check_result, overflow_checked
 from ..robots.control_model import check_control_model
 from .law_system import ControlLawSystem
 from .servo import servo_gains
@@ -45,7 +45,7 @@ COUPLING_TERMS = ("inertial_coupling", "coriolis_centrifugal", "gravity", "inert
 def _positions(plant, positions):
     context = plant.CreateDefaultContext()
     if positions is not None:
-        q = np.asarray(positions, dtype=float)
+        q = check_array("positions", positions, unit="rad or m")
         if q.shape != (plant.num_positions(),):
             raise ValueError(
                 f"positions must have length {plant.num_positions()}, got shape {q.shape}")
@@ -60,12 +60,17 @@ def joint_inertias(plant, positions=None) -> np.ndarray:
 
     Args:
         plant: A finalized MultibodyPlant.
-        positions: q_0 (default: the plant's default positions).
+        positions: q_0 (default: the plant's default positions), finite, one per position.
+
+    Raises:
+        ValueError: ``plant`` is not a finalized MultibodyPlant, or ``positions`` is not finite
+            or has the wrong length.
     """
     check_control_model(plant, name="plant")
     return np.diag(plant.CalcMassMatrix(_positions(plant, positions))).copy()
 
 
+@overflow_checked
 def independent_joint_gains(plant, *, omega=None, zeta=1.0, kp=None, kv=None, positions=None):
     """Physical PD gains of independent joint control (7.56, 7.57 with 7.25-7.28).
 
@@ -82,10 +87,15 @@ def independent_joint_gains(plant, *, omega=None, zeta=1.0, kp=None, kv=None, po
 
     Returns:
         (kp, kv): float arrays [N m/rad, N m s/rad] (N/m, N s/m for prismatic joints).
+
+    Raises:
+        ValueError: As :func:`~drake_manip.control.servo.servo_gains`, bad ``positions``, or a
+            gain m_ii k' that overflows.
     """
     m = joint_inertias(plant, positions)
     kp_, kv_, _ = servo_gains(len(m), omega=omega, zeta=zeta, kp=kp, kv=kv)
-    return m * kp_, m * kv_
+    given = {"m_ii": m, "omega": omega, "zeta": zeta, "kp": kp, "kv": kv}
+    return check_result("kp", m * kp_, given), check_result("kv", m * kv_, given)
 
 
 @TemplateSystem.define("JointCoupling_", T_list=[float, AutoDiffXd])

@@ -18,7 +18,10 @@ import numpy as np
 from pydrake.math import RotationMatrix
 from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
-from .._checks import check_positive
+from ..design.magnitudes import MAGNITUDE_RANGES, check_magnitudes
+
+from .._checks import (ArgumentTypeError, check_array, check_choice, check_positive, check_result,
+                       overflow_checked)
 
 __all__ = [
     "DISTRIBUTIONS",
@@ -36,9 +39,29 @@ def _skew(p):
     return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
 
 
+def _vector(name, value, unit, shape=(3,)):
+    """``value`` as a finite float array of ``shape``, or a ValueError naming ``name``."""
+    arr = check_array(name, value, unit=unit)
+    if arr.shape != shape:
+        raise ValueError(f"{name} must have shape {shape} ({unit}), got {value!r}")
+    return arr
+
+
+def _points(name, value):
+    """k >= 1 points as a k x 3 finite float array."""
+    arr = np.atleast_2d(check_array(name, value, unit="m"))
+    if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] == 0:
+        raise ValueError(f"{name} must be one or more 3-vectors (m), got {value!r}")
+    return arr
+
+
 @dataclass(frozen=True)
 class GraspedObject:
     """The rigid body the arms hold: mass, centre of mass and rotational inertia.
+
+    The mass, inertia and centre of mass are held to the physical ranges of
+    :mod:`~drake_manip.design.magnitudes` (1e-6 to 1e6 kg, inertia entries up to 1e12 kg m^2,
+    |p_OC| up to 1e6 m).
 
     Args:
         mass: m [kg] (> 0).
@@ -52,15 +75,28 @@ class GraspedObject:
     com: tuple = (0.0, 0.0, 0.0)
 
     def __post_init__(self):
-        check_positive("mass", self.mass)
-        I = np.asarray(self.inertia, dtype=float)
-        if I.shape != (3, 3) or not np.all(np.isfinite(I)) or not np.allclose(I, I.T):
+        check_positive("mass", self.mass, unit="kg", owner="GraspedObject")
+        check_magnitudes(self, {"mass": "mass"})
+        try:
+            I = check_array("inertia", self.inertia, unit="kg m^2", owner="GraspedObject")
+        except ArgumentTypeError:
+            raise
+        except ValueError:
+            I = None
+        if I is None or I.shape != (3, 3) or not np.allclose(I, I.T):
             raise ValueError(f"inertia must be a symmetric 3 x 3 matrix, got {self.inertia!r}")
+        if np.max(np.abs(I)) > MAGNITUDE_RANGES["inertia"][1]:
+            raise ValueError(f"GraspedObject.inertia must have entries of at most "
+                             f"{MAGNITUDE_RANGES['inertia'][1]:g} kg m^2, got {self.inertia!r}")
         if np.min(np.linalg.eigvalsh(I)) < -1e-12 * max(1.0, np.max(np.abs(I))):
             raise ValueError("inertia must be positive semi-definite")
-        c = np.asarray(self.com, dtype=float)
-        if c.shape != (3,) or not np.all(np.isfinite(c)):
-            raise ValueError(f"com must be 3 finite numbers, got {self.com!r}")
+        try:
+            c = _vector("com", self.com, "m")
+        except ArgumentTypeError:
+            raise
+        except ValueError:
+            raise ValueError(f"com must be 3 finite numbers, got {self.com!r}") from None
+        check_magnitudes(self, {"com": "position"})
         object.__setattr__(self, "mass", float(self.mass))
         object.__setattr__(self, "inertia", tuple(tuple(float(v) for v in row) for row in I))
         object.__setattr__(self, "com", tuple(float(v) for v in c))
@@ -80,6 +116,7 @@ class GraspedObject:
         return SpatialInertia.MakeFromCentralInertia(self.mass, np.asarray(self.com), central)
 
 
+@overflow_checked
 def object_dynamics(obj, R_WO, w_WO, gravity=(0.0, 0.0, -9.81)):
     """Lambda_L, mu_L, p_L of the object about O, world frame, [w; v] order.
 
@@ -99,10 +136,19 @@ def object_dynamics(obj, R_WO, w_WO, gravity=(0.0, 0.0, -9.81)):
 
     Returns:
         (Lambda_L 6 x 6, mu_L 6, p_L 6).
+
+    Raises:
+        ValueError: ``R_WO`` is not a rotation, a vector is not 3 finite numbers, or mu_L or
+            p_L overflows (ArgumentTypeError, also a TypeError, for an ``obj`` that is not a
+            GraspedObject).
     """
-    R = R_WO.matrix() if isinstance(R_WO, RotationMatrix) else np.asarray(R_WO, dtype=float)
-    w = np.asarray(w_WO, dtype=float)
-    g = np.asarray(gravity, dtype=float)
+    if not isinstance(obj, GraspedObject):
+        raise ArgumentTypeError(f"obj must be a GraspedObject, got {type(obj).__name__}")
+    R = R_WO.matrix() if isinstance(R_WO, RotationMatrix) else _vector("R_WO", R_WO, "", (3, 3))
+    if not (np.allclose(R.T @ R, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0.0):
+        raise ValueError(f"R_WO must be a rotation matrix (R^T R = I, det R = +1 to 1e-9), got {R_WO!r}")
+    w = _vector("w_WO", w_WO, "rad/s")
+    g = _vector("gravity", gravity, "m/s^2")
     m = obj.mass
     p = R @ np.asarray(obj.com)
     I_C = R @ np.asarray(obj.inertia) @ R.T
@@ -111,9 +157,11 @@ def object_dynamics(obj, R_WO, w_WO, gravity=(0.0, 0.0, -9.81)):
     centripetal = np.cross(w, np.cross(w, p))
     mu = np.concatenate([np.cross(w, I_C @ w) + m * np.cross(p, centripetal), m * centripetal])
     p_L = np.concatenate([-m * np.cross(p, g), -m * g])
-    return Lambda, mu, p_L
+    given = {"w_WO": w_WO, "gravity": gravity}
+    return Lambda, check_result("mu_L", mu, given), check_result("p_L", p_L, given)
 
 
+@overflow_checked
 def grasp_matrix(p_WO, grasp_points_W) -> np.ndarray:
     """G with W_O = G [W_1; ...; W_k]: wrenches [m; f] at the grasp points to one at O.
 
@@ -125,16 +173,20 @@ def grasp_matrix(p_WO, grasp_points_W) -> np.ndarray:
 
     Returns:
         G, 6 x 6k.
+
+    Raises:
+        ValueError: A point is not 3 finite numbers, or G overflows.
     """
-    p_WO = np.asarray(p_WO, dtype=float)
+    p_WO = _vector("p_WO", p_WO, "m")
     blocks = []
-    for p in np.atleast_2d(np.asarray(grasp_points_W, dtype=float)):
+    for p in _points("grasp_points_W", grasp_points_W):
         G = np.eye(6)
         G[:3, 3:] = _skew(p - p_WO)
         blocks.append(G)
-    return np.hstack(blocks)
+    return check_result("G", np.hstack(blocks), {"p_WO": p_WO.tolist(), "grasp_points_W": grasp_points_W})
 
 
+@overflow_checked
 def distribute_wrench(wrench_O, p_WO, grasp_points_W, method="min_norm") -> np.ndarray:
     """Shares W_i (at O, world frame, summing to ``wrench_O``) of the object's wrench.
 
@@ -152,14 +204,19 @@ def distribute_wrench(wrench_O, p_WO, grasp_points_W, method="min_norm") -> np.n
 
     Returns:
         k x 6 array of the shares at O.
+
+    Raises:
+        ValueError: ``wrench_O`` is not 6 finite numbers, a point not 3, ``method`` not one
+            of :data:`DISTRIBUTIONS`, or the shares overflow.
     """
-    W = np.asarray(wrench_O, dtype=float)
-    points = np.atleast_2d(np.asarray(grasp_points_W, dtype=float))
+    W = _vector("wrench_O", wrench_O, "N m, N", (6,))
+    points = _points("grasp_points_W", grasp_points_W)
+    p_WO = _vector("p_WO", p_WO, "m")
+    check_choice("method", method, DISTRIBUTIONS)
     k = points.shape[0]
     if method == "equal":
         return np.tile(W / k, (k, 1))
-    if method != "min_norm":
-        raise ValueError(f"method must be one of {DISTRIBUTIONS}, got {method!r}")
     G = grasp_matrix(p_WO, points)
     W_G = G.T @ np.linalg.solve(G @ G.T, W)
-    return np.array([G[:, 6 * i:6 * i + 6] @ W_G[6 * i:6 * i + 6] for i in range(k)])
+    shares = np.array([G[:, 6 * i:6 * i + 6] @ W_G[6 * i:6 * i + 6] for i in range(k)])
+    return check_result("shares", shares, {"wrench_O": wrench_O, "p_WO": p_WO.tolist()})

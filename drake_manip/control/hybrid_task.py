@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from .._checks import as_gain_vector
+from .._checks import as_gain_vector, check_array
 from .operational_task import AXIS_NAMES, OperationalTask, task_rows
 from .task_dynamics import DEFAULT_SINGULARITY_THRESHOLD, operational_space_terms
 
@@ -42,8 +42,8 @@ __all__ = [
 
 
 def _unit(name, v):
-    v = np.asarray(v, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.linalg.norm(v) > 0.0:
+    v = check_array(name, v)
+    if v.shape != (3,) or not np.linalg.norm(v) > 0.0:
         raise ValueError(f"{name} must be a non-zero 3-vector, got {v!r}")
     return v / np.linalg.norm(v)
 
@@ -107,8 +107,8 @@ class HybridTask:
             ValueError: A direction is zero, or they are not orthogonal.
         """
         n = _unit("normal", normal)
-        tangents = np.atleast_2d(np.asarray(tangents, dtype=float))
-        if tangents.shape[1] != 3 or not 1 <= tangents.shape[0] <= 2:
+        tangents = np.atleast_2d(check_array("tangents", tangents))
+        if tangents.ndim != 2 or tangents.shape[1] != 3 or not 1 <= tangents.shape[0] <= 2:
             raise ValueError(f"tangents must be one or two 3-vectors, got {tangents.tolist()!r}")
         ts = [_unit(f"tangents[{i}]", t) for i, t in enumerate(tangents)]
         directions = np.array(ts + [n])

@@ -106,6 +106,11 @@ def PDController_(T):
                 n = num_dofs
             else:
                 n = np.size(kp) if np.ndim(kp) else np.size(kv)
+                if n < 1:
+                    empty, value = ("kp", kp) if np.ndim(kp) else ("kv", kv)
+                    raise ValueError(
+                        f"{empty} must be a gain or one gain per joint, got {value!r}: with no "
+                        "num_dofs or control_model the gains' length is the number of joints")
             if n < 1:
                 raise ValueError(f"num_dofs must be a positive integer, got {num_dofs!r}")
             self._n = n

@@ -42,7 +42,8 @@ from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import check_nonnegative, check_positive, check_sampling_period
+from .._checks import (check_array, check_nonnegative, check_period, check_positive, check_result,
+                       check_sampling_period, overflow_checked)
 from ..robots.control_model import check_control_model
 from ._elementwise import singularity_window
 from .law_system import ControlLawSystem
@@ -89,13 +90,23 @@ def damped_pseudoinverse(J, damping: float = 0.1, threshold: float = 0.1):
 
     Returns:
         ``(J_plus, lambda)``.
+
+    Raises:
+        ValueError: ``J`` not a finite non-empty matrix, ``damping`` or ``threshold`` negative
+            or not finite, or a J_plus that overflows (a singular value near the float range's
+            edge with no damping).
     """
-    J = np.asarray(J, dtype=float)
+    J = check_array("J", J)
+    if J.ndim != 2 or J.size == 0:
+        raise ValueError(f"J must be a non-empty m x n matrix, got shape {J.shape}")
+    damping = check_nonnegative("damping", damping, owner="damped_pseudoinverse")
+    threshold = check_nonnegative("threshold", threshold, owner="damped_pseudoinverse")
     U, s, Vt = np.linalg.svd(J, full_matrices=False)
     lam = singularity_damping(s, damping, threshold)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        gains = s / (s * s + lam * lam)
-    return (Vt.T * gains) @ U.T, lam
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        gains = np.where(s > 0.0, s / (s * s + lam * lam), 0.0)
+        J_plus = (Vt.T * gains) @ U.T
+    return check_result("J_plus", J_plus, {"J": J}), lam
 
 
 def _axes(axes):
@@ -303,7 +314,8 @@ class InverseKinematicsTransformation(LeafSystem):
         self._plant, self._n = plant, n
         self._frame_E = plant.get_frame(_frame(plant, frame_E))
         self._axes = _axes(axes)
-        self._period = check_positive("sampling_period", sampling_period)
+        self._period = check_period("sampling_period", sampling_period,
+                                    owner="InverseKinematicsTransformation")
         self._tolerance = check_nonnegative("position_tolerance", position_tolerance)
         if initial_positions is None:
             q0 = plant.GetPositions(plant.CreateDefaultContext())

@@ -39,7 +39,8 @@ from typing import ClassVar, Union
 
 import numpy as np
 
-from .._checks import ArgumentTypeError, check_array, check_choice, check_fields, check_nonnegative
+from .._checks import (ArgumentTypeError, check_array, check_choice, check_fields, check_nonnegative,
+                       check_result, overflow_checked)
 from .magnitudes import check_magnitudes
 
 __all__ = ["DEFAULT_EFFORT_LIMIT", "PLANES", "STANDARD_GRAVITY", "TwoLinkParams", "TwoLinkTerms",
@@ -146,6 +147,7 @@ def _params(params):
     return params
 
 
+@overflow_checked
 def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
                    gravity: float = STANDARD_GRAVITY) -> TwoLinkTerms:
     """M(q), the Coriolis/centrifugal vector and g(q) of (7.53), in closed form.
@@ -156,6 +158,10 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
         params: The arm's parameters (default: the model's defaults);
             rotor inertia and gear ratio add eta^2 I_m to m11 and m22 (7.50).
         gravity: Magnitude of gravity [m/s^2] (used in the vertical plane).
+
+    Raises:
+        ValueError: ``q`` or ``qdot`` not two finite numbers, ``gravity`` negative or not
+            finite, or a term that overflows (e.g. the centrifugal torques of a huge ``qdot``).
     """
     p = _params(params)
     q1, q2 = _pair("q", q, "rad")
@@ -176,6 +182,9 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
         g = gravity * np.array([(m1 + m2) * l1 * c1 + m2 * l2 * c12, m2 * l2 * c12])
     else:
         g = np.zeros(2)
+    given = {"q": q, "qdot": qdot, "gravity": gravity}
+    v = np.asarray(check_result("v", v, {**given, "qdot": np.asarray(qdot)}))
+    g = np.asarray(check_result("g", g, {**given, "q": np.asarray(q)}))
     return TwoLinkTerms(M=M, m112=float(m112), m122=float(m122), v=v, g=g)
 
 

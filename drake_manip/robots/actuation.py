@@ -34,7 +34,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import as_gain_vector
+from .._checks import ArgumentTypeError, as_gain_vector
 from .control_model import check_control_model
 
 __all__ = ["GearReduction", "GearReduction_", "actuator_gear_ratios", "actuator_rotor_inertias",
@@ -42,6 +42,8 @@ __all__ = ["GearReduction", "GearReduction_", "actuator_gear_ratios", "actuator_
 
 
 def _actuators(plant):
+    if not hasattr(plant, "GetJointActuatorIndices"):
+        raise ArgumentTypeError(f"plant must be a MultibodyPlant, got {type(plant).__name__}")
     return [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices()]
 
 

@@ -42,7 +42,11 @@ from pydrake.multibody.plant import (AddMultibodyPlantSceneGraph, ContactModel, 
                                      DiscreteContactApproximation, MultibodyPlant)
 from pydrake.multibody.tree import SpatialInertia, WeldJoint
 
-from .._checks import check_array, check_choice, check_nonnegative, check_positive
+from pydrake.multibody.tree import Frame
+from pydrake.systems.framework import DiagramBuilder_
+
+from .._checks import (ArgumentTypeError, check_array, check_choice, check_nonnegative, check_period,
+                       check_positive)
 from .models import LoadedModel, add_model, default_params, model_urdf
 
 __all__ = [
@@ -92,7 +96,7 @@ class ContactParams:
         check_positive("stiffness", self.stiffness, unit="N/m", owner="ContactParams")
         check_nonnegative("dissipation", self.dissipation, unit="s/m", owner="ContactParams")
         check_nonnegative("friction", self.friction, owner="ContactParams")
-        check_positive("time_step", self.time_step, unit="s", owner="ContactParams")
+        check_period("time_step", self.time_step, owner="ContactParams")
         check_choice("approximation", self.approximation, tuple(sorted(_APPROXIMATIONS)),
                      owner="ContactParams")
 
@@ -111,10 +115,43 @@ class ContactParams:
 
 
 def _direction(name, v):
-    v = np.asarray(v, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.linalg.norm(v) > 0.0:
+    v = check_array(name, v)
+    if v.shape != (3,) or not np.linalg.norm(v) > 0.0:
         raise ValueError(f"{name} must be a non-zero 3-vector, got {v!r}")
     return v / np.linalg.norm(v)
+
+
+def _scene_plant(plant, owner: str):
+    """An unfinalized MultibodyPlant registered with a SceneGraph (geometry can be added)."""
+    if not isinstance(plant, MultibodyPlant):
+        raise ArgumentTypeError(f"{owner}.plant must be a MultibodyPlant, got {type(plant).__name__}")
+    if plant.is_finalized():
+        raise ValueError(f"{owner}.plant must not be finalized")
+    if not plant.geometry_source_is_registered():
+        raise ValueError(f"{owner}.plant must be registered with a SceneGraph (build it with "
+                         "AddMultibodyPlantSceneGraph) to take geometry")
+    return plant
+
+
+def _builder(builder, owner: str):
+    if not isinstance(builder, tuple(DiagramBuilder_[T] for T in DiagramBuilder_.param_list)):
+        raise ArgumentTypeError(f"{owner}.builder must be a DiagramBuilder, got {type(builder).__name__}")
+    return builder
+
+
+def _color(color):
+    rgba = check_array("color", color, "nonnegative")
+    if rgba.shape != (4,) or np.any(rgba > 1.0):
+        raise ValueError(f"color must be 4 numbers (RGBA) in [0, 1], got {color!r}")
+    return rgba
+
+
+def _contact(contact):
+    if contact is None:
+        return ContactParams()
+    if not isinstance(contact, ContactParams):
+        raise ArgumentTypeError(f"contact must be a ContactParams, got {type(contact).__name__}")
+    return contact
 
 
 def add_wall(plant, point, normal, *, size=(0.1, 1.0, 2.0), contact=None, name="wall",
@@ -133,12 +170,17 @@ def add_wall(plant, point, normal, *, size=(0.1, 1.0, 2.0), contact=None, name="
     Returns:
         The collision GeometryId.
     """
+    _scene_plant(plant, "add_wall")
     n = _direction("normal", normal)
     point = check_array("point", point, unit="m")
     if point.shape != (3,):
         raise ValueError(f"point must be 3 numbers, got {point!r}")
-    thickness, width, height = check_array("size", size, "positive", unit="m")
-    contact = ContactParams() if contact is None else contact
+    size = check_array("size", size, "positive", unit="m")
+    if size.shape != (3,):
+        raise ValueError(f"size must be 3 positive numbers (thickness, width, height) (m), got {size!r}")
+    thickness, width, height = size
+    contact = _contact(contact)
+    color = _color(color)
     R = RotationMatrix.MakeFromOneVector(-n, 0)  # box x axis into the wall
     X_WB = RigidTransform(R, point - 0.5 * thickness * n)
     box = Box(thickness, width, height)
@@ -168,8 +210,12 @@ def add_tool(plant, frame, *, radius=0.02, contact=None, name="tool", joint_name
     Returns:
         ``(tool body, wrist joint)``.
     """
+    _scene_plant(plant, "add_tool")
+    if not isinstance(frame, Frame):
+        raise ArgumentTypeError(f"add_tool.frame must be a Frame of the plant, got {type(frame).__name__}")
     r = check_positive("radius", radius, unit="m")
-    contact = ContactParams() if contact is None else contact
+    contact = _contact(contact)
+    color = _color(color)
     tool = plant.AddRigidBody(name, frame.model_instance(), SpatialInertia.Zero())
     wrist = plant.AddJoint(WeldJoint(joint_name, frame, tool.body_frame(), RigidTransform()))
     plant.RegisterVisualGeometry(tool, RigidTransform(), Sphere(r), f"{name}_visual", np.asarray(color))
@@ -219,9 +265,12 @@ def make_wall_scene(builder, *, model="two_link_arm", wall_point, wall_normal, t
     Returns:
         A :class:`WallScene` (plant finalized).
     """
-    contact = ContactParams() if contact is None else contact
-    if not isinstance(contact, ContactParams):
-        raise ValueError(f"contact must be a ContactParams, got {type(contact).__name__}")
+    _builder(builder, "make_wall_scene")
+    contact = _contact(contact)
+    check_positive("tool_radius", tool_radius, unit="m")
+    _direction("wall_normal", wall_normal)
+    if check_array("wall_point", wall_point, unit="m").shape != (3,):
+        raise ValueError(f"wall_point must be 3 numbers (m), got {wall_point!r}")
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=contact.time_step)
     arm = add_model(plant, model, **overrides)
     frame = arm.end_effector_frame(plant)
@@ -232,10 +281,20 @@ def make_wall_scene(builder, *, model="two_link_arm", wall_point, wall_normal, t
     return WallScene(plant, scene_graph, arm, tool, wrist, wall, contact, float(tool_radius))
 
 
+def _pose(name, pose) -> RigidTransform:
+    """A RigidTransform, or a 3-vector translation checked finite."""
+    if isinstance(pose, RigidTransform):
+        return pose
+    p = check_array(name, pose, unit="m")
+    if p.shape != (3,):
+        raise ValueError(f"{name} must be a RigidTransform or a 3-vector translation (m), got {pose!r}")
+    return RigidTransform(p)
+
+
 def _placed_urdf(name, base_pose, overrides):
     """The model's URDF with its world joint (or a new one) at ``base_pose``."""
     root = ET.fromstring(model_urdf(name, **overrides))
-    X = base_pose if isinstance(base_pose, RigidTransform) else RigidTransform(np.asarray(base_pose, dtype=float))
+    X = _pose("base_pose", base_pose)
     joint = next((j for j in root.findall("joint")
                   if j.find("parent") is not None and j.find("parent").get("link") == "world"), None)
     if joint is None:
@@ -268,6 +327,10 @@ def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides)
     Returns:
         The :class:`~drake_manip.robots.models.LoadedModel`.
     """
+    if not isinstance(plant, MultibodyPlant):
+        raise ArgumentTypeError(f"add_arm.plant must be a MultibodyPlant, got {type(plant).__name__}")
+    if plant.is_finalized():
+        raise ValueError("add_arm.plant must not be finalized")
     if not isinstance(instance_name, str) or not instance_name:
         raise ValueError(f"instance_name must be a non-empty string, got {instance_name!r}")
     if name not in _PLACEABLE:
@@ -351,11 +414,24 @@ def make_cooperative_scene(builder, *, base_poses, X_EO, obj, arm_model="iiwa14"
     Returns:
         A :class:`CooperativeScene`.
     """
+    _builder(builder, "make_cooperative_scene")
+    if not isinstance(base_poses, dict) or not isinstance(X_EO, dict):
+        raise ArgumentTypeError("base_poses and X_EO must be dicts from arm name to pose, got "
+                                f"{type(base_poses).__name__} and {type(X_EO).__name__}")
     names = list(base_poses)
     if len(names) < 2 or set(names) != set(X_EO):
         raise ValueError("base_poses and X_EO must name the same two or more arms, "
                          f"got {names} and {list(X_EO)}")
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=check_positive("time_step", time_step, unit="s"))
+    if not hasattr(obj, "spatial_inertia"):
+        raise ArgumentTypeError(f"obj must be a GraspedObject, got {type(obj).__name__}")
+    if object_size is not None:
+        object_size = check_array("object_size", object_size, "positive", unit="m")
+        if object_size.shape != (3,):
+            raise ValueError(f"object_size must be 3 positive numbers (m), got {object_size!r}")
+    color = _color(color)
+    grasps = {name: _pose(f"X_EO[{name!r}]", X) for name, X in X_EO.items()}
+    plant, scene_graph = AddMultibodyPlantSceneGraph(
+        builder, time_step=check_period("time_step", time_step, owner="make_cooperative_scene"))
     arms = {name: add_arm(plant, arm_model, instance_name=name, base_pose=base_poses[name])
             for name in names}
     instance = plant.AddModelInstance("object")
@@ -363,8 +439,6 @@ def make_cooperative_scene(builder, *, base_poses, X_EO, obj, arm_model="iiwa14"
     if object_size is not None:
         plant.RegisterVisualGeometry(body, RigidTransform(), Box(*object_size), "object_visual",
                                      np.asarray(color))
-    grasps = {name: X if isinstance(X, RigidTransform) else RigidTransform(np.asarray(X, dtype=float))
-              for name, X in X_EO.items()}
     frames = {name: arms[name].end_effector_frame(plant) for name in names}
     first = names[0]
     grasp = plant.AddJoint(WeldJoint(f"{first}_grasp", frames[first], body.body_frame(), grasps[first]))

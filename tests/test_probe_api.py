@@ -1,0 +1,470 @@
+# The table-driven probe of the public API: every bad argument a clear error that names it, nothing aborts or hangs.
+"""Bad inputs to the public constructors and functions of design/, robots/, loops/, control/, analysis/.
+
+Each row of :data:`ROWS` is a callable, good keyword arguments, the argument to spoil and the
+kinds of bad value that are invalid for it (:data:`BAD`); each (row, kind) is a case that must
+raise ``ValueError`` or ``TypeError`` with the argument's name in the message. A value in a list
+is spoiled in its first entry (``[nan, 0.5]``); ``None``, ``"x"`` and ``[]`` replace it whole.
+
+:func:`test_no_case_aborts_hangs_or_returns_non_finite_numbers` runs every row with every kind,
+valid or not, under an alarm: none may end in ``SystemExit`` or any other ``BaseException``
+that is not an ``Exception``, none may run past the alarm, and a case that returns must return
+finite numbers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import inspect
+import math
+import signal
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.trajectories import PiecewisePolynomial
+
+from drake_manip.analysis import measurements
+from drake_manip.analysis.design_check import mode_of
+from drake_manip.control.coupling import JointCoupling, independent_joint_gains, joint_inertias
+from drake_manip.control.decoupling import JointSpaceDecoupling
+from drake_manip.control.energy import EnergyMonitor
+from drake_manip.control.force_servo import ForceServo
+from drake_manip.control.grasped_object import GraspedObject, distribute_wrench, grasp_matrix, object_dynamics
+from drake_manip.control.hybrid_task import HybridTask
+from drake_manip.control.jacobian_transpose import JacobianTransposeController
+from drake_manip.control.pd import PDController
+from drake_manip.control.servo import LinearUnitMassServo, UnitMassServo, servo_gains
+from drake_manip.control.task_space import TaskKinematics, TaskSpaceServo
+from drake_manip.control.task_transformation import (InverseKinematicsTransformation,
+                                                     ResolvedMotionRateTransformation, damped_pseudoinverse)
+from drake_manip.design import gains, limits, second_order, two_link
+from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle, straight_line
+from drake_manip.loops.trajectories import (DesiredTrajectorySource, cubic_segment, quintic_segment,
+                                            set_point, via_points)
+from drake_manip.robots import models, parameters, scenes, urdf
+from drake_manip.robots.actuation import GearReduction, actuator_gear_ratios, reflected_inertias
+from drake_manip.robots.force_sensing import ContactForceSensor, WristForceSensor
+from drake_manip.robots.friction import FrictionModel, JointFriction
+
+#: The bad values, by kind.
+BAD = {
+    "None": None,
+    "str": "x",
+    "complex": 1 + 2j,
+    "nan": math.nan,
+    "inf": math.inf,
+    "negative": -1.0,
+    "zero": 0.0,
+    "empty": [],
+    "overflow": 1e300,
+    "tiny": 1e-300,
+}
+#: The kinds that replace a list whole rather than its first entry.
+WHOLE = ("None", "str", "empty")
+
+TYPES = ("None", "str", "complex")
+REAL = TYPES + ("nan", "inf")            # any finite real
+NONNEGATIVE = REAL + ("negative",)
+POSITIVE = NONNEGATIVE + ("zero",)
+PERIOD = POSITIVE + ("tiny",)            # a period or duration: refused below 1 us
+VECTOR = REAL + ("empty",)               # a vector of finite reals
+OBJECT = ("None", "str")                 # a plant, builder, trajectory, ...
+
+
+# ---------------------------------------------------------------------------------- the fixtures
+@functools.cache
+def _plant(name: str = "two_link_arm") -> MultibodyPlant:
+    return models.make_plant(name)[0]
+
+
+def _frame():
+    return _plant().GetFrameByName("end_effector")
+
+
+def _fresh_plant() -> MultibodyPlant:
+    return MultibodyPlant(time_step=0.0)
+
+
+_BUILDERS = []  # keeps the builders that own the scene plants alive
+
+
+def _scene_plant() -> MultibodyPlant:
+    """An unfinalized plant registered with a SceneGraph."""
+    _BUILDERS.append(DiagramBuilder())
+    return AddMultibodyPlantSceneGraph(_BUILDERS[-1], time_step=1e-3)[0]
+
+
+@functools.cache
+def _wall_scene() -> scenes.WallScene:
+    _BUILDERS.append(DiagramBuilder())
+    return scenes.make_wall_scene(_BUILDERS[-1], wall_point=[1.2, 0.0, 0.0], wall_normal=[-1.0, 0.0, 0.0])
+
+
+def _wall_task() -> HybridTask:
+    return HybridTask.surface(normal=[1.0, 0.0, 0.0], tangents=[[0.0, 0.0, 1.0]])
+
+
+_INERTIA = [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.3]]
+
+
+def _quintic() -> PiecewisePolynomial:
+    return quintic_segment(0.0, 1.0, [0.0, 0.0], [1.0, 0.5])
+
+
+# -------------------------------------------------------------------------------------- the rows
+@dataclasses.dataclass(frozen=True)
+class Row:
+    """One argument of one callable: ``call(**good)`` works, spoiling ``arg`` by a kind of ``kinds`` must not."""
+
+    call: object
+    good: object            # a dict, or a function returning one (for fresh plants and builders)
+    arg: str
+    kinds: tuple
+
+    def kwargs(self) -> dict:
+        return dict(self.good() if callable(self.good) else self.good)
+
+    @property
+    def id(self) -> str:
+        return f"{getattr(self.call, '__name__', type(self.call).__name__)}.{self.arg}"
+
+
+def _rows(call, good, **kinds) -> list[Row]:
+    return [Row(call, good, arg, k) for arg, k in kinds.items()]
+
+
+ROWS: list[Row] = [
+    # design/gains.py: 7.25-7.28, 7.46-7.52 (the good omega is large enough that 1e300 overflows)
+    *_rows(gains.unit_mass_gains, {"omega": 10.0, "zeta": 1.0},
+           omega=POSITIVE + ("overflow",), zeta=NONNEGATIVE),
+    *_rows(gains.physical_gains, {"mass": 2.0, "omega": 1e5, "zeta": 1.0},
+           mass=POSITIVE + ("overflow",), omega=POSITIVE + ("overflow",), zeta=NONNEGATIVE),
+    *_rows(gains.scale_gains, {"kp_prime": 1e10, "kv_prime": 1e10, "mass": 1e10},
+           kp_prime=NONNEGATIVE + ("overflow",), kv_prime=NONNEGATIVE + ("overflow",),
+           mass=POSITIVE + ("overflow",)),
+    *_rows(gains.effective_inertia, {"link_inertia": 1.0, "motor_inertia": 1.0, "gear_ratio": 1e5},
+           link_inertia=NONNEGATIVE, motor_inertia=NONNEGATIVE + ("overflow",),
+           gear_ratio=POSITIVE + ("overflow",)),
+    *_rows(gains.effective_damping, {"link_damping": 1.0, "motor_damping": 1.0, "gear_ratio": 1e5},
+           link_damping=NONNEGATIVE, motor_damping=NONNEGATIVE + ("overflow",),
+           gear_ratio=POSITIVE + ("overflow",)),
+    *_rows(gains.motor_side_inertia, {"link_inertia": 1.0, "motor_inertia": 1.0, "gear_ratio": 1e-5},
+           link_inertia=NONNEGATIVE + ("overflow",), gear_ratio=POSITIVE + ("tiny",)),
+    *_rows(gains.geared_gains, {"link_inertia": 0.1, "motor_inertia": 1e-4, "gear_ratio": 50.0,
+                                "omega": 1e5},
+           gear_ratio=POSITIVE, omega=POSITIVE + ("overflow",)),
+    # design/second_order.py: 7.4-7.14, 7.23-7.24, 7.40-7.45
+    *_rows(second_order.pd_closed_loop, {"mass": 1.0, "kp": 100.0, "kv": 20.0},
+           mass=POSITIVE, kp=POSITIVE, kv=NONNEGATIVE),
+    *_rows(second_order.analyze_second_order, {"m": 2.0, "b": 4.8, "k": 8.0},
+           m=POSITIVE, b=NONNEGATIVE, k=POSITIVE),
+    *_rows(second_order.disturbance_steady_state_error, {"f_dist": 1e10, "kp": 1e-10},
+           f_dist=REAL + ("overflow",), kp=POSITIVE + ("tiny",)),
+    *_rows(second_order.pid_steady_state_error, {"f_dist": 1.0, "kp": 100.0, "ki": 0.0},
+           f_dist=REAL, kp=POSITIVE, ki=NONNEGATIVE),
+    *_rows(second_order.pid_characteristic_roots, {"kp_prime": 100.0, "kv_prime": 20.0, "ki_prime": 50.0},
+           kp_prime=NONNEGATIVE, kv_prime=NONNEGATIVE, ki_prime=NONNEGATIVE),
+    *_rows(second_order.pid_is_stable, {"kp_prime": 100.0, "kv_prime": 20.0, "ki_prime": 50.0},
+           kp_prime=NONNEGATIVE, kv_prime=NONNEGATIVE, ki_prime=NONNEGATIVE),
+    # design/limits.py: section 7.4.1
+    *_rows(limits.max_admissible_omega, {"sampling_period": 1e-3},
+           sampling_period=("str", "complex", "nan", "inf", "negative", "zero")),
+    *_rows(limits.max_admissible_omega, {"delay": 1e-3}, delay=("str", "nan", "negative", "zero")),
+    *_rows(limits.check_gain_limits, {"omega": [8.0, 4.0], "resonant_frequency": 20.0},
+           omega=POSITIVE + ("empty",), resonant_frequency=("str", "nan", "inf", "negative", "zero")),
+    # design/two_link.py and robots/parameters.py: the models' parameters (7.53)
+    *_rows(two_link.TwoLinkParams, {},
+           m1=POSITIVE + ("overflow", "tiny"), l1=POSITIVE + ("overflow", "tiny"),
+           plane=("None", "str"), damping=NONNEGATIVE + ("empty",), effort_limit=POSITIVE,
+           rotor_inertia=NONNEGATIVE + ("overflow",), gear_ratio=POSITIVE + ("overflow", "tiny")),
+    *_rows(two_link.two_link_terms, {"q": [0.3, 0.5]}, q=VECTOR, qdot=VECTOR, params=("str",),
+           gravity=NONNEGATIVE),
+    *_rows(two_link.two_link_jacobian, {"q": [0.3, 0.5]}, q=VECTOR),
+    *_rows(parameters.PrismaticParams, {}, mass=POSITIVE + ("overflow", "tiny"),
+           stiffness=NONNEGATIVE, spring_reference=REAL + ("overflow",),
+           gear_ratio=POSITIVE + ("overflow",)),
+    *_rows(parameters.RPParams, {}, m2=POSITIVE + ("overflow", "tiny"), izz1=POSITIVE + ("tiny",),
+           d2_max=REAL + ("overflow",)),
+    *_rows(parameters.FlexibleJointParams, {}, motor_inertia=POSITIVE + ("overflow", "tiny"),
+           stiffness=POSITIVE),
+    *_rows(parameters.Iiwa14Params, {}, gear_ratio=POSITIVE + ("overflow",), effort_limit=POSITIVE),
+    # robots/models.py
+    *_rows(models.make_plant, {"name": "two_link_arm"}, name=OBJECT, time_step=NONNEGATIVE + ("tiny",),
+           l1=POSITIVE + ("overflow", "tiny"), m2=POSITIVE + ("overflow",)),
+    *_rows(models.add_model_to_builder, lambda: {"builder": DiagramBuilder(), "name": "two_link_arm"},
+           builder=OBJECT, name=OBJECT, time_step=NONNEGATIVE + ("tiny",)),
+    *_rows(models.add_model, lambda: {"plant": _fresh_plant(), "name": "prismatic_1dof"},
+           plant=OBJECT, name=OBJECT),
+    *_rows(models.frame_pose, lambda: {"plant": _plant(), "positions": [0.1, 0.2]},
+           plant=OBJECT, positions=VECTOR, frame=("None", "str")),
+    *_rows(urdf.scale_inertias_in_urdf, {"text": models.model_urdf("two_link_arm"), "scale": 2.0},
+           scale=POSITIVE),
+    # robots/scenes.py, actuation.py, friction.py, force_sensing.py
+    *_rows(scenes.ContactParams, {}, stiffness=POSITIVE, dissipation=NONNEGATIVE,
+           friction=NONNEGATIVE, approximation=("None", "str"), time_step=PERIOD),
+    *_rows(scenes.add_wall, lambda: {"plant": _scene_plant(), "point": [1.0, 0.0, 0.0],
+                                     "normal": [-1.0, 0.0, 0.0]},
+           plant=OBJECT, point=VECTOR, normal=VECTOR + ("zero",), size=POSITIVE + ("empty",),
+           color=VECTOR + ("negative", "overflow")),
+    *_rows(scenes.make_wall_scene, lambda: {"builder": DiagramBuilder(), "wall_point": [1.2, 0.0, 0.0],
+                                            "wall_normal": [-1.0, 0.0, 0.0]},
+           builder=OBJECT, wall_point=VECTOR, tool_radius=POSITIVE, contact=("str",),
+           model=OBJECT),
+    *_rows(scenes.make_arm_control_model, {"name": "two_link_arm"}, name=OBJECT,
+           base_pose=("str", "nan", "inf", "empty"), instance_name=("None", "empty")),
+    *_rows(GearReduction, lambda: {"plant": _plant()}, plant=OBJECT, motor_damping=NONNEGATIVE,
+           gear_ratio=POSITIVE[1:]),
+    *_rows(actuator_gear_ratios, lambda: {"plant": _plant()}, plant=OBJECT),
+    *_rows(reflected_inertias, lambda: {"plant": _plant()}, plant=OBJECT),
+    *_rows(FrictionModel, {}, viscous=NONNEGATIVE, coulomb=NONNEGATIVE, smoothing_velocity=POSITIVE),
+    *_rows(JointFriction, lambda: {"friction": FrictionModel(viscous=0.1), "num_positions": 2},
+           friction=OBJECT, num_positions=POSITIVE + ("overflow",)),
+    *_rows(ContactForceSensor, lambda: {"plant": _plant(), "body": _plant().GetBodyByName("link2")},
+           plant=OBJECT, body=OBJECT),
+    *_rows(WristForceSensor, lambda: {"plant": _wall_scene().plant, "joint": _wall_scene().wrist},
+           plant=OBJECT, joint=OBJECT),
+    # loops/trajectories.py and task_trajectories.py (7.35, 7.67, 7.85)
+    *_rows(set_point, {"x_d": [0.5, 1.0]}, x_d=VECTOR),
+    *_rows(quintic_segment, {"t0": 0.0, "t1": 1.0, "x0": 0.0, "x1": 1.0},
+           t0=REAL, t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v0=VECTOR,
+           a1=VECTOR),
+    *_rows(cubic_segment, {"t0": 0.0, "t1": 1.0, "x0": [0.0, 1.0], "x1": [1.0, 0.0]},
+           t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v1=VECTOR),
+    *_rows(via_points, {"times": [0.0, 1.0, 2.0], "positions": [0.0, 1.0, 0.0]},
+           times=VECTOR + ("overflow",), positions=VECTOR),
+    *_rows(DesiredTrajectorySource, lambda: {"trajectory": _quintic()}, trajectory=OBJECT),
+    *_rows(straight_line, {"t0": 0.0, "t1": 2.0, "p0": [0.0, 0.0, 0.0], "p1": [1.0, 0.0, 0.5]},
+           t1=REAL + ("tiny",), p0=VECTOR, p1=VECTOR),
+    *_rows(circle, {"center": [0.5, 0.0, 0.5], "radius": 0.1, "period": 1.0, "duration": 2.0},
+           center=VECTOR, radius=POSITIVE, period=PERIOD, duration=POSITIVE + ("overflow",),
+           knots_per_period=POSITIVE + ("overflow",)),
+    *_rows(TaskTrajectorySource, {"position": [0.5, 0.0, 0.5]}, position=VECTOR,
+           orientation=("str", "empty", "nan")),
+    # control/servo.py, pd.py (7.20-7.35)
+    *_rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0},
+           num_dofs=POSITIVE + ("overflow",), omega=("str", "complex", "nan", "inf", "negative", "zero",
+                                                     "overflow"),
+           zeta=NONNEGATIVE, ki=NONNEGATIVE[1:], effort_limit=("str", "nan", "negative", "zero"),
+           sampling_period=("str", "nan", "inf", "negative", "zero", "tiny")),
+    *_rows(LinearUnitMassServo, {"num_dofs": 2, "omega": 10.0}, num_dofs=POSITIVE,
+           omega=("str", "nan", "inf", "negative", "zero", "overflow"), zeta=NONNEGATIVE),
+    *_rows(servo_gains, {"num_dofs": 2, "omega": 10.0}, num_dofs=POSITIVE,
+           omega=("str", "nan", "negative", "zero", "overflow"), kp=("str", "nan", "negative")),
+    *_rows(PDController, {"kp": [100.0, 100.0], "kv": [20.0, 20.0]},
+           kp=NONNEGATIVE + ("empty",), kv=NONNEGATIVE + ("empty",), ki=("str", "nan", "negative"),
+           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    # control/coupling.py, decoupling.py, energy.py (7.53-7.57, 7.61-7.64)
+    *_rows(JointCoupling, lambda: {"plant": _plant()}, plant=OBJECT, positions=VECTOR[1:]),
+    *_rows(independent_joint_gains, lambda: {"plant": _plant(), "omega": 10.0}, plant=OBJECT,
+           omega=("str", "nan", "inf", "negative", "zero", "overflow"), positions=VECTOR[1:]),
+    *_rows(joint_inertias, lambda: {"plant": _plant(), "positions": [0.1, 0.2]}, plant=OBJECT,
+           positions=VECTOR[1:]),
+    *_rows(JointSpaceDecoupling, lambda: {"control_model": _plant()}, control_model=OBJECT,
+           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *_rows(EnergyMonitor, lambda: {"plant": _plant(), "kp": [100.0, 100.0]}, plant=OBJECT,
+           kp=NONNEGATIVE + ("empty",)),
+    # control/jacobian_transpose.py, task_space.py, task_transformation.py (7.68-7.85)
+    *_rows(JacobianTransposeController, lambda: {"control_model": _plant(), "kp": 100.0, "kv": 20.0},
+           control_model=OBJECT, kp=NONNEGATIVE, kv=NONNEGATIVE, joint_damping=NONNEGATIVE,
+           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *_rows(TaskKinematics, lambda: {"control_model": _plant()}, control_model=OBJECT),
+    *_rows(TaskSpaceServo, {"omega": 10.0},
+           omega=("str", "nan", "inf", "negative", "zero", "overflow"), zeta=NONNEGATIVE,
+           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *_rows(ResolvedMotionRateTransformation, lambda: {"plant": _plant(), "frame_E": _frame(),
+                                                      "axes": (0, 2)},
+           plant=OBJECT, frame_E=OBJECT, damping=NONNEGATIVE, singularity_threshold=NONNEGATIVE,
+           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *_rows(InverseKinematicsTransformation, lambda: {"plant": _plant(), "frame_E": _frame(),
+                                                     "axes": (0, 2)},
+           plant=OBJECT, frame_E=OBJECT, sampling_period=("str", "nan", "negative", "zero", "tiny"),
+           position_tolerance=NONNEGATIVE),
+    *_rows(damped_pseudoinverse, {"J": [[1.0, 0.5], [0.0, 1.0]]}, J=VECTOR, damping=NONNEGATIVE,
+           threshold=NONNEGATIVE),
+    # control/force_servo.py, hybrid_task.py (7.86-7.90)
+    *_rows(ForceServo, lambda: {"hybrid_task": _wall_task(), "kf": 0.5}, hybrid_task=OBJECT,
+           kf=NONNEGATIVE, ki=NONNEGATIVE, kvf=NONNEGATIVE, desired_force=REAL,
+           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *_rows(HybridTask.surface, {"normal": [1.0, 0.0, 0.0], "tangents": [[0.0, 0.0, 1.0]]},
+           normal=VECTOR, tangents=VECTOR),
+    # control/grasped_object.py (7.91-7.95)
+    *_rows(GraspedObject, {"mass": 1.0, "inertia": _INERTIA}, mass=POSITIVE + ("overflow",),
+           inertia=NONNEGATIVE + ("empty",), com=VECTOR),
+    *_rows(grasp_matrix, {"p_WO": [0.0, 0.0, 0.0], "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},
+           p_WO=VECTOR, grasp_points_W=VECTOR),
+    *_rows(distribute_wrench, {"wrench_O": [0.0, 0.0, 0.0, 0.0, 0.0, 9.81], "p_WO": [0.0, 0.0, 0.0],
+                               "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},
+           wrench_O=VECTOR, p_WO=VECTOR, method=OBJECT),
+    *_rows(object_dynamics, {"obj": GraspedObject(mass=1.0, inertia=_INERTIA),
+                             "R_WO": np.eye(3), "w_WO": [0.0, 0.0, 1.0]},
+           obj=OBJECT, R_WO=VECTOR, w_WO=VECTOR, gravity=VECTOR),
+    # analysis/measurements.py, design_check.py
+    *_rows(measurements.crossing_times, {"t": [0.0, 1.0, 2.0, 3.0], "y": [1.0, -1.0, 1.0, -1.0]},
+           t=VECTOR, y=VECTOR, level=REAL, direction=("None", "str", "overflow")),
+    *_rows(measurements.damped_frequency, {"crossings": [0.0, 1.0, 2.0]}, crossings=VECTOR),
+    *_rows(measurements.damping_ratio_from_extrema, {"values": [1.0, -0.5, 0.25]}, values=VECTOR,
+           rest=REAL),
+    *_rows(measurements.overshoot, {"y": [0.0, 1.2, 1.0], "start": 0.0, "target": 1.0},
+           y=VECTOR, start=REAL, target=REAL),
+    *_rows(measurements.interpolate_cubic, {"t": [0.0, 1.0, 2.0, 3.0], "y": [0.0, 1.0, 0.0, -1.0],
+                                            "tq": [0.5, 1.5]},
+           t=VECTOR, y=VECTOR, tq=REAL),
+    *_rows(mode_of, {"pole": -1.0 + 2.0j}, pole=("None", "str", "nan", "inf"),
+           dt=NONNEGATIVE),
+]
+
+CASES = [pytest.param(row, kind, id=f"{row.id}={kind}") for row in ROWS for kind in row.kinds]
+ALL_CASES = [pytest.param(row, kind, id=f"{row.id}={kind}") for row in ROWS for kind in BAD]
+
+
+def _spoil(good, kind):
+    """The bad value of ``kind`` in place of ``good``: a list's first entry, or the whole value."""
+    bad = BAD[kind]
+    if kind in WHOLE or not isinstance(good, (list, tuple, np.ndarray)) or np.size(good) == 0:
+        return bad
+    spoiled = np.array(good, dtype=object)
+    spoiled.flat[0] = bad
+    return spoiled.tolist()
+
+
+def _default(row: Row):
+    """The argument's good value: in ``good``, else the callable's default."""
+    kwargs = row.kwargs()
+    if row.arg in kwargs:
+        return kwargs[row.arg]
+    target = getattr(row.call, "_construct", row.call)
+    try:
+        parameter = inspect.signature(target).parameters.get(row.arg)
+    except (TypeError, ValueError):
+        parameter = None
+    if parameter is None or parameter.default is inspect.Parameter.empty:
+        if dataclasses.is_dataclass(row.call):
+            return getattr(row.call(), row.arg)
+        return 1.0
+    return parameter.default
+
+
+def _call(row: Row, kind: str):
+    kwargs = row.kwargs()
+    kwargs[row.arg] = _spoil(_default(row), kind)
+    return row.call(**kwargs)
+
+
+class _Alarm(BaseException):
+    """Raised by the alarm: the case ran too long (a BaseException so that no `except Exception` hides it)."""
+
+
+@pytest.fixture
+def alarm():
+    """Runs the test under a 5 s alarm (SIGALRM), raising :class:`_Alarm` if it is not done."""
+    def ring(signum, frame):
+        raise _Alarm("the case ran past its 5 s alarm")
+    previous = signal.signal(signal.SIGALRM, ring)
+    signal.setitimer(signal.ITIMER_REAL, 5.0)
+    yield
+    signal.setitimer(signal.ITIMER_REAL, 0.0)
+    signal.signal(signal.SIGALRM, previous)
+
+
+@pytest.mark.parametrize("row", [pytest.param(r, id=r.id) for r in ROWS])
+def test_every_good_row_works(row):
+    """The good arguments of every row are accepted (so each case tests only its spoiled argument)."""
+    row.call(**row.kwargs())
+
+
+@pytest.mark.parametrize("row, kind", CASES)
+def test_a_bad_argument_is_a_clear_error_naming_it(row, kind, alarm):
+    with pytest.raises((ValueError, TypeError)) as error:
+        _call(row, kind)
+    assert row.arg in str(error.value), f"the message does not name {row.arg!r}: {error.value}"
+
+
+def _numbers(value, depth=0):
+    """The numbers in a returned value (floats, arrays, tuples, dataclasses, trajectories)."""
+    if depth > 4 or value is None or isinstance(value, (str, bytes, bool)):
+        return
+    if isinstance(value, (int, float, complex, np.number)):
+        yield complex(value)
+    elif isinstance(value, np.ndarray):
+        if value.dtype.kind in "iufc":
+            yield from value.astype(complex).ravel()
+    elif isinstance(value, PiecewisePolynomial):
+        span = [t for t in (value.start_time(), value.end_time()) if np.isfinite(t)] or [0.0]
+        for t in sorted({span[0], 0.5 * (span[0] + span[-1]), span[-1]}):
+            for order in (0, 1, 2):
+                yield from value.derivative(order).value(t).astype(complex).ravel()
+    elif isinstance(value, (tuple, list)):
+        for item in value:
+            yield from _numbers(item, depth + 1)
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        for field in dataclasses.fields(value):
+            yield from _numbers(getattr(value, field.name), depth + 1)
+
+
+@pytest.mark.parametrize("row, kind", ALL_CASES)
+def test_no_case_aborts_hangs_or_returns_non_finite_numbers(row, kind, alarm):
+    try:
+        result = _call(row, kind)
+    except Exception:  # noqa: BLE001  (a SystemExit or the alarm is a BaseException and fails the test)
+        return
+    bad = [x for x in _numbers(result) if not np.isfinite(x)]
+    assert not bad, f"{row.id} = {BAD[kind]!r} returned non-finite numbers {bad[:3]}"
+
+
+# ------------------------------------------------------------------------- the issue's own cases
+ISSUE_CASES = [
+    # (call, the names the message must contain)
+    (lambda: gains.unit_mass_gains(1e200), ("omega",)),
+    (lambda: gains.physical_gains(1e300, 1e200), ("mass", "omega")),
+    (lambda: gains.scale_gains(1e308, 1, 10), ("kp_prime",)),
+    (lambda: second_order.pd_closed_loop(1e-320, 1, 1), ("mass",)),
+    (lambda: second_order.analyze_second_order(1, 1e300, 1e-300), ("zeta", "b", "k")),
+    (lambda: gains.effective_inertia(1, 1, 1e200), ("gear_ratio",)),
+    (lambda: gains.motor_side_inertia(1, 1, 1e-200), ("gear_ratio",)),
+    (lambda: second_order.disturbance_steady_state_error(1e308, 1e-10), ("f_dist", "kp")),
+    (lambda: limits.max_admissible_omega(delay=1e-320), ("delay",)),
+    (lambda: second_order.pid_characteristic_roots(1e300, 1e300, 1e300), ("ki_prime",)),
+    (lambda: UnitMassServo(2, omega=1e200), ("omega",)),
+    (lambda: limits.check_gain_limits([], sampling_period=1e-3), ("omega",)),
+    (lambda: models.make_plant("two_link_arm", l1=1e200), ("l1",)),
+    (lambda: quintic_segment(0, 1, 0, 1e308), ("x1",)),
+    (lambda: quintic_segment(0, 1e-300, 0, 1), ("t1",)),
+    (lambda: cubic_segment(0, 1e-300, 0, 1), ("t1",)),
+    (lambda: via_points([0.0, 1e-300, 1.0], [0.0, 1.0, 0.0]), ("times",)),
+    (lambda: quintic_segment(0, 1, [0.0, math.nan], [1.0, 1.0]), ("x0",)),
+    (lambda: via_points([0.0, 1.0, 2.0], [[0.0, 1.0, math.nan]]), ("positions",)),
+    (lambda: models.add_model_to_builder(None, "two_link_arm"), ("builder",)),
+    # geometry on a plant without a SceneGraph is a Drake assertion (SystemExit) unless refused first
+    (lambda: scenes.add_wall(_fresh_plant(), [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]), ("plant", "SceneGraph")),
+    (lambda: scenes.add_tool(_fresh_plant(), _plant().world_frame()), ("plant", "SceneGraph")),
+]
+
+
+@pytest.mark.parametrize("call, names", ISSUE_CASES, ids=[str(i) for i in range(len(ISSUE_CASES))])
+def test_the_issue_cases_raise_and_name_their_arguments(call, names, alarm):
+    with pytest.raises((ValueError, TypeError)) as error:
+        call()
+    for name in names:
+        assert name in str(error.value), f"the message does not name {name!r}: {error.value}"
+
+
+def test_analyze_second_order_resolves_what_does_not_overflow():
+    """m = 1e-300, k = 1e300: omega_n = sqrt(k / m) = 1e300 and zeta = b / (2 sqrt(k m)) = 0.5 (7.5, 7.12)
+    are representable; the period 2 pi / omega_d with omega_d = omega_n sqrt(1 - 0.25) is too."""
+    r = second_order.analyze_second_order(1e-300, 1.0, 1e300)
+    assert r.omega_n == pytest.approx(1e300, rel=1e-12)
+    assert r.zeta == pytest.approx(0.5, rel=1e-12)
+    assert r.period == pytest.approx(2 * math.pi / (1e300 * math.sqrt(0.75)), rel=1e-12)
+    assert r.period > 0.0
+
+
+def test_pid_is_stable_by_routh_without_overflow():
+    """s^3 + 1e300 s^2 + 1e300 s + 1e300: k'v k'p = 1e600 > k'i (Routh-Hurwitz, 7.45), stable, though the
+    product overflows; its roots, -1e300 and about -0.5 +- 0.87i, span more than double precision holds,
+    and pid_characteristic_roots says so rather than return a root at 0."""
+    assert second_order.pid_is_stable(1e300, 1e300, 1e300)
+    assert not second_order.pid_is_stable(1.0, 1e300, 1e301)   # k'v k'p = 1e300 < k'i = 1e301
