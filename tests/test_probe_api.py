@@ -317,8 +317,7 @@ ROWS: list[Row] = [
            dt=NONNEGATIVE),
 ]
 
-CASES = [pytest.param(row, kind, id=f"{row.id}={kind}") for row in ROWS for kind in row.kinds]
-ALL_CASES = [pytest.param(row, kind, id=f"{row.id}={kind}") for row in ROWS for kind in BAD]
+ROW_PARAMS = [pytest.param(row, id=row.id) for row in ROWS]
 
 
 def _spoil(good, kind):
@@ -348,39 +347,55 @@ def _default(row: Row):
     return parameter.default
 
 
+class _Alarm(BaseException):
+    """Raised by the alarm: a case ran too long (a BaseException, so no ``except Exception`` hides it)."""
+
+
+#: The longest a single case may run [s].
+ALARM_S = 5.0
+
+
+def _ring(signum, frame):
+    raise _Alarm(f"the case ran past its {ALARM_S:g} s alarm")
+
+
+def _under_alarm(function, **kwargs):
+    """``function(**kwargs)`` under a :data:`ALARM_S` alarm (SIGALRM)."""
+    previous = signal.signal(signal.SIGALRM, _ring)
+    signal.setitimer(signal.ITIMER_REAL, ALARM_S)
+    try:
+        return function(**kwargs)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
 def _call(row: Row, kind: str):
+    """``row.call`` with ``row.arg`` spoiled by ``kind``, under the alarm."""
     kwargs = row.kwargs()
     kwargs[row.arg] = _spoil(_default(row), kind)
-    return row.call(**kwargs)
+    return _under_alarm(row.call, **kwargs)
 
 
-class _Alarm(BaseException):
-    """Raised by the alarm: the case ran too long (a BaseException so that no `except Exception` hides it)."""
-
-
-@pytest.fixture
-def alarm():
-    """Runs the test under a 5 s alarm (SIGALRM), raising :class:`_Alarm` if it is not done."""
-    def ring(signum, frame):
-        raise _Alarm("the case ran past its 5 s alarm")
-    previous = signal.signal(signal.SIGALRM, ring)
-    signal.setitimer(signal.ITIMER_REAL, 5.0)
-    yield
-    signal.setitimer(signal.ITIMER_REAL, 0.0)
-    signal.signal(signal.SIGALRM, previous)
-
-
-@pytest.mark.parametrize("row", [pytest.param(r, id=r.id) for r in ROWS])
+@pytest.mark.parametrize("row", ROW_PARAMS)
 def test_every_good_row_works(row):
     """The good arguments of every row are accepted (so each case tests only its spoiled argument)."""
     row.call(**row.kwargs())
 
 
-@pytest.mark.parametrize("row, kind", CASES)
-def test_a_bad_argument_is_a_clear_error_naming_it(row, kind, alarm):
-    with pytest.raises((ValueError, TypeError)) as error:
-        _call(row, kind)
-    assert row.arg in str(error.value), f"the message does not name {row.arg!r}: {error.value}"
+@pytest.mark.parametrize("row", ROW_PARAMS)
+def test_a_bad_argument_is_a_clear_error_naming_it(row):
+    """Each bad kind of the row raises ValueError or TypeError, and the message names the argument."""
+    wrong = []
+    for kind in row.kinds:
+        try:
+            _call(row, kind)
+        except (ValueError, TypeError) as error:
+            if row.arg not in str(error):
+                wrong.append(f"{kind}: the message does not name {row.arg!r}: {error}")
+        else:
+            wrong.append(f"{kind}: {BAD[kind]!r} was accepted")
+    assert not wrong, "\n".join(wrong)
 
 
 def _numbers(value, depth=0):
@@ -405,14 +420,22 @@ def _numbers(value, depth=0):
             yield from _numbers(getattr(value, field.name), depth + 1)
 
 
-@pytest.mark.parametrize("row, kind", ALL_CASES)
-def test_no_case_aborts_hangs_or_returns_non_finite_numbers(row, kind, alarm):
-    try:
-        result = _call(row, kind)
-    except Exception:  # noqa: BLE001  (a SystemExit or the alarm is a BaseException and fails the test)
-        return
-    bad = [x for x in _numbers(result) if not np.isfinite(x)]
-    assert not bad, f"{row.id} = {BAD[kind]!r} returned non-finite numbers {bad[:3]}"
+@pytest.mark.parametrize("row", ROW_PARAMS)
+def test_no_case_aborts_hangs_or_returns_non_finite_numbers(row):
+    """Every kind of :data:`BAD`, valid for the argument or not: an ``Exception`` or finite numbers.
+
+    A ``SystemExit`` (a Drake assertion) or the alarm is a ``BaseException`` and fails the test.
+    """
+    wrong = []
+    for kind in BAD:
+        try:
+            result = _call(row, kind)
+        except Exception:  # noqa: BLE001  (only SystemExit and the alarm may not end a case)
+            continue
+        bad = [x for x in _numbers(result) if not np.isfinite(x)]
+        if bad:
+            wrong.append(f"{kind}: {BAD[kind]!r} returned non-finite numbers {bad[:3]}")
+    assert not wrong, "\n".join(wrong)
 
 
 # ------------------------------------------------------------------------- the issue's own cases
@@ -445,9 +468,9 @@ ISSUE_CASES = [
 
 
 @pytest.mark.parametrize("call, names", ISSUE_CASES, ids=[str(i) for i in range(len(ISSUE_CASES))])
-def test_the_issue_cases_raise_and_name_their_arguments(call, names, alarm):
+def test_the_issue_cases_raise_and_name_their_arguments(call, names):
     with pytest.raises((ValueError, TypeError)) as error:
-        call()
+        _under_alarm(call)
     for name in names:
         assert name in str(error.value), f"the message does not name {name!r}: {error.value}"
 

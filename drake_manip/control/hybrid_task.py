@@ -43,8 +43,9 @@ __all__ = [
 
 def _unit(name, v):
     v = check_array(name, v)
-    if v.shape != (3,) or not np.linalg.norm(v) > 0.0:
+    if v.shape != (3,) or not np.any(v != 0.0):
         raise ValueError(f"{name} must be a non-zero 3-vector, got {v!r}")
+    v = v / np.max(np.abs(v))  # scaled first, so that the norm of a huge vector cannot overflow
     return v / np.linalg.norm(v)
 
 
