@@ -20,6 +20,7 @@ import inspect
 import math
 import signal
 
+import control
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform
@@ -28,13 +29,15 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_manip.analysis import measurements
+from drake_manip.analysis.stability_limit import rule_against_exact, spectral_abscissa, stability_limit
 from drake_manip.analysis.design_check import mode_of
 from drake_manip.control.coupling import JointCoupling, independent_joint_gains, joint_inertias
 from drake_manip.control.decoupling import JointSpaceDecoupling
 from drake_manip.control.energy import EnergyMonitor
 from drake_manip.control.force_servo import ForceServo
 from drake_manip.control.grasped_object import GraspedObject, distribute_wrench, grasp_matrix, object_dynamics
-from drake_manip.control.hybrid_task import HybridTask
+from drake_manip.control.cooperative import CooperatingArm
+from drake_manip.control.hybrid_task import HybridTask, steady_normal_force, steady_tangential_error
 from drake_manip.control.jacobian_transpose import JacobianTransposeController
 from drake_manip.control.pd import PDController
 from drake_manip.control.servo import LinearUnitMassServo, UnitMassServo, servo_gains
@@ -111,6 +114,17 @@ def _wall_task() -> HybridTask:
 _INERTIA = [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.3]]
 
 
+def _tool_kwargs() -> dict:
+    """A scene plant holding a model, and the frame of it a tool is welded at."""
+    plant = _scene_plant()
+    return {"plant": plant, "frame": models.add_model(plant, "prismatic_1dof").end_effector_frame(plant)}
+
+
+def _no_loop(omega):
+    """A ``build`` for the analyses that must refuse their arguments before building a loop."""
+    raise AssertionError(f"a loop was built for omega = {omega!r} though an argument is bad")
+
+
 def _quintic() -> PiecewisePolynomial:
     return quintic_segment(0.0, 1.0, [0.0, 0.0], [1.0, 0.5])
 
@@ -124,6 +138,7 @@ class Row:
     good: object            # a dict, or a function returning one (for fresh plants and builders)
     arg: str
     kinds: tuple
+    runs: bool = True       # whether call(**good) completes (False: it only gets past the checks)
 
     def kwargs(self) -> dict:
         return dict(self.good() if callable(self.good) else self.good)
@@ -133,8 +148,8 @@ class Row:
         return f"{getattr(self.call, '__name__', type(self.call).__name__)}.{self.arg}"
 
 
-def _rows(call, good, **kinds) -> list[Row]:
-    return [Row(call, good, arg, k) for arg, k in kinds.items()]
+def _rows(call, good, runs=True, **kinds) -> list[Row]:
+    return [Row(call, good, arg, k, runs) for arg, k in kinds.items()]
 
 
 ROWS: list[Row] = [
@@ -184,6 +199,9 @@ ROWS: list[Row] = [
     *_rows(two_link.two_link_terms, {"q": [0.3, 0.5]}, q=VECTOR, qdot=VECTOR, params=("str",),
            gravity=NONNEGATIVE),
     *_rows(two_link.two_link_jacobian, {"q": [0.3, 0.5]}, q=VECTOR),
+    *_rows(two_link.two_link_position, {"q": [0.3, 0.5]}, q=VECTOR, params=("str",)),
+    *_rows(two_link.two_link_potential_energy, {"q": [0.3, 0.5]}, q=VECTOR, gravity=NONNEGATIVE),
+    *_rows(parameters.flexible_joint_resonance, {}, params=("str",)),
     *_rows(parameters.PrismaticParams, {}, mass=POSITIVE + ("overflow", "tiny"),
            stiffness=NONNEGATIVE, spring_reference=REAL + ("overflow",),
            gear_ratio=POSITIVE + ("overflow",)),
@@ -201,6 +219,10 @@ ROWS: list[Row] = [
            plant=OBJECT, name=OBJECT),
     *_rows(models.frame_pose, lambda: {"plant": _plant(), "positions": [0.1, 0.2]},
            plant=OBJECT, positions=VECTOR, frame=("None", "str")),
+    *_rows(models.model_urdf, {"name": "rp_arm"}, name=OBJECT, m1=POSITIVE + ("overflow", "tiny")),
+    *_rows(models.default_params, {"name": "rp_arm"}, name=OBJECT),
+    *_rows(scenes.add_tool, lambda: _tool_kwargs(),
+           plant=OBJECT, frame=OBJECT, radius=POSITIVE, color=VECTOR),
     *_rows(urdf.scale_inertias_in_urdf, {"text": models.model_urdf("two_link_arm"), "scale": 2.0},
            scale=POSITIVE),
     # robots/scenes.py, actuation.py, friction.py, force_sensing.py
@@ -291,7 +313,16 @@ ROWS: list[Row] = [
            sampling_period=("str", "nan", "negative", "zero", "tiny")),
     *_rows(HybridTask.surface, {"normal": [1.0, 0.0, 0.0], "tangents": [[0.0, 0.0, 1.0]]},
            normal=VECTOR, tangents=VECTOR),
-    # control/grasped_object.py (7.91-7.95)
+    *_rows(steady_normal_force, lambda: {"desired_force": 10.0, "kf": 0.5, "Lambda": np.diag([2.0, 3.0]),
+                                         "hybrid_task": _wall_task(), "unit_contact_force": [0.1, -1.0]},
+           desired_force=REAL, kf=NONNEGATIVE, Lambda=VECTOR, hybrid_task=OBJECT,
+           unit_contact_force=VECTOR),
+    *_rows(steady_tangential_error, lambda: {"normal_force": 10.0, "Lambda": np.diag([2.0, 3.0]), "kp": 100.0,
+                                             "hybrid_task": _wall_task(), "unit_contact_force": [0.1, -1.0]},
+           normal_force=REAL, kp=POSITIVE, Lambda=VECTOR, unit_contact_force=VECTOR),
+    # control/cooperative.py, grasped_object.py (7.91-7.95)
+    *_rows(CooperatingArm, lambda: {"name": "left", "control_model": _plant(), "X_EO": [0.1, 0.0, 0.0]},
+           name=("None", "complex", "empty"), control_model=OBJECT, X_EO=VECTOR, frame=OBJECT),
     *_rows(GraspedObject, {"mass": 1.0, "inertia": _INERTIA}, mass=POSITIVE + ("overflow",),
            inertia=NONNEGATIVE + ("empty",), com=VECTOR),
     *_rows(grasp_matrix, {"p_WO": [0.0, 0.0, 0.0], "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},
@@ -315,6 +346,12 @@ ROWS: list[Row] = [
            t=VECTOR, y=VECTOR, tq=REAL),
     *_rows(mode_of, {"pole": -1.0 + 2.0j}, pole=("None", "str", "nan", "inf"),
            dt=NONNEGATIVE),
+    *_rows(spectral_abscissa, {"sys": control.tf([1.0], [1.0, 2.0, 1.0])}, sys=OBJECT),
+    # the arguments are checked before any loop is built: their good call builds none (_no_loop)
+    *_rows(stability_limit, {"build": _no_loop, "lo": 1.0, "hi": 10.0}, build=OBJECT, lo=POSITIVE,
+           hi=POSITIVE, rtol=POSITIVE, runs=False),
+    *_rows(rule_against_exact, {"build": _no_loop, "rule_omega": 1e10}, build=OBJECT,
+           rule_omega=POSITIVE, hi_ratio=POSITIVE + ("overflow",), lo_ratio=POSITIVE, runs=False),
 ]
 
 ROW_PARAMS = [pytest.param(row, id=row.id) for row in ROWS]
@@ -377,7 +414,7 @@ def _call(row: Row, kind: str):
     return _under_alarm(row.call, **kwargs)
 
 
-@pytest.mark.parametrize("row", ROW_PARAMS)
+@pytest.mark.parametrize("row", [p for p in ROW_PARAMS if p.values[0].runs])
 def test_every_good_row_works(row):
     """The good arguments of every row are accepted (so each case tests only its spoiled argument)."""
     row.call(**row.kwargs())

@@ -18,7 +18,7 @@ import control
 import numpy as np
 from scipy.optimize import brentq
 
-from .._checks import check_positive
+from .._checks import ArgumentTypeError, check_positive, check_result
 from .linearization import closed_loop
 from .margins import margins
 
@@ -30,11 +30,21 @@ def spectral_abscissa(sys) -> float:
 
     Args:
         sys: A ``control`` LTI system.
+
+    Raises:
+        TypeError: ``sys`` is not a ``control.LTI`` (an ArgumentTypeError, also a ValueError).
     """
+    if not isinstance(sys, control.LTI):
+        raise ArgumentTypeError(f"sys must be a control LTI system, got {type(sys).__name__}")
     poles = np.asarray(control.poles(sys), dtype=complex)
     if sys.isdtime(strict=True):
         return float(np.max(np.abs(poles))) - 1.0 if poles.size else -1.0
     return float(np.max(poles.real)) if poles.size else -math.inf
+
+
+def _check_build(build) -> None:
+    if not callable(build):
+        raise ArgumentTypeError(f"build must be a function of omega returning a loop, got {build!r}")
 
 
 def stability_limit(build: Callable, lo: float, hi: float, *, at=None, pade: int | None = None,
@@ -52,13 +62,17 @@ def stability_limit(build: Callable, lo: float, hi: float, *, at=None, pade: int
         The boundary omega [rad/s] (root of the spectral abscissa, by Brent's method).
 
     Raises:
-        ValueError: lo >= hi, or the loop is not stable at lo and unstable at hi.
+        ValueError: lo >= hi, ``lo``, ``hi`` or ``rtol`` not positive and finite, or the loop
+            is not stable at lo and unstable at hi (ArgumentTypeError, also a TypeError, for a
+            ``build`` that is not callable).
 
     Example:
         >>> stability_limit(lambda w: build_one_dof_loop(omega=w, zeta=1.0, sampling_period=0.02),
         ...                 1.0, 100.0)  # 1 / T = 50 rad/s for zeta = 1
     """
-    lo, hi = check_positive("lo", lo), check_positive("hi", hi)
+    _check_build(build)
+    lo, hi = check_positive("lo", lo, unit="rad/s"), check_positive("hi", hi, unit="rad/s")
+    rtol = check_positive("rtol", rtol, owner="stability_limit")
     if not lo < hi:
         raise ValueError(f"lo must be below hi, got {lo} and {hi}")
 
@@ -89,10 +103,20 @@ def rule_against_exact(build: Callable, rule_omega: float, *, hi_ratio: float = 
         rule's omega the loop really admits, None likewise); ``margins_at_rule``,
         the :class:`~drake_manip.analysis.margins.Margins` of the loop built
         at the rule's omega, as a dict.
+
+    Raises:
+        ValueError: ``rule_omega`` or a ratio not positive and finite, ``lo_ratio`` not below
+            ``hi_ratio``, or their products with ``rule_omega`` out of the float range
+            (ArgumentTypeError, also a TypeError, for a ``build`` that is not callable).
     """
-    rule_omega = check_positive("rule_omega", rule_omega)
-    hi = check_positive("hi_ratio", hi_ratio) * rule_omega
-    lo = check_positive("lo_ratio", lo_ratio) * rule_omega
+    _check_build(build)
+    rule_omega = check_positive("rule_omega", rule_omega, unit="rad/s")
+    given = {"rule_omega": rule_omega, "hi_ratio": hi_ratio, "lo_ratio": lo_ratio}
+    with np.errstate(over="ignore", under="ignore"):
+        hi = check_result("hi_ratio * rule_omega", check_positive("hi_ratio", hi_ratio) * rule_omega, given)
+        lo = check_positive("lo_ratio * rule_omega", check_positive("lo_ratio", lo_ratio) * rule_omega)
+    if not lo < hi:
+        raise ValueError(f"lo_ratio must be below hi_ratio, got {lo_ratio!r} and {hi_ratio!r}")
     if spectral_abscissa(closed_loop(build(hi))) < 0:
         exact = None
     else:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from .._checks import check_array, check_number
 from ..loops import Signal, SimulationResult
 
 __all__ = ["step_metrics"]
@@ -51,16 +52,19 @@ def step_metrics(result, signal: str = "state", column: str | int = 0, *, goal=N
         s = result
     else:
         raise TypeError(f"result must be a SimulationResult or a Signal, got {type(result).__name__}")
-    if not 0 < settling_threshold < 1:
+    if not 0 < check_number("settling_threshold", settling_threshold) < 1:
         raise ValueError(f"settling_threshold must be in (0, 1), got {settling_threshold!r}")
-    lo, hi = rise_limits
+    limits = check_array("rise_limits", rise_limits)
+    if limits.shape != (2,):
+        raise ValueError(f"rise_limits must be two fractions (low, high), got {rise_limits!r}")
+    lo, hi = (float(x) for x in limits)
     if not 0 <= lo < hi <= 1:
         raise ValueError(f"rise_limits must be 0 <= low < high <= 1, got {rise_limits!r}")
     y = np.asarray(s[column] if isinstance(column, str) else s.values[:, column], dtype=float)
     if y.size < 2:
         raise ValueError(f"signal {signal!r} holds {y.size} samples; a step needs at least 2")
     y0 = y[0]
-    final = y[-1] if goal is None else float(goal)
+    final = y[-1] if goal is None else check_number("goal", goal)
     if final == y0:
         raise ValueError("the step has zero size (goal equals the first value)")
     t = s.time - s.time[0]

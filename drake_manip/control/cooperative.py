@@ -56,7 +56,7 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import Solve
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from .._checks import check_positive
+from .._checks import ArgumentTypeError, check_array, check_positive, check_size
 from ._elementwise import clamp
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
 from .grasped_object import (DISTRIBUTIONS, GraspedObject, distribute_wrench, grasp_matrix,
@@ -81,10 +81,15 @@ __all__ = [
 def _as_transform(name, X):
     if isinstance(X, RigidTransform):
         return X
-    X = np.asarray(X, dtype=float)
+    X = check_array(name, X)
     if X.shape == (3,):
         return RigidTransform(X)
     if X.shape == (4, 4):
+        R = X[:3, :3]
+        if not (np.allclose(R.T @ R, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0.0
+                and np.array_equal(X[3], [0.0, 0.0, 0.0, 1.0])):
+            raise ValueError(f"{name} as a 4 x 4 matrix must be a rigid transform (a rotation, a "
+                             f"translation and the last row 0 0 0 1), got {X!r}")
         return RigidTransform(X)
     raise ValueError(f"{name} must be a RigidTransform, a 4 x 4 matrix or a translation, got {X!r}")
 
@@ -150,12 +155,23 @@ def grasping_positions(arm, X_WO, q_guess=None, *, tolerance=1e-12, iterations=5
 
     Raises:
         RuntimeError: No configuration reaches the pose.
+        ValueError: A bad ``X_WO``, ``q_guess``, ``tolerance`` or ``iterations``
+            (ArgumentTypeError, also a TypeError, for an ``arm`` that is not a CooperatingArm).
     """
+    if not isinstance(arm, CooperatingArm):
+        raise ArgumentTypeError(f"arm must be a CooperatingArm, got {type(arm).__name__}")
+    tolerance = check_positive("tolerance", tolerance, unit="rad, m", owner="grasping_positions")
+    iterations = check_size("iterations", iterations, owner="grasping_positions")
     model = arm.control_model
     frame = model.GetFrameByName(arm.frame)
     X_WE = _as_transform("X_WO", X_WO) @ arm.X_EO.inverse()
-    q0 = (model.GetPositions(model.CreateDefaultContext()) if q_guess is None
-          else np.asarray(q_guess, dtype=float))
+    if q_guess is None:
+        q0 = model.GetPositions(model.CreateDefaultContext())
+    else:
+        q0 = check_array("q_guess", q_guess, unit="rad")
+        if q0.shape != (model.num_positions(),):
+            raise ValueError(f"q_guess must have {model.num_positions()} entries (the arm's positions), "
+                             f"got shape {q0.shape}")
     ik = InverseKinematics(model)
     ik.AddPositionConstraint(frame, np.zeros(3), model.world_frame(), X_WE.translation() - 1e-4,
                              X_WE.translation() + 1e-4)

@@ -29,7 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from .._checks import as_gain_vector, check_array
+from .._checks import (ArgumentTypeError, as_gain_vector, check_array, check_nonnegative, check_number,
+                       check_result, overflow_checked)
 from .operational_task import AXIS_NAMES, OperationalTask, task_rows
 from .task_dynamics import DEFAULT_SINGULARITY_THRESHOLD, operational_space_terms
 
@@ -178,27 +179,39 @@ def contact_task_force(plant, context, task, point_W, force_W, *,
     Returns:
         F_c, one entry per task row.
     """
+    point_W = check_array("point_W", point_W, unit="m")
+    force_W = check_array("force_W", force_W, unit="N")
+    if point_W.shape != (3,) or force_W.shape != (3,):
+        raise ValueError(f"point_W and force_W must be 3 numbers each, got shapes {point_W.shape} "
+                         f"and {force_W.shape}")
     terms = operational_space_terms(plant, context, task, singularity_threshold=singularity_threshold)
     frame = task.find_frame(plant)
     X_WE = frame.CalcPoseInWorld(context)
-    p_EC = X_WE.inverse() @ np.asarray(point_W, dtype=float)
+    p_EC = X_WE.inverse() @ point_W
     J_C = plant.CalcJacobianTranslationalVelocity(context, JacobianWrtVariable.kV, frame, p_EC,
                                                   plant.world_frame(), plant.world_frame())
-    return terms.Jbar.T @ (J_C.T @ np.asarray(force_W, dtype=float))
+    return terms.Jbar.T @ (J_C.T @ force_W)
 
 
-def _split(Lambda, hybrid_task):
+def _split(Lambda, hybrid_task, unit_contact_force):
+    """Lambda, g and the force row n and motion rows t, after checking them."""
+    if not isinstance(hybrid_task, HybridTask):
+        raise ArgumentTypeError(f"hybrid_task must be a HybridTask, got {type(hybrid_task).__name__}")
     if hybrid_task.num_force_axes != 1:
         raise ValueError("the steady-state predictions need a hybrid task with one force axis")
-    Lambda = np.asarray(Lambda, dtype=float)
+    Lambda = check_array("Lambda", Lambda, unit="kg or kg m^2")
     m = hybrid_task.num_axes
     if Lambda.shape != (m, m):
         raise ValueError(f"Lambda must be {m} x {m}, got shape {Lambda.shape}")
+    g = check_array("unit_contact_force", unit_contact_force)
+    if g.shape != (m,):
+        raise ValueError(f"unit_contact_force must have {m} entries (one per task row), got shape {g.shape}")
     n = hybrid_task.force_rows[0]
     t = list(hybrid_task.motion_rows)
-    return Lambda, n, t
+    return Lambda, g, n, t
 
 
+@overflow_checked
 def steady_normal_force(desired_force, kf, Lambda, hybrid_task, unit_contact_force) -> float:
     """The steady force of the proportional force loop (k_i = 0) against a rigid surface.
 
@@ -222,13 +235,20 @@ def steady_normal_force(desired_force, kf, Lambda, hybrid_task, unit_contact_for
 
     Returns:
         F_m [N].
+
+    Raises:
+        ValueError: A hybrid task without exactly one force row, a ``Lambda`` or ``g`` of the
+            wrong size or not finite, a negative ``kf``, or an F_m that overflows.
     """
-    Lambda, n, t = _split(Lambda, hybrid_task)
-    g = np.asarray(unit_contact_force, dtype=float)
+    Lambda, g, n, t = _split(Lambda, hybrid_task, unit_contact_force)
+    desired_force = check_number("desired_force", desired_force, unit="N")
+    kf = check_nonnegative("kf", kf)
     coupling = Lambda[n, t] @ np.linalg.solve(Lambda[np.ix_(t, t)], g[t])
-    return float((1.0 + kf) * desired_force / (kf + coupling - g[n]))
+    given = {"desired_force": desired_force, "kf": kf}
+    return check_result("F_m", (1.0 + kf) * desired_force / (kf + coupling - g[n]), given)
 
 
+@overflow_checked
 def steady_tangential_error(normal_force, Lambda, hybrid_task, unit_contact_force, kp) -> np.ndarray:
     """The motion rows' steady error under the contact's tangential force (7.40, 7.41).
 
@@ -247,8 +267,12 @@ def steady_tangential_error(normal_force, Lambda, hybrid_task, unit_contact_forc
 
     Returns:
         e_t, one entry per motion row [m or rad].
+
+    Raises:
+        ValueError: As :func:`steady_normal_force`, or a ``kp`` that is not positive.
     """
-    Lambda, n, t = _split(Lambda, hybrid_task)
-    g = np.asarray(unit_contact_force, dtype=float)
+    Lambda, g, n, t = _split(Lambda, hybrid_task, unit_contact_force)
+    normal_force = check_number("normal_force", normal_force, unit="N")
     kp = as_gain_vector("kp", kp, len(t), positive=True)
-    return np.linalg.solve(Lambda[np.ix_(t, t)], g[t]) * normal_force / kp
+    return check_result("e_t", np.linalg.solve(Lambda[np.ix_(t, t)], g[t]) * normal_force / kp,
+                        {"normal_force": normal_force, "kp": kp})

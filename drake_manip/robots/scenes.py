@@ -214,6 +214,11 @@ def add_tool(plant, frame, *, radius=0.02, contact=None, name="tool", joint_name
     _scene_plant(plant, "add_tool")
     if not isinstance(frame, Frame):
         raise ArgumentTypeError(f"add_tool.frame must be a Frame of the plant, got {type(frame).__name__}")
+    if frame.GetParentPlant() is not plant:
+        raise ValueError(f"add_tool.frame {frame.name()!r} must be a frame of the plant")
+    if frame.model_instance() == plant.world_frame().model_instance():
+        raise ValueError("add_tool.frame must be a frame of a robot, got one of the world "
+                         "(a tool is welded at a robot frame)")
     r = check_positive("radius", radius, unit="m")
     contact = _contact(contact)
     color = _color(color)
