@@ -22,7 +22,7 @@ import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from .._checks import check_positive
+from .._checks import ArgumentTypeError, check_positive
 from .parameters import (IIWA14_JOINTS, FlexibleJointParams, Iiwa14Params, ModelParams, PrismaticParams,
                          RPParams, TwoLinkParams)
 
@@ -222,8 +222,8 @@ def apply_params(text: str, params: ModelParams) -> str:
     try:
         edit = _EDITORS[type(params)]
     except KeyError:
-        raise ValueError(f"params must be a model parameter class, got {type(params).__name__}") from None
-    root = ET.fromstring(text)
+        raise ArgumentTypeError(f"params must be a model parameter class, got {type(params).__name__}") from None
+    root = _parse(text, "apply_params")
     edit(root, params)
     return ET.tostring(root, encoding="unicode")
 
@@ -234,7 +234,7 @@ def base_link_to_weld(text: str) -> str | None:
     Args:
         text: URDF text.
     """
-    root = ET.fromstring(text)
+    root = _parse(text, "base_link_to_weld")
     joints = root.findall("joint")  # not the <joint> references inside <transmission>
     if "world" in {_el(j, "parent").get("link") for j in joints}:
         return None
@@ -261,18 +261,33 @@ def scale_inertias_in_urdf(text: str, scale: float) -> str:
         ValueError: ``scale`` is not positive and finite, or ``text`` is not XML.
     """
     s = check_positive("scale", scale, owner="scale_inertias_in_urdf")
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as e:
-        raise ValueError(f"scale_inertias_in_urdf: text is not valid XML: {e}") from None
+    root = _parse(text, "scale_inertias_in_urdf")
+
+    def scaled(value: str) -> str:
+        product = float(value) * s
+        if not math.isfinite(product) or (product == 0.0 and float(value) != 0.0):
+            raise ValueError(f"scale_inertias_in_urdf.scale = {s!r} takes the file's mass or inertia "
+                             f"{value} out of the float range (to {product!r})")
+        return _fmt(product)
+
     for inertial in root.iter("inertial"):
         for mass in inertial.iter("mass"):
-            mass.set("value", _fmt(float(mass.get("value", "0")) * s))
+            mass.set("value", scaled(mass.get("value", "0")))
         for inertia in inertial.iter("inertia"):
             for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
                 if key in inertia.attrib:
-                    inertia.set(key, _fmt(float(inertia.get(key)) * s))
+                    inertia.set(key, scaled(inertia.get(key)))
     for rotor in root.iter(f"{{{_DRAKE_NS}}}rotor_inertia"):
-        rotor.set("value", _fmt(float(rotor.get("value", "0")) * s))
+        rotor.set("value", scaled(rotor.get("value", "0")))
     return ET.tostring(root, encoding="unicode")
+
+
+def _parse(text, owner: str) -> ET.Element:
+    """The root element of URDF ``text``, or a named error for text that is not XML."""
+    if not isinstance(text, str):
+        raise ArgumentTypeError(f"{owner}.text must be URDF text (a str), got {type(text).__name__}")
+    try:
+        return ET.fromstring(text)
+    except ET.ParseError as e:
+        raise ValueError(f"{owner}: text is not valid XML: {e}") from None
 
