@@ -36,7 +36,8 @@ from drake_manip.control.decoupling import JointSpaceDecoupling
 from drake_manip.control.energy import EnergyMonitor
 from drake_manip.control.force_servo import ForceServo
 from drake_manip.control.grasped_object import GraspedObject, distribute_wrench, grasp_matrix, object_dynamics
-from drake_manip.control.cooperative import CooperatingArm
+from drake_manip.control.cooperative import CooperatingArm, CooperativeController
+from drake_manip.control.hybrid_force import HybridForceMotionController
 from drake_manip.control.hybrid_task import HybridTask, steady_normal_force, steady_tangential_error
 from drake_manip.control.jacobian_transpose import JacobianTransposeController
 from drake_manip.control.pd import PDController
@@ -112,6 +113,12 @@ def _wall_task() -> HybridTask:
 
 
 _INERTIA = [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.3]]
+
+
+def _arms() -> list[CooperatingArm]:
+    """Two 7-DOF arms holding an object 0.2 m long between their flanges."""
+    model = _plant("iiwa14")
+    return [CooperatingArm("left", model, [0.0, 0.0, 0.1]), CooperatingArm("right", model, [0.0, 0.0, -0.1])]
 
 
 def _tool_kwargs() -> dict:
@@ -325,6 +332,10 @@ ROWS: list[Row] = [
     *_rows(ForceServo, lambda: {"hybrid_task": _wall_task(), "kf": 0.5}, hybrid_task=OBJECT,
            kf=NONNEGATIVE, ki=NONNEGATIVE, kvf=NONNEGATIVE, desired_force=REAL,
            sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *_rows(HybridForceMotionController, lambda: {"control_model": _plant(), "hybrid_task": _wall_task(),
+                                                 "omega": 10.0, "kf": 0.5},
+           control_model=OBJECT, hybrid_task=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
+           kf=NONNEGATIVE, desired_force=REAL, singularity_threshold=NONNEGATIVE),
     *_rows(HybridTask.surface, {"normal": [1.0, 0.0, 0.0], "tangents": [[0.0, 0.0, 1.0]]},
            normal=VECTOR, tangents=VECTOR),
     *_rows(steady_normal_force, lambda: {"desired_force": 10.0, "kf": 0.5, "Lambda": np.diag([2.0, 3.0]),
@@ -337,6 +348,11 @@ ROWS: list[Row] = [
     # control/cooperative.py, grasped_object.py (7.91-7.95)
     *_rows(CooperatingArm, lambda: {"name": "left", "control_model": _plant(), "X_EO": [0.1, 0.0, 0.0]},
            name=("None", "complex", "empty"), control_model=OBJECT, X_EO=VECTOR, frame=OBJECT),
+    *_rows(CooperativeController, lambda: {"arms": _arms(), "obj": GraspedObject.box(2.0, (0.3, 0.1, 0.1)),
+                                           "omega": 10.0},
+           arms=OBJECT + ("empty",), obj=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
+           distribution=OBJECT, posture_omega=("str", "nan", "negative", "zero"),
+           singularity_threshold=POSITIVE, torque_limits=("str",)),
     *_rows(GraspedObject, {"mass": 1.0, "inertia": _INERTIA}, mass=POSITIVE + ("overflow",),
            inertia=NONNEGATIVE + ("empty",), com=VECTOR),
     *_rows(grasp_matrix, {"p_WO": [0.0, 0.0, 0.0], "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},

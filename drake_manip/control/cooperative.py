@@ -56,7 +56,7 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import Solve
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from .._checks import ArgumentTypeError, check_array, check_positive, check_size
+from .._checks import ArgumentTypeError, check_array, check_nonnegative, check_positive, check_size
 from ._elementwise import clamp
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
 from .grasped_object import (DISTRIBUTIONS, GraspedObject, distribute_wrench, grasp_matrix,
@@ -307,6 +307,8 @@ class CooperativeController(LeafSystem):
                  distribution="min_norm", posture_omega=5.0, posture_zeta=1.0,
                  singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD, torque_limits="model"):
         super().__init__()
+        if isinstance(arms, CooperatingArm) or not hasattr(arms, "__iter__") or isinstance(arms, str):
+            raise ArgumentTypeError(f"arms must be a non-empty sequence of CooperatingArm, got {arms!r}")
         arms = tuple(arms)
         if not arms or not all(isinstance(a, CooperatingArm) for a in arms):
             raise ValueError("arms must be a non-empty sequence of CooperatingArm")
@@ -325,7 +327,9 @@ class CooperativeController(LeafSystem):
         self._distribution = distribution
         self._threshold = singularity_threshold
         if posture_omega is not None:
-            self._kp0, self._kv0, _ = servo_gains(1, omega=posture_omega, zeta=posture_zeta)
+            self._kp0, self._kv0, _ = servo_gains(
+                1, omega=check_positive("posture_omega", posture_omega, unit="rad/s"),
+                zeta=check_nonnegative("posture_zeta", posture_zeta))
         else:
             self._kp0 = self._kv0 = None
         self._state_ports, self._caches, self._arm_data = [], [], []
