@@ -278,7 +278,7 @@ ROWS: list[Row] = [
     *_rows(DesiredTrajectorySource, lambda: {"trajectory": _quintic()}, trajectory=OBJECT),
     *_rows(straight_line, {"t0": 0.0, "t1": 2.0, "p0": [0.0, 0.0, 0.0], "p1": [1.0, 0.0, 0.5]},
            t1=REAL + ("tiny",), p0=VECTOR, p1=VECTOR),
-    *_rows(circle, {"center": [0.5, 0.0, 0.5], "radius": 0.1, "period": 1.0, "duration": 2.0},
+    *_rows(circle, {"center": [0.5, 0.0, 0.5], "radius": 0.1, "period": 1.0, "duration": 0.5},
            center=VECTOR, radius=POSITIVE, period=PERIOD, duration=POSITIVE + ("overflow",),
            knots_per_period=POSITIVE + ("overflow",)),
     *_rows(TaskTrajectorySource, {"position": [0.5, 0.0, 0.5]}, position=VECTOR,

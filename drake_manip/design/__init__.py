@@ -6,7 +6,9 @@
 - :mod:`~drake_manip.design.second_order`: second-order responses (7.4-7.14), the PD and PID
   steady state under a disturbance (7.36-7.45);
 - :mod:`~drake_manip.design.limits`: the gain limits of section 7.4.1;
-- :mod:`~drake_manip.design.two_link`: the two-link arm's parameters and closed-form dynamics (7.53).
+- :mod:`~drake_manip.design.two_link`: the two-link arm's parameters and closed-form dynamics (7.53);
+- :mod:`~drake_manip.design.magnitudes`: the physical ranges of the models' masses, lengths,
+  inertias and gear ratios, which keep M(q) finite.
 """
 
 from .gains import effective_damping, effective_inertia, geared_gains, physical_gains, unit_mass_gains

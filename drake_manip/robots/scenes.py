@@ -83,7 +83,10 @@ class ContactParams:
         friction: Coulomb coefficient mu (static and dynamic).
         approximation: Drake's discrete contact approximation: ``"lagged"``
             (default), ``"similar"``, ``"sap"`` or ``"tamsi"``.
-        time_step: The discrete plant's period [s].
+        time_step: The discrete plant's period [s], at least ``MIN_PERIOD`` (1e-6 s).
+
+    Raises:
+        ValueError: A value outside its range, or an unknown ``approximation``.
     """
 
     stiffness: float = 1e5
@@ -170,6 +173,12 @@ def add_wall(plant, point, normal, *, size=(0.1, 1.0, 2.0), contact=None, name="
 
     Returns:
         The collision GeometryId.
+
+    Raises:
+        ValueError: ``plant`` finalized or without a SceneGraph, ``point`` or ``normal`` not
+            3 finite numbers (``normal`` non-zero), ``size`` not 3 positive numbers, or
+            ``color`` not 4 numbers in [0, 1] (ArgumentTypeError, also a TypeError, for a
+            ``plant`` or ``contact`` of the wrong type).
     """
     _scene_plant(plant, "add_wall")
     n = _direction("normal", normal)
@@ -210,6 +219,10 @@ def add_tool(plant, frame, *, radius=0.02, contact=None, name="tool", joint_name
 
     Returns:
         ``(tool body, wrist joint)``.
+
+    Raises:
+        ValueError: As :func:`add_wall` for ``plant``, ``contact`` and ``color``; a ``radius``
+            not positive; a ``frame`` of another plant or of the world.
     """
     _scene_plant(plant, "add_tool")
     if not isinstance(frame, Frame):
@@ -270,6 +283,11 @@ def make_wall_scene(builder, *, model="two_link_arm", wall_point, wall_normal, t
 
     Returns:
         A :class:`WallScene` (plant finalized).
+
+    Raises:
+        ValueError: As :func:`add_model`, :func:`add_tool` and :func:`add_wall`, checked before
+            anything is added (ArgumentTypeError, also a TypeError, for a ``builder`` that is
+            not a DiagramBuilder).
     """
     _builder(builder, "make_wall_scene")
     contact = _contact(contact)
@@ -332,6 +350,11 @@ def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides)
 
     Returns:
         The :class:`~drake_manip.robots.models.LoadedModel`.
+
+    Raises:
+        ValueError: A finalized plant, an unknown ``name``, an empty or taken
+            ``instance_name``, or a ``base_pose`` that is not a RigidTransform or 3 finite
+            numbers (ArgumentTypeError, also a TypeError, for a ``plant`` of the wrong type).
     """
     if not isinstance(plant, MultibodyPlant):
         raise ArgumentTypeError(f"add_arm.plant must be a MultibodyPlant, got {type(plant).__name__}")
@@ -419,6 +442,12 @@ def make_cooperative_scene(builder, *, base_poses, X_EO, obj, arm_model="iiwa14"
 
     Returns:
         A :class:`CooperativeScene`.
+
+    Raises:
+        ValueError: ``base_poses`` and ``X_EO`` naming different arms or fewer than two, a
+            pose that is not a RigidTransform or 3 finite numbers, a ``time_step`` below
+            ``MIN_PERIOD``, or a bad ``object_size`` or ``color`` (ArgumentTypeError, also a
+            TypeError, for a ``builder`` or ``obj`` of the wrong type).
     """
     _builder(builder, "make_cooperative_scene")
     if not isinstance(base_poses, dict) or not isinstance(X_EO, dict):
