@@ -9,7 +9,7 @@ is spoiled in its first entry (``[nan, 0.5]``); ``None``, ``"x"`` and ``[]`` rep
 :func:`test_no_case_aborts_hangs_or_returns_non_finite_numbers` runs every row with every kind,
 valid or not, under an alarm: none may end in ``SystemExit`` or any other ``BaseException``
 that is not an ``Exception``, none may run past the alarm, and a case that returns must return
-finite numbers.
+finite numbers. The bad inputs issue 12 listed are in ``test_input_checks.py``.
 """
 
 from __future__ import annotations
@@ -87,10 +87,6 @@ def _plant(name: str = "two_link_arm") -> MultibodyPlant:
 
 def _frame():
     return _plant().GetFrameByName("end_effector")
-
-
-def _fresh_plant() -> MultibodyPlant:
-    return MultibodyPlant(time_step=0.0)
 
 
 _BUILDERS = []  # keeps the builders that own the scene plants alive
@@ -228,7 +224,7 @@ ROWS: list[Row] = [
            l1=POSITIVE + ("overflow", "tiny"), m2=POSITIVE + ("overflow",)),
     *_rows(models.add_model_to_builder, lambda: {"builder": DiagramBuilder(), "name": "two_link_arm"},
            builder=OBJECT, name=OBJECT, time_step=NONNEGATIVE + ("tiny",)),
-    *_rows(models.add_model, lambda: {"plant": _fresh_plant(), "name": "prismatic_1dof"},
+    *_rows(models.add_model, lambda: {"plant": MultibodyPlant(time_step=0.0), "name": "prismatic_1dof"},
            plant=OBJECT, name=OBJECT),
     *_rows(models.frame_pose, lambda: {"plant": _plant(), "positions": [0.1, 0.2]},
            plant=OBJECT, positions=VECTOR, frame=("None", "str")),
@@ -503,58 +499,3 @@ def test_no_case_aborts_hangs_or_returns_non_finite_numbers(row):
         if bad:
             wrong.append(f"{kind}: {BAD[kind]!r} returned non-finite numbers {bad[:3]}")
     assert not wrong, "\n".join(wrong)
-
-
-# ------------------------------------------------------------------------- the issue's own cases
-ISSUE_CASES = [
-    # (call, the names the message must contain)
-    (lambda: gains.unit_mass_gains(1e200), ("omega",)),
-    (lambda: gains.physical_gains(1e300, 1e200), ("mass", "omega")),
-    (lambda: gains.scale_gains(1e308, 1, 10), ("kp_prime",)),
-    (lambda: second_order.pd_closed_loop(1e-320, 1, 1), ("mass",)),
-    (lambda: second_order.analyze_second_order(1, 1e300, 1e-300), ("zeta", "b", "k")),
-    (lambda: gains.effective_inertia(1, 1, 1e200), ("gear_ratio",)),
-    (lambda: gains.motor_side_inertia(1, 1, 1e-200), ("gear_ratio",)),
-    (lambda: second_order.disturbance_steady_state_error(1e308, 1e-10), ("f_dist", "kp")),
-    (lambda: limits.max_admissible_omega(delay=1e-320), ("delay",)),
-    (lambda: second_order.pid_characteristic_roots(1e300, 1e300, 1e300), ("ki_prime",)),
-    (lambda: UnitMassServo(2, omega=1e200), ("omega",)),
-    (lambda: limits.check_gain_limits([], sampling_period=1e-3), ("omega",)),
-    (lambda: models.make_plant("two_link_arm", l1=1e200), ("l1",)),
-    (lambda: quintic_segment(0, 1, 0, 1e308), ("x1",)),
-    (lambda: quintic_segment(0, 1e-300, 0, 1), ("t1",)),
-    (lambda: cubic_segment(0, 1e-300, 0, 1), ("t1",)),
-    (lambda: via_points([0.0, 1e-300, 1.0], [0.0, 1.0, 0.0]), ("times",)),
-    (lambda: quintic_segment(0, 1, [0.0, math.nan], [1.0, 1.0]), ("x0",)),
-    (lambda: via_points([0.0, 1.0, 2.0], [[0.0, 1.0, math.nan]]), ("positions",)),
-    (lambda: models.add_model_to_builder(None, "two_link_arm"), ("builder",)),
-    # geometry on a plant without a SceneGraph is a Drake assertion (SystemExit) unless refused first
-    (lambda: scenes.add_wall(_fresh_plant(), [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]), ("plant", "SceneGraph")),
-    (lambda: scenes.add_tool(_fresh_plant(), _plant().world_frame()), ("plant", "SceneGraph")),
-]
-
-
-@pytest.mark.parametrize("call, names", ISSUE_CASES, ids=[str(i) for i in range(len(ISSUE_CASES))])
-def test_the_issue_cases_raise_and_name_their_arguments(call, names):
-    with pytest.raises((ValueError, TypeError)) as error:
-        _under_alarm(call)
-    for name in names:
-        assert name in str(error.value), f"the message does not name {name!r}: {error.value}"
-
-
-def test_analyze_second_order_resolves_what_does_not_overflow():
-    """m = 1e-300, k = 1e300: omega_n = sqrt(k / m) = 1e300 and zeta = b / (2 sqrt(k m)) = 0.5 (7.5, 7.12)
-    are representable; the period 2 pi / omega_d with omega_d = omega_n sqrt(1 - 0.25) is too."""
-    r = second_order.analyze_second_order(1e-300, 1.0, 1e300)
-    assert r.omega_n == pytest.approx(1e300, rel=1e-12)
-    assert r.zeta == pytest.approx(0.5, rel=1e-12)
-    assert r.period == pytest.approx(2 * math.pi / (1e300 * math.sqrt(0.75)), rel=1e-12)
-    assert r.period > 0.0
-
-
-def test_pid_is_stable_by_routh_without_overflow():
-    """s^3 + 1e300 s^2 + 1e300 s + 1e300: k'v k'p = 1e600 > k'i (Routh-Hurwitz, 7.45), stable, though the
-    product overflows; its roots, -1e300 and about -0.5 +- 0.87i, span more than double precision holds,
-    and pid_characteristic_roots says so rather than return a root at 0."""
-    assert second_order.pid_is_stable(1e300, 1e300, 1e300)
-    assert not second_order.pid_is_stable(1.0, 1e300, 1e301)   # k'v k'p = 1e300 < k'i = 1e301

@@ -139,7 +139,7 @@ def check_trajectory(name: str, trajectory, *, rows: int | None = None,
                 if given is None:
                     raise ValueError(
                         f"{name} must be finite with finite first and second derivatives, but "
-                        f"{what} overflows {where}")
+                        f"{what} is not finite {where}")
                 args = ", ".join(f"{k} = {v!r}" for k, v in given.items())
                 raise ValueError(
                     f"{what} of the trajectory overflows {where}, from {args}: the knots and "
