@@ -2,7 +2,7 @@
 """Bad inputs to the public constructors and functions of design/, robots/, loops/, control/, analysis/.
 
 Each row of :data:`ROWS` is a callable, good keyword arguments, the argument to spoil and the
-kinds of bad value that are invalid for it (:data:`BAD`); each (row, kind) is a case that must
+kinds of bad value that are invalid for it (``BAD`` and its groups, in ``probe_values.py``); each (row, kind) is a case that must
 raise ``ValueError`` or ``TypeError`` with the argument's name in the message. A value in a list
 is spoiled in its first entry (``[nan, 0.5]``); ``None``, ``"x"`` and ``[]`` replace it whole.
 
@@ -14,21 +14,19 @@ finite numbers. The bad inputs issue 12 listed are in ``test_input_checks.py``.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
-import inspect
-import math
-import signal
 
 import control
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import PiecewisePolynomial
+from probe_values import (BAD, NONNEGATIVE, OBJECT, PERIOD, POSITIVE, REAL, VECTOR, Row, call_spoiled,
+                          numbers, rows)
 
-from drake_manip.analysis import measurements
+from drake_manip.analysis import (closed_loop, design_check, loop_transfer, margins, measurements,
+                                  operating_context)
 from drake_manip.analysis.stability_limit import rule_against_exact, spectral_abscissa, stability_limit
 from drake_manip.analysis.design_check import mode_of
 from drake_manip.control.coupling import JointCoupling, independent_joint_gains, joint_inertias
@@ -46,6 +44,7 @@ from drake_manip.control.task_space import TaskKinematics, TaskSpaceServo
 from drake_manip.control.task_transformation import (InverseKinematicsTransformation,
                                                      ResolvedMotionRateTransformation, damped_pseudoinverse)
 from drake_manip.design import gains, limits, second_order, two_link
+from drake_manip.loops import build_one_dof_loop
 from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle, straight_line
 from drake_manip.loops.trajectories import (DesiredTrajectorySource, cubic_segment, quintic_segment,
                                             set_point, via_points)
@@ -53,30 +52,6 @@ from drake_manip.robots import models, parameters, scenes, urdf
 from drake_manip.robots.actuation import GearReduction, actuator_gear_ratios, reflected_inertias
 from drake_manip.robots.force_sensing import ContactForceSensor, WristForceSensor
 from drake_manip.robots.friction import FrictionModel, JointFriction
-
-#: The bad values, by kind.
-BAD = {
-    "None": None,
-    "str": "x",
-    "complex": 1 + 2j,
-    "nan": math.nan,
-    "inf": math.inf,
-    "negative": -1.0,
-    "zero": 0.0,
-    "empty": [],
-    "overflow": 1e300,
-    "tiny": 1e-300,
-}
-#: The kinds that replace a list whole rather than its first entry.
-WHOLE = ("None", "str", "empty")
-
-TYPES = ("None", "str", "complex")
-REAL = TYPES + ("nan", "inf")            # any finite real
-NONNEGATIVE = REAL + ("negative",)
-POSITIVE = NONNEGATIVE + ("zero",)
-PERIOD = POSITIVE + ("tiny",)            # a period or duration: refused below 1 us
-VECTOR = REAL + ("empty",)               # a vector of finite reals
-OBJECT = ("None", "str")                 # a plant, builder, trajectory, ...
 
 
 # ---------------------------------------------------------------------------------- the fixtures
@@ -111,6 +86,12 @@ def _wall_task() -> HybridTask:
 _INERTIA = [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.3]]
 
 
+@functools.cache
+def _loop():
+    """The unit-mass servo of Fig 7.9 at omega = 10 rad/s, zeta = 0.7."""
+    return build_one_dof_loop(controller="servo", omega=10.0, zeta=0.7)
+
+
 def _arms() -> list[CooperatingArm]:
     """Two 7-DOF arms holding an object 0.2 m long between their flanges."""
     model = _plant("iiwa14")
@@ -133,311 +114,239 @@ def _quintic() -> PiecewisePolynomial:
 
 
 # -------------------------------------------------------------------------------------- the rows
-@dataclasses.dataclass(frozen=True)
-class Row:
-    """One argument of one callable: ``call(**good)`` works, spoiling ``arg`` by a kind of ``kinds`` must not."""
-
-    call: object
-    good: object            # a dict, or a function returning one (for fresh plants and builders)
-    arg: str
-    kinds: tuple
-    runs: bool = True       # whether call(**good) completes (False: it only gets past the checks)
-
-    def kwargs(self) -> dict:
-        return dict(self.good() if callable(self.good) else self.good)
-
-    @property
-    def id(self) -> str:
-        return f"{getattr(self.call, '__name__', type(self.call).__name__)}.{self.arg}"
-
-
-def _rows(call, good, runs=True, **kinds) -> list[Row]:
-    return [Row(call, good, arg, k, runs) for arg, k in kinds.items()]
-
-
 ROWS: list[Row] = [
     # design/gains.py: 7.25-7.28, 7.46-7.52 (the good omega is large enough that 1e300 overflows)
-    *_rows(gains.unit_mass_gains, {"omega": 10.0, "zeta": 1.0},
-           omega=POSITIVE + ("overflow",), zeta=NONNEGATIVE),
-    *_rows(gains.physical_gains, {"mass": 2.0, "omega": 1e5, "zeta": 1.0},
-           mass=POSITIVE + ("overflow",), omega=POSITIVE + ("overflow",), zeta=NONNEGATIVE),
-    *_rows(gains.scale_gains, {"kp_prime": 1e10, "kv_prime": 1e10, "mass": 1e10},
-           kp_prime=NONNEGATIVE + ("overflow",), kv_prime=NONNEGATIVE + ("overflow",),
-           mass=POSITIVE + ("overflow",)),
-    *_rows(gains.effective_inertia, {"link_inertia": 1.0, "motor_inertia": 1.0, "gear_ratio": 1e5},
-           link_inertia=NONNEGATIVE, motor_inertia=NONNEGATIVE + ("overflow",),
-           gear_ratio=POSITIVE + ("overflow",)),
-    *_rows(gains.effective_damping, {"link_damping": 1.0, "motor_damping": 1.0, "gear_ratio": 1e5},
-           link_damping=NONNEGATIVE, motor_damping=NONNEGATIVE + ("overflow",),
-           gear_ratio=POSITIVE + ("overflow",)),
-    *_rows(gains.motor_side_inertia, {"link_inertia": 1.0, "motor_inertia": 1.0, "gear_ratio": 1e-5},
-           link_inertia=NONNEGATIVE + ("overflow",), gear_ratio=POSITIVE + ("tiny",)),
-    *_rows(gains.geared_gains, {"link_inertia": 0.1, "motor_inertia": 1e-4, "gear_ratio": 50.0,
+    *rows(gains.unit_mass_gains, {"omega": 10.0, "zeta": 1.0},
+          omega=POSITIVE + ("overflow",), zeta=NONNEGATIVE),
+    *rows(gains.physical_gains, {"mass": 2.0, "omega": 1e5, "zeta": 1.0},
+          mass=POSITIVE + ("overflow",), omega=POSITIVE + ("overflow",), zeta=NONNEGATIVE),
+    *rows(gains.scale_gains, {"kp_prime": 1e10, "kv_prime": 1e10, "mass": 1e10},
+          kp_prime=NONNEGATIVE + ("overflow",), kv_prime=NONNEGATIVE + ("overflow",),
+          mass=POSITIVE + ("overflow",)),
+    *rows(gains.effective_inertia, {"link_inertia": 1.0, "motor_inertia": 1.0, "gear_ratio": 1e5},
+          link_inertia=NONNEGATIVE, motor_inertia=NONNEGATIVE + ("overflow",),
+          gear_ratio=POSITIVE + ("overflow",)),
+    *rows(gains.effective_damping, {"link_damping": 1.0, "motor_damping": 1.0, "gear_ratio": 1e5},
+          link_damping=NONNEGATIVE, motor_damping=NONNEGATIVE + ("overflow",),
+          gear_ratio=POSITIVE + ("overflow",)),
+    *rows(gains.motor_side_inertia, {"link_inertia": 1.0, "motor_inertia": 1.0, "gear_ratio": 1e-5},
+          link_inertia=NONNEGATIVE + ("overflow",), gear_ratio=POSITIVE + ("tiny",)),
+    *rows(gains.geared_gains, {"link_inertia": 0.1, "motor_inertia": 1e-4, "gear_ratio": 50.0,
                                 "omega": 1e5},
-           gear_ratio=POSITIVE, omega=POSITIVE + ("overflow",)),
+          gear_ratio=POSITIVE, omega=POSITIVE + ("overflow",)),
     # design/second_order.py: 7.4-7.14, 7.23-7.24, 7.40-7.45
-    *_rows(second_order.pd_closed_loop, {"mass": 1.0, "kp": 100.0, "kv": 20.0},
-           mass=POSITIVE, kp=POSITIVE, kv=NONNEGATIVE),
-    *_rows(second_order.analyze_second_order, {"m": 2.0, "b": 4.8, "k": 8.0},
-           m=POSITIVE, b=NONNEGATIVE, k=POSITIVE),
-    *_rows(second_order.analyze_second_order(2.0, 4.8, 8.0).response, {"t": [0.0, 0.5], "x0": 1.0, "v0": 0.0},
-           t=VECTOR[:-1], x0=REAL, v0=REAL, x_eq=REAL),
-    *_rows(second_order.analyze_second_order(2.0, 4.8, 8.0).velocity, {"t": 0.5, "x0": 1.0, "v0": 0.0},
-           t=REAL, x0=REAL, v0=REAL),
-    *_rows(second_order.analyze_second_order(2.0, 4.8, 8.0).amplitude_phase, {"x0": 1.0, "v0": 0.0},
-           x0=REAL, v0=REAL, x_eq=REAL),
-    *_rows(second_order.disturbance_steady_state_error, {"f_dist": 1e10, "kp": 1e-10},
-           f_dist=REAL + ("overflow",), kp=POSITIVE + ("tiny",)),
-    *_rows(second_order.pid_steady_state_error, {"f_dist": 1.0, "kp": 100.0, "ki": 0.0},
-           f_dist=REAL, kp=POSITIVE, ki=NONNEGATIVE),
-    *_rows(second_order.pid_characteristic_roots, {"kp_prime": 100.0, "kv_prime": 20.0, "ki_prime": 50.0},
-           kp_prime=NONNEGATIVE, kv_prime=NONNEGATIVE, ki_prime=NONNEGATIVE),
-    *_rows(second_order.pid_is_stable, {"kp_prime": 100.0, "kv_prime": 20.0, "ki_prime": 50.0},
-           kp_prime=NONNEGATIVE, kv_prime=NONNEGATIVE, ki_prime=NONNEGATIVE),
+    *rows(second_order.pd_closed_loop, {"mass": 1.0, "kp": 100.0, "kv": 20.0},
+          mass=POSITIVE, kp=POSITIVE, kv=NONNEGATIVE),
+    *rows(second_order.analyze_second_order, {"m": 2.0, "b": 4.8, "k": 8.0},
+          m=POSITIVE, b=NONNEGATIVE, k=POSITIVE),
+    *rows(second_order.analyze_second_order(2.0, 4.8, 8.0).response, {"t": [0.0, 0.5], "x0": 1.0, "v0": 0.0},
+          t=VECTOR[:-1], x0=REAL, v0=REAL, x_eq=REAL),
+    *rows(second_order.analyze_second_order(2.0, 4.8, 8.0).velocity, {"t": 0.5, "x0": 1.0, "v0": 0.0},
+          t=REAL, x0=REAL, v0=REAL),
+    *rows(second_order.analyze_second_order(2.0, 4.8, 8.0).amplitude_phase, {"x0": 1.0, "v0": 0.0},
+          x0=REAL, v0=REAL, x_eq=REAL),
+    *rows(second_order.disturbance_steady_state_error, {"f_dist": 1e10, "kp": 1e-10},
+          f_dist=REAL + ("overflow",), kp=POSITIVE + ("tiny",)),
+    *rows(second_order.pid_steady_state_error, {"f_dist": 1.0, "kp": 100.0, "ki": 0.0},
+          f_dist=REAL, kp=POSITIVE, ki=NONNEGATIVE),
+    *rows(second_order.pid_characteristic_roots, {"kp_prime": 100.0, "kv_prime": 20.0, "ki_prime": 50.0},
+          kp_prime=NONNEGATIVE, kv_prime=NONNEGATIVE, ki_prime=NONNEGATIVE),
+    *rows(second_order.pid_is_stable, {"kp_prime": 100.0, "kv_prime": 20.0, "ki_prime": 50.0},
+          kp_prime=NONNEGATIVE, kv_prime=NONNEGATIVE, ki_prime=NONNEGATIVE),
     # design/limits.py: section 7.4.1
-    *_rows(limits.max_admissible_omega, {"sampling_period": 1e-3},
-           sampling_period=("str", "complex", "nan", "inf", "negative", "zero")),
-    *_rows(limits.max_admissible_omega, {"delay": 1e-3}, delay=("str", "nan", "negative", "zero")),
-    *_rows(limits.check_gain_limits, {"omega": [8.0, 4.0], "resonant_frequency": 20.0},
-           omega=POSITIVE + ("empty",), resonant_frequency=("str", "nan", "inf", "negative", "zero")),
+    *rows(limits.max_admissible_omega, {"sampling_period": 1e-3},
+          sampling_period=("str", "complex", "nan", "inf", "negative", "zero")),
+    *rows(limits.max_admissible_omega, {"delay": 1e-3}, delay=("str", "nan", "negative", "zero")),
+    *rows(limits.check_gain_limits, {"omega": [8.0, 4.0], "resonant_frequency": 20.0},
+          omega=POSITIVE + ("empty",), resonant_frequency=("str", "nan", "inf", "negative", "zero")),
     # design/two_link.py and robots/parameters.py: the models' parameters (7.53)
-    *_rows(two_link.TwoLinkParams, {},
-           m1=POSITIVE + ("overflow", "tiny"), l1=POSITIVE + ("overflow", "tiny"),
-           plane=("None", "str"), damping=NONNEGATIVE + ("empty",), effort_limit=POSITIVE,
-           rotor_inertia=NONNEGATIVE + ("overflow",), gear_ratio=POSITIVE + ("overflow", "tiny")),
-    *_rows(two_link.two_link_terms, {"q": [0.3, 0.5]}, q=VECTOR, qdot=VECTOR, params=("str",),
-           gravity=NONNEGATIVE),
-    *_rows(two_link.two_link_jacobian, {"q": [0.3, 0.5]}, q=VECTOR),
-    *_rows(two_link.two_link_position, {"q": [0.3, 0.5]}, q=VECTOR, params=("str",)),
-    *_rows(two_link.two_link_potential_energy, {"q": [0.3, 0.5]}, q=VECTOR, gravity=NONNEGATIVE),
-    *_rows(parameters.flexible_joint_resonance, {}, params=("str",)),
-    *_rows(parameters.PrismaticParams, {}, mass=POSITIVE + ("overflow", "tiny"),
-           stiffness=NONNEGATIVE, spring_reference=REAL + ("overflow",),
-           gear_ratio=POSITIVE + ("overflow",)),
-    *_rows(parameters.RPParams, {}, m2=POSITIVE + ("overflow", "tiny"), izz1=POSITIVE + ("tiny",),
-           d2_max=REAL + ("overflow",)),
-    *_rows(parameters.FlexibleJointParams, {}, motor_inertia=POSITIVE + ("overflow", "tiny"),
-           stiffness=POSITIVE),
-    *_rows(parameters.Iiwa14Params, {}, gear_ratio=POSITIVE + ("overflow",), effort_limit=POSITIVE),
+    *rows(two_link.TwoLinkParams, {},
+          m1=POSITIVE + ("overflow", "tiny"), l1=POSITIVE + ("overflow", "tiny"),
+          plane=("None", "str"), damping=NONNEGATIVE + ("empty",), effort_limit=POSITIVE,
+          rotor_inertia=NONNEGATIVE + ("overflow",), gear_ratio=POSITIVE + ("overflow", "tiny")),
+    *rows(two_link.two_link_terms, {"q": [0.3, 0.5]}, q=VECTOR, qdot=VECTOR, params=("str",),
+          gravity=NONNEGATIVE),
+    *rows(two_link.two_link_jacobian, {"q": [0.3, 0.5]}, q=VECTOR),
+    *rows(two_link.two_link_position, {"q": [0.3, 0.5]}, q=VECTOR, params=("str",)),
+    *rows(two_link.two_link_potential_energy, {"q": [0.3, 0.5]}, q=VECTOR, gravity=NONNEGATIVE),
+    *rows(parameters.flexible_joint_resonance, {}, params=("str",)),
+    *rows(parameters.PrismaticParams, {}, mass=POSITIVE + ("overflow", "tiny"),
+          stiffness=NONNEGATIVE, spring_reference=REAL + ("overflow",),
+          gear_ratio=POSITIVE + ("overflow",)),
+    *rows(parameters.RPParams, {}, m2=POSITIVE + ("overflow", "tiny"), izz1=POSITIVE + ("tiny",),
+          d2_max=REAL + ("overflow",)),
+    *rows(parameters.FlexibleJointParams, {}, motor_inertia=POSITIVE + ("overflow", "tiny"),
+          stiffness=POSITIVE),
+    *rows(parameters.Iiwa14Params, {}, gear_ratio=POSITIVE + ("overflow",), effort_limit=POSITIVE),
     # robots/models.py
-    *_rows(models.make_plant, {"name": "two_link_arm"}, name=OBJECT, time_step=NONNEGATIVE + ("tiny",),
-           l1=POSITIVE + ("overflow", "tiny"), m2=POSITIVE + ("overflow",)),
-    *_rows(models.add_model_to_builder, lambda: {"builder": DiagramBuilder(), "name": "two_link_arm"},
-           builder=OBJECT, name=OBJECT, time_step=NONNEGATIVE + ("tiny",)),
-    *_rows(models.add_model, lambda: {"plant": MultibodyPlant(time_step=0.0), "name": "prismatic_1dof"},
-           plant=OBJECT, name=OBJECT),
-    *_rows(models.frame_pose, lambda: {"plant": _plant(), "positions": [0.1, 0.2]},
-           plant=OBJECT, positions=VECTOR, frame=("None", "str")),
-    *_rows(models.model_urdf, {"name": "rp_arm"}, name=OBJECT, m1=POSITIVE + ("overflow", "tiny")),
-    *_rows(models.default_params, {"name": "rp_arm"}, name=OBJECT),
-    *_rows(scenes.add_tool, lambda: _tool_kwargs(),
-           plant=OBJECT, frame=OBJECT, radius=POSITIVE, color=VECTOR),
-    *_rows(urdf.scale_inertias_in_urdf, {"text": models.model_urdf("two_link_arm"), "scale": 2.0},
-           text=OBJECT, scale=POSITIVE),
-    *_rows(urdf.apply_params, {"text": models.model_urdf("rp_arm"), "params": parameters.RPParams()},
-           text=OBJECT, params=OBJECT),
-    *_rows(urdf.base_link_to_weld, {"text": models.model_urdf("rp_arm")}, text=OBJECT),
-    *_rows(models.model_path, {"name": "iiwa14"}, name=OBJECT),
+    *rows(models.make_plant, {"name": "two_link_arm"}, name=OBJECT, time_step=NONNEGATIVE + ("tiny",),
+          l1=POSITIVE + ("overflow", "tiny"), m2=POSITIVE + ("overflow",)),
+    *rows(models.add_model_to_builder, lambda: {"builder": DiagramBuilder(), "name": "two_link_arm"},
+          builder=OBJECT, name=OBJECT, time_step=NONNEGATIVE + ("tiny",)),
+    *rows(models.add_model, lambda: {"plant": MultibodyPlant(time_step=0.0), "name": "prismatic_1dof"},
+          plant=OBJECT, name=OBJECT),
+    *rows(models.frame_pose, lambda: {"plant": _plant(), "positions": [0.1, 0.2]},
+          plant=OBJECT, positions=VECTOR, frame=("None", "str")),
+    *rows(models.model_urdf, {"name": "rp_arm"}, name=OBJECT, m1=POSITIVE + ("overflow", "tiny")),
+    *rows(models.default_params, {"name": "rp_arm"}, name=OBJECT),
+    *rows(scenes.add_tool, lambda: _tool_kwargs(),
+          plant=OBJECT, frame=OBJECT, radius=POSITIVE, color=VECTOR),
+    *rows(urdf.scale_inertias_in_urdf, {"text": models.model_urdf("two_link_arm"), "scale": 2.0},
+          text=OBJECT, scale=POSITIVE),
+    *rows(urdf.apply_params, {"text": models.model_urdf("rp_arm"), "params": parameters.RPParams()},
+          text=OBJECT, params=OBJECT),
+    *rows(urdf.base_link_to_weld, {"text": models.model_urdf("rp_arm")}, text=OBJECT),
+    *rows(models.model_path, {"name": "iiwa14"}, name=OBJECT),
     # robots/scenes.py, actuation.py, friction.py, force_sensing.py
-    *_rows(scenes.ContactParams, {}, stiffness=POSITIVE, dissipation=NONNEGATIVE,
-           friction=NONNEGATIVE, approximation=("None", "str"), time_step=PERIOD),
-    *_rows(scenes.add_wall, lambda: {"plant": _scene_plant(), "point": [1.0, 0.0, 0.0],
+    *rows(scenes.ContactParams, {}, stiffness=POSITIVE, dissipation=NONNEGATIVE,
+          friction=NONNEGATIVE, approximation=("None", "str"), time_step=PERIOD),
+    *rows(scenes.add_wall, lambda: {"plant": _scene_plant(), "point": [1.0, 0.0, 0.0],
                                      "normal": [-1.0, 0.0, 0.0]},
-           plant=OBJECT, point=VECTOR, normal=VECTOR + ("zero",), size=POSITIVE + ("empty",),
-           color=VECTOR + ("negative", "overflow")),
-    *_rows(scenes.make_wall_scene, lambda: {"builder": DiagramBuilder(), "wall_point": [1.2, 0.0, 0.0],
+          plant=OBJECT, point=VECTOR, normal=VECTOR + ("zero",), size=POSITIVE + ("empty",),
+          color=VECTOR + ("negative", "overflow")),
+    *rows(scenes.make_wall_scene, lambda: {"builder": DiagramBuilder(), "wall_point": [1.2, 0.0, 0.0],
                                             "wall_normal": [-1.0, 0.0, 0.0]},
-           builder=OBJECT, wall_point=VECTOR, tool_radius=POSITIVE, contact=("str",),
-           model=OBJECT),
-    *_rows(scenes.make_arm_control_model, {"name": "two_link_arm"}, name=OBJECT,
-           base_pose=("str", "nan", "inf", "empty"), instance_name=("None", "empty")),
-    *_rows(GearReduction, lambda: {"plant": _plant()}, plant=OBJECT, motor_damping=NONNEGATIVE,
-           gear_ratio=POSITIVE[1:]),
-    *_rows(actuator_gear_ratios, lambda: {"plant": _plant()}, plant=OBJECT),
-    *_rows(reflected_inertias, lambda: {"plant": _plant()}, plant=OBJECT),
-    *_rows(FrictionModel, {}, viscous=NONNEGATIVE, coulomb=NONNEGATIVE, smoothing_velocity=POSITIVE),
-    *_rows(JointFriction, lambda: {"friction": FrictionModel(viscous=0.1), "num_positions": 2},
-           friction=OBJECT, num_positions=POSITIVE + ("overflow",)),
-    *_rows(ContactForceSensor, lambda: {"plant": _plant(), "body": _plant().GetBodyByName("link2")},
-           plant=OBJECT, body=OBJECT),
-    *_rows(WristForceSensor, lambda: {"plant": _wall_scene().plant, "joint": _wall_scene().wrist},
-           plant=OBJECT, joint=OBJECT),
+          builder=OBJECT, wall_point=VECTOR, tool_radius=POSITIVE, contact=("str",),
+          model=OBJECT),
+    *rows(scenes.make_arm_control_model, {"name": "two_link_arm"}, name=OBJECT,
+          base_pose=("str", "nan", "inf", "empty"), instance_name=("None", "empty")),
+    *rows(GearReduction, lambda: {"plant": _plant()}, plant=OBJECT, motor_damping=NONNEGATIVE,
+          gear_ratio=POSITIVE[1:]),
+    *rows(actuator_gear_ratios, lambda: {"plant": _plant()}, plant=OBJECT),
+    *rows(reflected_inertias, lambda: {"plant": _plant()}, plant=OBJECT),
+    *rows(FrictionModel, {}, viscous=NONNEGATIVE, coulomb=NONNEGATIVE, smoothing_velocity=POSITIVE),
+    *rows(JointFriction, lambda: {"friction": FrictionModel(viscous=0.1), "num_positions": 2},
+          friction=OBJECT, num_positions=POSITIVE + ("overflow",)),
+    *rows(ContactForceSensor, lambda: {"plant": _plant(), "body": _plant().GetBodyByName("link2")},
+          plant=OBJECT, body=OBJECT),
+    *rows(WristForceSensor, lambda: {"plant": _wall_scene().plant, "joint": _wall_scene().wrist},
+          plant=OBJECT, joint=OBJECT),
     # loops/trajectories.py and task_trajectories.py (7.35, 7.67, 7.85)
-    *_rows(set_point, {"x_d": [0.5, 1.0]}, x_d=VECTOR),
-    *_rows(quintic_segment, {"t0": 0.0, "t1": 1.0, "x0": 0.0, "x1": 1.0},
-           t0=REAL, t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v0=VECTOR,
-           a1=VECTOR),
-    *_rows(cubic_segment, {"t0": 0.0, "t1": 1.0, "x0": [0.0, 1.0], "x1": [1.0, 0.0]},
-           t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v1=VECTOR),
-    *_rows(via_points, {"times": [0.0, 1.0, 2.0], "positions": [0.0, 1.0, 0.0]},
-           times=VECTOR + ("overflow",), positions=VECTOR),
-    *_rows(DesiredTrajectorySource, lambda: {"trajectory": _quintic()}, trajectory=OBJECT),
-    *_rows(straight_line, {"t0": 0.0, "t1": 2.0, "p0": [0.0, 0.0, 0.0], "p1": [1.0, 0.0, 0.5]},
-           t1=REAL + ("tiny",), p0=VECTOR, p1=VECTOR),
-    *_rows(circle, {"center": [0.5, 0.0, 0.5], "radius": 0.1, "period": 1.0, "duration": 0.5},
-           center=VECTOR, radius=POSITIVE, period=PERIOD, duration=POSITIVE + ("overflow",),
-           knots_per_period=POSITIVE + ("overflow",)),
-    *_rows(TaskTrajectorySource, {"position": [0.5, 0.0, 0.5]}, position=VECTOR,
-           orientation=("str", "empty", "nan")),
+    *rows(set_point, {"x_d": [0.5, 1.0]}, x_d=VECTOR),
+    *rows(quintic_segment, {"t0": 0.0, "t1": 1.0, "x0": 0.0, "x1": 1.0},
+          t0=REAL, t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v0=VECTOR,
+          a1=VECTOR),
+    *rows(cubic_segment, {"t0": 0.0, "t1": 1.0, "x0": [0.0, 1.0], "x1": [1.0, 0.0]},
+          t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v1=VECTOR),
+    *rows(via_points, {"times": [0.0, 1.0, 2.0], "positions": [0.0, 1.0, 0.0]},
+          times=VECTOR + ("overflow",), positions=VECTOR),
+    *rows(DesiredTrajectorySource, lambda: {"trajectory": _quintic()}, trajectory=OBJECT),
+    *rows(straight_line, {"t0": 0.0, "t1": 2.0, "p0": [0.0, 0.0, 0.0], "p1": [1.0, 0.0, 0.5]},
+          t1=REAL + ("tiny",), p0=VECTOR, p1=VECTOR),
+    *rows(circle, {"center": [0.5, 0.0, 0.5], "radius": 0.1, "period": 1.0, "duration": 0.5},
+          center=VECTOR, radius=POSITIVE, period=PERIOD, duration=POSITIVE + ("overflow",),
+          knots_per_period=POSITIVE + ("overflow",)),
+    *rows(TaskTrajectorySource, {"position": [0.5, 0.0, 0.5]}, position=VECTOR,
+          orientation=("str", "empty", "nan")),
     # control/servo.py, pd.py (7.20-7.35)
-    *_rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0},
-           num_dofs=POSITIVE + ("overflow",), omega=("str", "complex", "nan", "inf", "negative", "zero",
+    *rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0},
+          num_dofs=POSITIVE + ("overflow",), omega=("str", "complex", "nan", "inf", "negative", "zero",
                                                      "overflow"),
-           zeta=NONNEGATIVE, ki=NONNEGATIVE[1:], effort_limit=("str", "nan", "negative", "zero"),
-           sampling_period=("str", "nan", "inf", "negative", "zero", "tiny")),
-    *_rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0, "ki": 5.0},
-           integral_limit=("str", "nan", "negative", "zero")),
-    *_rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0, "ki": 5.0, "effort_limit": 100.0,
+          zeta=NONNEGATIVE, ki=NONNEGATIVE[1:], effort_limit=("str", "nan", "negative", "zero"),
+          sampling_period=("str", "nan", "inf", "negative", "zero", "tiny")),
+    *rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0, "ki": 5.0},
+          integral_limit=("str", "nan", "negative", "zero")),
+    *rows(UnitMassServo, {"num_dofs": 2, "omega": 10.0, "ki": 5.0, "effort_limit": 100.0,
                            "anti_windup": "conditional"}, anti_windup=OBJECT),
-    *_rows(LinearUnitMassServo, {"num_dofs": 2, "omega": 10.0}, num_dofs=POSITIVE,
-           omega=("str", "nan", "inf", "negative", "zero", "overflow"), zeta=NONNEGATIVE),
-    *_rows(servo_gains, {"num_dofs": 2, "omega": 10.0}, num_dofs=POSITIVE,
-           omega=("str", "nan", "negative", "zero", "overflow"), kp=("str", "nan", "negative")),
-    *_rows(PDController, {"kp": [100.0, 100.0], "kv": [20.0, 20.0]},
-           kp=NONNEGATIVE + ("empty",), kv=NONNEGATIVE + ("empty",), ki=("str", "nan", "negative"),
-           sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *rows(LinearUnitMassServo, {"num_dofs": 2, "omega": 10.0}, num_dofs=POSITIVE,
+          omega=("str", "nan", "inf", "negative", "zero", "overflow"), zeta=NONNEGATIVE),
+    *rows(servo_gains, {"num_dofs": 2, "omega": 10.0}, num_dofs=POSITIVE,
+          omega=("str", "nan", "negative", "zero", "overflow"), kp=("str", "nan", "negative")),
+    *rows(PDController, {"kp": [100.0, 100.0], "kv": [20.0, 20.0]},
+          kp=NONNEGATIVE + ("empty",), kv=NONNEGATIVE + ("empty",), ki=("str", "nan", "negative"),
+          sampling_period=("str", "nan", "negative", "zero", "tiny")),
     # control/coupling.py, decoupling.py, energy.py (7.53-7.57, 7.61-7.64)
-    *_rows(JointCoupling, lambda: {"plant": _plant()}, plant=OBJECT, positions=VECTOR[1:]),
-    *_rows(independent_joint_gains, lambda: {"plant": _plant(), "omega": 10.0}, plant=OBJECT,
-           omega=("str", "nan", "inf", "negative", "zero", "overflow"), positions=VECTOR[1:]),
-    *_rows(joint_inertias, lambda: {"plant": _plant(), "positions": [0.1, 0.2]}, plant=OBJECT,
-           positions=VECTOR[1:]),
-    *_rows(JointSpaceDecoupling, lambda: {"control_model": _plant()}, control_model=OBJECT,
-           sampling_period=("str", "nan", "negative", "zero", "tiny")),
-    *_rows(EnergyMonitor, lambda: {"plant": _plant(), "kp": [100.0, 100.0]}, plant=OBJECT,
-           kp=NONNEGATIVE + ("empty",)),
+    *rows(JointCoupling, lambda: {"plant": _plant()}, plant=OBJECT, positions=VECTOR[1:]),
+    *rows(independent_joint_gains, lambda: {"plant": _plant(), "omega": 10.0}, plant=OBJECT,
+          omega=("str", "nan", "inf", "negative", "zero", "overflow"), positions=VECTOR[1:]),
+    *rows(joint_inertias, lambda: {"plant": _plant(), "positions": [0.1, 0.2]}, plant=OBJECT,
+          positions=VECTOR[1:]),
+    *rows(JointSpaceDecoupling, lambda: {"control_model": _plant()}, control_model=OBJECT,
+          sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *rows(EnergyMonitor, lambda: {"plant": _plant(), "kp": [100.0, 100.0]}, plant=OBJECT,
+          kp=NONNEGATIVE + ("empty",)),
     # control/jacobian_transpose.py, task_space.py, task_transformation.py (7.68-7.85)
-    *_rows(JacobianTransposeController, lambda: {"control_model": _plant(), "kp": 100.0, "kv": 20.0},
-           control_model=OBJECT, kp=NONNEGATIVE, kv=NONNEGATIVE, joint_damping=NONNEGATIVE,
-           sampling_period=("str", "nan", "negative", "zero", "tiny")),
-    *_rows(TaskKinematics, lambda: {"control_model": _plant()}, control_model=OBJECT),
-    *_rows(TaskSpaceServo, {"omega": 10.0},
-           omega=("str", "nan", "inf", "negative", "zero", "overflow"), zeta=NONNEGATIVE,
-           sampling_period=("str", "nan", "negative", "zero", "tiny")),
-    *_rows(ResolvedMotionRateTransformation, lambda: {"plant": _plant(), "frame_E": _frame(),
+    *rows(JacobianTransposeController, lambda: {"control_model": _plant(), "kp": 100.0, "kv": 20.0},
+          control_model=OBJECT, kp=NONNEGATIVE, kv=NONNEGATIVE, joint_damping=NONNEGATIVE,
+          sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *rows(TaskKinematics, lambda: {"control_model": _plant()}, control_model=OBJECT),
+    *rows(TaskSpaceServo, {"omega": 10.0},
+          omega=("str", "nan", "inf", "negative", "zero", "overflow"), zeta=NONNEGATIVE,
+          sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *rows(ResolvedMotionRateTransformation, lambda: {"plant": _plant(), "frame_E": _frame(),
                                                       "axes": (0, 2)},
-           plant=OBJECT, frame_E=OBJECT, damping=NONNEGATIVE, singularity_threshold=NONNEGATIVE,
-           sampling_period=("str", "nan", "negative", "zero", "tiny")),
-    *_rows(InverseKinematicsTransformation, lambda: {"plant": _plant(), "frame_E": _frame(),
+          plant=OBJECT, frame_E=OBJECT, damping=NONNEGATIVE, singularity_threshold=NONNEGATIVE,
+          sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *rows(InverseKinematicsTransformation, lambda: {"plant": _plant(), "frame_E": _frame(),
                                                      "axes": (0, 2)},
-           plant=OBJECT, frame_E=OBJECT, sampling_period=("str", "nan", "negative", "zero", "tiny"),
-           position_tolerance=NONNEGATIVE),
-    *_rows(damped_pseudoinverse, {"J": [[1.0, 0.5], [0.0, 1.0]]}, J=VECTOR, damping=NONNEGATIVE,
-           threshold=NONNEGATIVE),
+          plant=OBJECT, frame_E=OBJECT, sampling_period=("str", "nan", "negative", "zero", "tiny"),
+          position_tolerance=NONNEGATIVE),
+    *rows(damped_pseudoinverse, {"J": [[1.0, 0.5], [0.0, 1.0]]}, J=VECTOR, damping=NONNEGATIVE,
+          threshold=NONNEGATIVE),
     # control/force_servo.py, hybrid_task.py (7.86-7.90)
-    *_rows(ForceServo, lambda: {"hybrid_task": _wall_task(), "kf": 0.5}, hybrid_task=OBJECT,
-           kf=NONNEGATIVE, ki=NONNEGATIVE, kvf=NONNEGATIVE, desired_force=REAL,
-           sampling_period=("str", "nan", "negative", "zero", "tiny")),
-    *_rows(HybridForceMotionController, lambda: {"control_model": _plant(), "hybrid_task": _wall_task(),
+    *rows(ForceServo, lambda: {"hybrid_task": _wall_task(), "kf": 0.5}, hybrid_task=OBJECT,
+          kf=NONNEGATIVE, ki=NONNEGATIVE, kvf=NONNEGATIVE, desired_force=REAL,
+          sampling_period=("str", "nan", "negative", "zero", "tiny")),
+    *rows(HybridForceMotionController, lambda: {"control_model": _plant(), "hybrid_task": _wall_task(),
                                                  "omega": 10.0, "kf": 0.5},
-           control_model=OBJECT, hybrid_task=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
-           kf=NONNEGATIVE, desired_force=REAL, singularity_threshold=NONNEGATIVE),
-    *_rows(HybridTask.surface, {"normal": [1.0, 0.0, 0.0], "tangents": [[0.0, 0.0, 1.0]]},
-           normal=VECTOR, tangents=VECTOR),
-    *_rows(steady_normal_force, lambda: {"desired_force": 10.0, "kf": 0.5, "Lambda": np.diag([2.0, 3.0]),
+          control_model=OBJECT, hybrid_task=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
+          kf=NONNEGATIVE, desired_force=REAL, singularity_threshold=NONNEGATIVE),
+    *rows(HybridTask.surface, {"normal": [1.0, 0.0, 0.0], "tangents": [[0.0, 0.0, 1.0]]},
+          normal=VECTOR, tangents=VECTOR),
+    *rows(steady_normal_force, lambda: {"desired_force": 10.0, "kf": 0.5, "Lambda": np.diag([2.0, 3.0]),
                                          "hybrid_task": _wall_task(), "unit_contact_force": [0.1, -1.0]},
-           desired_force=REAL, kf=NONNEGATIVE, Lambda=VECTOR, hybrid_task=OBJECT,
-           unit_contact_force=VECTOR),
-    *_rows(steady_tangential_error, lambda: {"normal_force": 10.0, "Lambda": np.diag([2.0, 3.0]), "kp": 100.0,
+          desired_force=REAL, kf=NONNEGATIVE, Lambda=VECTOR, hybrid_task=OBJECT,
+          unit_contact_force=VECTOR),
+    *rows(steady_tangential_error, lambda: {"normal_force": 10.0, "Lambda": np.diag([2.0, 3.0]), "kp": 100.0,
                                              "hybrid_task": _wall_task(), "unit_contact_force": [0.1, -1.0]},
-           normal_force=REAL, kp=POSITIVE, Lambda=VECTOR, unit_contact_force=VECTOR),
+          normal_force=REAL, kp=POSITIVE, Lambda=VECTOR, unit_contact_force=VECTOR),
     # control/cooperative.py, grasped_object.py (7.91-7.95)
-    *_rows(CooperatingArm, lambda: {"name": "left", "control_model": _plant(), "X_EO": [0.1, 0.0, 0.0]},
-           name=("None", "complex", "empty"), control_model=OBJECT, X_EO=VECTOR, frame=OBJECT),
-    *_rows(CooperativeController, lambda: {"arms": _arms(), "obj": GraspedObject.box(2.0, (0.3, 0.1, 0.1)),
+    *rows(CooperatingArm, lambda: {"name": "left", "control_model": _plant(), "X_EO": [0.1, 0.0, 0.0]},
+          name=("None", "complex", "empty"), control_model=OBJECT, X_EO=VECTOR, frame=OBJECT),
+    *rows(CooperativeController, lambda: {"arms": _arms(), "obj": GraspedObject.box(2.0, (0.3, 0.1, 0.1)),
                                            "omega": 10.0},
-           arms=OBJECT + ("empty",), obj=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
-           distribution=OBJECT, posture_omega=("str", "nan", "negative", "zero"),
-           singularity_threshold=POSITIVE, torque_limits=("str",)),
-    *_rows(GraspedObject, {"mass": 1.0, "inertia": _INERTIA}, mass=POSITIVE + ("overflow",),
-           inertia=NONNEGATIVE + ("empty",), com=VECTOR),
-    *_rows(grasp_matrix, {"p_WO": [0.0, 0.0, 0.0], "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},
-           p_WO=VECTOR, grasp_points_W=VECTOR),
-    *_rows(distribute_wrench, {"wrench_O": [0.0, 0.0, 0.0, 0.0, 0.0, 9.81], "p_WO": [0.0, 0.0, 0.0],
+          arms=OBJECT + ("empty",), obj=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
+          distribution=OBJECT, posture_omega=("str", "nan", "negative", "zero"),
+          singularity_threshold=POSITIVE, torque_limits=("str",)),
+    *rows(GraspedObject, {"mass": 1.0, "inertia": _INERTIA}, mass=POSITIVE + ("overflow",),
+          inertia=NONNEGATIVE + ("empty",), com=VECTOR),
+    *rows(grasp_matrix, {"p_WO": [0.0, 0.0, 0.0], "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},
+          p_WO=VECTOR, grasp_points_W=VECTOR),
+    *rows(distribute_wrench, {"wrench_O": [0.0, 0.0, 0.0, 0.0, 0.0, 9.81], "p_WO": [0.0, 0.0, 0.0],
                                "grasp_points_W": [[0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]]},
-           wrench_O=VECTOR, p_WO=VECTOR, method=OBJECT),
-    *_rows(object_dynamics, {"obj": GraspedObject(mass=1.0, inertia=_INERTIA),
+          wrench_O=VECTOR, p_WO=VECTOR, method=OBJECT),
+    *rows(object_dynamics, {"obj": GraspedObject(mass=1.0, inertia=_INERTIA),
                              "R_WO": np.eye(3), "w_WO": [0.0, 0.0, 1.0]},
-           obj=OBJECT, R_WO=VECTOR, w_WO=VECTOR, gravity=VECTOR),
+          obj=OBJECT, R_WO=VECTOR, w_WO=VECTOR, gravity=VECTOR),
     # analysis/measurements.py, design_check.py
-    *_rows(measurements.crossing_times, {"t": [0.0, 1.0, 2.0, 3.0], "y": [1.0, -1.0, 1.0, -1.0]},
-           t=VECTOR, y=VECTOR, level=REAL, direction=("None", "str", "overflow")),
-    *_rows(measurements.damped_frequency, {"crossings": [0.0, 1.0, 2.0]}, crossings=VECTOR),
-    *_rows(measurements.damping_ratio_from_extrema, {"values": [1.0, -0.5, 0.25]}, values=VECTOR,
-           rest=REAL),
-    *_rows(measurements.overshoot, {"y": [0.0, 1.2, 1.0], "start": 0.0, "target": 1.0},
-           y=VECTOR, start=REAL, target=REAL),
-    *_rows(measurements.interpolate_cubic, {"t": [0.0, 1.0, 2.0, 3.0], "y": [0.0, 1.0, 0.0, -1.0],
+    *rows(measurements.crossing_times, {"t": [0.0, 1.0, 2.0, 3.0], "y": [1.0, -1.0, 1.0, -1.0]},
+          t=VECTOR, y=VECTOR, level=REAL, direction=("None", "str", "overflow")),
+    *rows(measurements.damped_frequency, {"crossings": [0.0, 1.0, 2.0]}, crossings=VECTOR),
+    *rows(measurements.damping_ratio_from_extrema, {"values": [1.0, -0.5, 0.25]}, values=VECTOR,
+          rest=REAL),
+    *rows(measurements.overshoot, {"y": [0.0, 1.2, 1.0], "start": 0.0, "target": 1.0},
+          y=VECTOR, start=REAL, target=REAL),
+    *rows(measurements.interpolate_cubic, {"t": [0.0, 1.0, 2.0, 3.0], "y": [0.0, 1.0, 0.0, -1.0],
                                             "tq": [0.5, 1.5]},
-           t=VECTOR, y=VECTOR, tq=REAL),
-    *_rows(mode_of, {"pole": -1.0 + 2.0j}, pole=("None", "str", "nan", "inf"),
-           dt=NONNEGATIVE),
-    *_rows(spectral_abscissa, {"sys": control.tf([1.0], [1.0, 2.0, 1.0])}, sys=OBJECT),
+          t=VECTOR, y=VECTOR, tq=REAL),
+    *rows(mode_of, {"pole": -1.0 + 2.0j}, pole=("None", "str", "nan", "inf"),
+          dt=NONNEGATIVE),
+    *rows(closed_loop, lambda: {"loop": _loop()}, loop=OBJECT, at=("str", "complex", "nan", "inf", "empty"),
+          pade=("str", "complex", "nan", "negative", "zero")),
+    *rows(operating_context, lambda: {"loop": _loop()}, loop=OBJECT, at=("str", "nan", "inf", "empty")),
+    *rows(loop_transfer, lambda: {"loop": _loop()}, loop=OBJECT, break_at=("str", "empty"),
+          channel=("str", "nan", "negative", "overflow")),
+    *rows(margins, lambda: {"loop": _loop()}, loop=OBJECT, pade=("str", "negative", "zero")),
+    *rows(design_check, lambda: {"loop": _loop()}, loop=OBJECT, design=("str",)),
+    *rows(spectral_abscissa, {"sys": control.tf([1.0], [1.0, 2.0, 1.0])}, sys=OBJECT),
     # the arguments are checked before any loop is built: their good call builds none (_no_loop)
-    *_rows(stability_limit, {"build": _no_loop, "lo": 1.0, "hi": 10.0}, build=OBJECT, lo=POSITIVE,
-           hi=POSITIVE, rtol=POSITIVE, runs=False),
-    *_rows(rule_against_exact, {"build": _no_loop, "rule_omega": 1e10}, build=OBJECT,
-           rule_omega=POSITIVE, hi_ratio=POSITIVE + ("overflow",), lo_ratio=POSITIVE, runs=False),
+    *rows(stability_limit, {"build": _no_loop, "lo": 1.0, "hi": 10.0}, build=OBJECT, lo=POSITIVE,
+          hi=POSITIVE, rtol=POSITIVE, runs=False),
+    *rows(rule_against_exact, {"build": _no_loop, "rule_omega": 1e10}, build=OBJECT,
+          rule_omega=POSITIVE, hi_ratio=POSITIVE + ("overflow",), lo_ratio=POSITIVE, runs=False),
 ]
 
 ROW_PARAMS = [pytest.param(row, id=row.id) for row in ROWS]
-
-
-def _spoil(good, kind):
-    """The bad value of ``kind`` in place of ``good``: a list's first entry, or the whole value."""
-    bad = BAD[kind]
-    if kind in WHOLE or not isinstance(good, (list, tuple, np.ndarray)) or np.size(good) == 0:
-        return bad
-    spoiled = np.array(good, dtype=object)
-    spoiled.flat[0] = bad
-    return spoiled.tolist()
-
-
-def _default(row: Row):
-    """The argument's good value: in ``good``, else the callable's default."""
-    kwargs = row.kwargs()
-    if row.arg in kwargs:
-        return kwargs[row.arg]
-    target = getattr(row.call, "_construct", row.call)
-    try:
-        parameter = inspect.signature(target).parameters.get(row.arg)
-    except (TypeError, ValueError):
-        parameter = None
-    if parameter is None or parameter.default is inspect.Parameter.empty:
-        if dataclasses.is_dataclass(row.call):
-            return getattr(row.call(), row.arg)
-        return 1.0
-    return parameter.default
-
-
-class _Alarm(BaseException):
-    """Raised by the alarm: a case ran too long (a BaseException, so no ``except Exception`` hides it)."""
-
-
-#: The longest a single case may run [s].
-ALARM_S = 5.0
-
-
-def _ring(signum, frame):
-    raise _Alarm(f"the case ran past its {ALARM_S:g} s alarm")
-
-
-def _under_alarm(function, **kwargs):
-    """``function(**kwargs)`` under a :data:`ALARM_S` alarm (SIGALRM)."""
-    previous = signal.signal(signal.SIGALRM, _ring)
-    signal.setitimer(signal.ITIMER_REAL, ALARM_S)
-    try:
-        return function(**kwargs)
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0.0)
-        signal.signal(signal.SIGALRM, previous)
-
-
-def _call(row: Row, kind: str):
-    """``row.call`` with ``row.arg`` spoiled by ``kind``, under the alarm."""
-    kwargs = row.kwargs()
-    kwargs[row.arg] = _spoil(_default(row), kind)
-    return _under_alarm(row.call, **kwargs)
 
 
 @pytest.mark.parametrize("row", [p for p in ROW_PARAMS if p.values[0].runs])
@@ -452,35 +361,13 @@ def test_a_bad_argument_is_a_clear_error_naming_it(row):
     wrong = []
     for kind in row.kinds:
         try:
-            _call(row, kind)
+            call_spoiled(row, kind)
         except (ValueError, TypeError) as error:
             if row.arg not in str(error):
                 wrong.append(f"{kind}: the message does not name {row.arg!r}: {error}")
         else:
             wrong.append(f"{kind}: {BAD[kind]!r} was accepted")
     assert not wrong, "\n".join(wrong)
-
-
-def _numbers(value, depth=0):
-    """The numbers in a returned value (floats, arrays, tuples, dataclasses, trajectories)."""
-    if depth > 4 or value is None or isinstance(value, (str, bytes, bool)):
-        return
-    if isinstance(value, (int, float, complex, np.number)):
-        yield complex(value)
-    elif isinstance(value, np.ndarray):
-        if value.dtype.kind in "iufc":
-            yield from value.astype(complex).ravel()
-    elif isinstance(value, PiecewisePolynomial):
-        span = [t for t in (value.start_time(), value.end_time()) if np.isfinite(t)] or [0.0]
-        for t in sorted({span[0], 0.5 * (span[0] + span[-1]), span[-1]}):
-            for order in (0, 1, 2):
-                yield from value.derivative(order).value(t).astype(complex).ravel()
-    elif isinstance(value, (tuple, list)):
-        for item in value:
-            yield from _numbers(item, depth + 1)
-    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
-        for field in dataclasses.fields(value):
-            yield from _numbers(getattr(value, field.name), depth + 1)
 
 
 @pytest.mark.parametrize("row", ROW_PARAMS)
@@ -492,10 +379,10 @@ def test_no_case_aborts_hangs_or_returns_non_finite_numbers(row):
     wrong = []
     for kind in BAD:
         try:
-            result = _call(row, kind)
+            result = call_spoiled(row, kind)
         except Exception:  # noqa: BLE001  (only SystemExit and the alarm may not end a case)
             continue
-        bad = [x for x in _numbers(result) if not np.isfinite(x)]
+        bad = [x for x in numbers(result) if not np.isfinite(x)]
         if bad:
             wrong.append(f"{kind}: {BAD[kind]!r} returned non-finite numbers {bad[:3]}")
     assert not wrong, "\n".join(wrong)
