@@ -59,8 +59,8 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 from .._checks import ArgumentTypeError, check_array, check_nonnegative, check_positive, check_size
 from ._elementwise import clamp
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
-from .grasped_object import (DISTRIBUTIONS, GraspedObject, distribute_wrench, grasp_matrix,
-                             object_dynamics)
+from .grasped_object import (DISTRIBUTIONS, GraspedObject, _distribute_wrench, _object_dynamics,
+                             distribute_wrench, grasp_matrix, object_dynamics)
 from .operational_task import POSE_SIZE, OperationalTask, TaskFrame, pose_error, pose_vector
 from .servo import servo_gains
 from .task_dynamics import DEFAULT_SINGULARITY_THRESHOLD, effort_limits, operational_space_terms
@@ -241,7 +241,7 @@ def augmented_object_terms(arms, contexts, obj, *,
     X_WO = frame0.CalcPoseInWorld(contexts[0]) @ first.X_EO
     V_WO = terms[0].J @ first.control_model.GetVelocities(contexts[0])
     gravity = first.control_model.gravity_field().gravity_vector()
-    Lambda_L, mu_L, p_L = object_dynamics(obj, X_WO.rotation(), V_WO[:3], gravity)
+    Lambda_L, mu_L, p_L = _object_dynamics(obj, X_WO.rotation().matrix(), V_WO[:3], gravity)
     points = np.array([arm.control_model.GetFrameByName(arm.frame).CalcPoseInWorld(c).translation()
                        for arm, c in zip(arms, contexts)])
     return AugmentedObjectTerms(
@@ -453,8 +453,8 @@ class CooperativeController(LeafSystem):
         if self._acceleration_d.HasValue(context):
             f = f + self._acceleration_d.Eval(context)
         Lambda_L, mu_L, p_L = terms.object_terms
-        shares = distribute_wrench(Lambda_L @ f + mu_L + p_L, terms.X_WO.translation(),
-                                   terms.grasp_points, self._distribution)
+        shares = _distribute_wrench(Lambda_L @ f + mu_L + p_L, terms.X_WO.translation(),
+                                    terms.grasp_points, self._distribution)
         taus, us = [], []
         for arm, data, arm_terms, c, W in zip(self._arms, self._arm_data, terms.arm_terms,
                                               contexts, shares):

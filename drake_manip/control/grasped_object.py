@@ -149,6 +149,13 @@ def object_dynamics(obj, R_WO, w_WO, gravity=(0.0, 0.0, -9.81)):
         raise ValueError(f"R_WO must be a rotation matrix (R^T R = I, det R = +1 to 1e-9), got {R_WO!r}")
     w = _vector("w_WO", w_WO, "rad/s")
     g = _vector("gravity", gravity, "m/s^2")
+    Lambda, mu, p_L = _object_dynamics(obj, R, w, g)
+    given = {"w_WO": w_WO, "gravity": gravity}
+    return Lambda, check_result("mu_L", mu, given), check_result("p_L", p_L, given)
+
+
+def _object_dynamics(obj, R, w, g):
+    """:func:`object_dynamics` of checked arrays, as the cooperative controller evaluates it at every step."""
     m = obj.mass
     p = R @ np.asarray(obj.com)
     I_C = R @ np.asarray(obj.inertia) @ R.T
@@ -157,8 +164,7 @@ def object_dynamics(obj, R_WO, w_WO, gravity=(0.0, 0.0, -9.81)):
     centripetal = np.cross(w, np.cross(w, p))
     mu = np.concatenate([np.cross(w, I_C @ w) + m * np.cross(p, centripetal), m * centripetal])
     p_L = np.concatenate([-m * np.cross(p, g), -m * g])
-    given = {"w_WO": w_WO, "gravity": gravity}
-    return Lambda, check_result("mu_L", mu, given), check_result("p_L", p_L, given)
+    return Lambda, mu, p_L
 
 
 @overflow_checked
@@ -178,12 +184,17 @@ def grasp_matrix(p_WO, grasp_points_W) -> np.ndarray:
         ValueError: A point is not 3 finite numbers, or G overflows.
     """
     p_WO = _vector("p_WO", p_WO, "m")
+    G = _grasp_matrix(p_WO, _points("grasp_points_W", grasp_points_W))
+    return check_result("G", G, {"p_WO": p_WO.tolist(), "grasp_points_W": grasp_points_W})
+
+
+def _grasp_matrix(p_WO, points):
     blocks = []
-    for p in _points("grasp_points_W", grasp_points_W):
+    for p in points:
         G = np.eye(6)
         G[:3, 3:] = _skew(p - p_WO)
         blocks.append(G)
-    return check_result("G", np.hstack(blocks), {"p_WO": p_WO.tolist(), "grasp_points_W": grasp_points_W})
+    return np.hstack(blocks)
 
 
 @overflow_checked
@@ -213,10 +224,15 @@ def distribute_wrench(wrench_O, p_WO, grasp_points_W, method="min_norm") -> np.n
     points = _points("grasp_points_W", grasp_points_W)
     p_WO = _vector("p_WO", p_WO, "m")
     check_choice("method", method, DISTRIBUTIONS)
+    shares = _distribute_wrench(W, p_WO, points, method)
+    return check_result("shares", shares, {"wrench_O": wrench_O, "p_WO": p_WO.tolist()})
+
+
+def _distribute_wrench(W, p_WO, points, method):
+    """:func:`distribute_wrench` of checked arrays, as the cooperative controller evaluates it at every step."""
     k = points.shape[0]
     if method == "equal":
         return np.tile(W / k, (k, 1))
-    G = grasp_matrix(p_WO, points)
+    G = _grasp_matrix(p_WO, points)
     W_G = G.T @ np.linalg.solve(G @ G.T, W)
-    shares = np.array([G[:, 6 * i:6 * i + 6] @ W_G[6 * i:6 * i + 6] for i in range(k)])
-    return check_result("shares", shares, {"wrench_O": wrench_O, "p_WO": p_WO.tolist()})
+    return np.array([G[:, 6 * i:6 * i + 6] @ W_G[6 * i:6 * i + 6] for i in range(k)])

@@ -101,12 +101,17 @@ def damped_pseudoinverse(J, damping: float = 0.1, threshold: float = 0.1):
         raise ValueError(f"J must be a non-empty m x n matrix, got shape {J.shape}")
     damping = check_nonnegative("damping", damping, owner="damped_pseudoinverse")
     threshold = check_nonnegative("threshold", threshold, owner="damped_pseudoinverse")
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        J_plus, lam = _damped_pseudoinverse(J, damping, threshold)
+    return check_result("J_plus", J_plus, {"J": J}), lam
+
+
+def _damped_pseudoinverse(J: np.ndarray, damping: float, threshold: float):
+    """:func:`damped_pseudoinverse` of a checked float J, as the laws evaluate it at every step."""
     U, s, Vt = np.linalg.svd(J, full_matrices=False)
     lam = singularity_damping(s, damping, threshold)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        gains = np.where(s > 0.0, s / (s * s + lam * lam), 0.0)
-        J_plus = (Vt.T * gains) @ U.T
-    return check_result("J_plus", J_plus, {"J": J}), lam
+    gains = np.divide(s, s * s + lam * lam, out=np.zeros_like(s), where=s > 0.0)
+    return (Vt.T * gains) @ U.T, lam
 
 
 def _axes(axes):
@@ -245,7 +250,7 @@ def ResolvedMotionRateTransformation_(T):
 
         def _pseudoinverse(self, J):
             if T is float:
-                return damped_pseudoinverse(J, self._damping, self._threshold)[0]
+                return _damped_pseudoinverse(J, self._damping, self._threshold)[0]
             s = np.linalg.svd(ExtractValue(J), compute_uv=False)
             lam = singularity_damping(s, self._damping, self._threshold)
             m = J.shape[0]
