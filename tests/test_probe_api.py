@@ -28,15 +28,18 @@ from probe_values import (BAD, NONNEGATIVE, OBJECT, PERIOD, POSITIVE, REAL, VECT
 from drake_manip.analysis import (closed_loop, design_check, loop_transfer, margins, measurements,
                                   operating_context)
 from drake_manip.analysis.stability_limit import rule_against_exact, spectral_abscissa, stability_limit
-from drake_manip.analysis.design_check import mode_of
+from drake_manip.analysis.design_check import design_of, mode_of
+from drake_manip.analysis.linearization import find_plant
+from drake_manip.analysis.step_metrics import step_metrics
 from drake_manip.control.coupling import JointCoupling, independent_joint_gains, joint_inertias
 from drake_manip.control.decoupling import JointSpaceDecoupling
 from drake_manip.control.energy import EnergyMonitor
 from drake_manip.control.force_servo import ForceServo
 from drake_manip.control.grasped_object import GraspedObject, distribute_wrench, grasp_matrix, object_dynamics
 from drake_manip.control.cooperative import CooperatingArm, CooperativeController
-from drake_manip.control.hybrid_force import HybridForceMotionController
-from drake_manip.control.hybrid_task import HybridTask, steady_normal_force, steady_tangential_error
+from drake_manip.control.hybrid_force import HybridForceMotionController, selection_blocks
+from drake_manip.control.hybrid_task import (HybridTask, contact_task_force, steady_normal_force,
+                                             steady_tangential_error)
 from drake_manip.control.jacobian_transpose import JacobianTransposeController
 from drake_manip.control.pd import PDController
 from drake_manip.control.servo import LinearUnitMassServo, UnitMassServo, servo_gains
@@ -46,10 +49,11 @@ from drake_manip.control.task_transformation import (InverseKinematicsTransforma
 from drake_manip.design import gains, limits, second_order, two_link
 from drake_manip.loops import build_one_dof_loop
 from drake_manip.loops.task_trajectories import TaskTrajectorySource, circle, straight_line
-from drake_manip.loops.trajectories import (DesiredTrajectorySource, cubic_segment, quintic_segment,
-                                            set_point, via_points)
+from drake_manip.loops.trajectories import (DesiredTrajectorySource, check_breaks, check_trajectory,
+                                            cubic_segment, quintic_segment, set_point, via_points)
 from drake_manip.robots import models, parameters, scenes, urdf
-from drake_manip.robots.actuation import GearReduction, actuator_gear_ratios, reflected_inertias
+from drake_manip.robots.actuation import (GearReduction, actuator_gear_ratios, actuator_rotor_inertias,
+                                          reflected_inertias)
 from drake_manip.robots.force_sensing import ContactForceSensor, WristForceSensor
 from drake_manip.robots.friction import FrictionModel, JointFriction
 
@@ -90,6 +94,12 @@ _INERTIA = [[0.1, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.3]]
 def _loop():
     """The unit-mass servo of Fig 7.9 at omega = 10 rad/s, zeta = 0.7."""
     return build_one_dof_loop(controller="servo", omega=10.0, zeta=0.7)
+
+
+@functools.cache
+def _step():
+    """Fig 7.9's servo from x = 0 to its goal x_d = 1 over 2 s: a logged step response."""
+    return build_one_dof_loop(controller="servo", omega=10.0, zeta=0.7, desired=1.0).simulate(2.0)
 
 
 def _arms() -> list[CooperatingArm]:
@@ -214,6 +224,15 @@ ROWS: list[Row] = [
           gear_ratio=POSITIVE[1:]),
     *rows(actuator_gear_ratios, lambda: {"plant": _plant()}, plant=OBJECT),
     *rows(reflected_inertias, lambda: {"plant": _plant()}, plant=OBJECT),
+    *rows(actuator_rotor_inertias, lambda: {"plant": _plant()}, plant=OBJECT),
+    *rows(scenes.add_arm, lambda: {"plant": MultibodyPlant(0.0), "name": "two_link_arm", "instance_name": "a"},
+          plant=OBJECT, name=OBJECT, instance_name=("None", "empty"), base_pose=VECTOR[1:]),
+    *rows(scenes.make_cooperative_scene,
+          lambda: {"builder": DiagramBuilder(), "base_poses": {"l": [0.0, 0.3, 0.0], "r": [0.0, -0.3, 0.0]},
+                   "X_EO": {"l": [0.0, 0.0, 0.1], "r": [0.0, 0.0, -0.1]},
+                   "obj": GraspedObject.box(2.0, (0.3, 0.1, 0.1))},
+          builder=OBJECT, base_poses=OBJECT + ("empty",), obj=OBJECT, object_size=VECTOR[1:],
+          time_step=PERIOD[1:], runs=False),
     *rows(FrictionModel, {}, viscous=NONNEGATIVE, coulomb=NONNEGATIVE, smoothing_velocity=POSITIVE),
     *rows(JointFriction, lambda: {"friction": FrictionModel(viscous=0.1), "num_positions": 2},
           friction=OBJECT, num_positions=POSITIVE + ("overflow",)),
@@ -223,6 +242,8 @@ ROWS: list[Row] = [
           plant=OBJECT, joint=OBJECT),
     # loops/trajectories.py and task_trajectories.py (7.35, 7.67, 7.85)
     *rows(set_point, {"x_d": [0.5, 1.0]}, x_d=VECTOR),
+    *rows(check_breaks, {"name": "times", "times": [0.0, 0.5, 1.0]}, times=VECTOR),
+    *rows(check_trajectory, lambda: {"name": "trajectory", "trajectory": _quintic()}, trajectory=OBJECT),
     *rows(quintic_segment, {"t0": 0.0, "t1": 1.0, "x0": 0.0, "x1": 1.0},
           t0=REAL, t1=REAL + ("negative", "zero", "tiny"), x0=VECTOR, x1=VECTOR, v0=VECTOR,
           a1=VECTOR),
@@ -293,6 +314,11 @@ ROWS: list[Row] = [
                                                  "omega": 10.0, "kf": 0.5},
           control_model=OBJECT, hybrid_task=OBJECT, omega=("str", "nan", "negative", "zero", "overflow"),
           kf=NONNEGATIVE, desired_force=REAL, singularity_threshold=NONNEGATIVE),
+    *rows(selection_blocks, lambda: {"hybrid_task": _wall_task()}, hybrid_task=OBJECT),
+    *rows(contact_task_force, lambda: {"plant": _plant(), "context": _plant().CreateDefaultContext(),
+                                       "task": _wall_task().task, "point_W": [2.0, 0.0, 0.0],
+                                       "force_W": [-1.0, 0.0, 0.0]},
+          point_W=VECTOR, force_W=VECTOR),
     *rows(HybridTask.surface, {"normal": [1.0, 0.0, 0.0], "tangents": [[0.0, 0.0, 1.0]]},
           normal=VECTOR, tangents=VECTOR),
     *rows(steady_normal_force, lambda: {"desired_force": 10.0, "kf": 0.5, "Lambda": np.diag([2.0, 3.0]),
@@ -323,6 +349,9 @@ ROWS: list[Row] = [
     # analysis/measurements.py, design_check.py
     *rows(measurements.crossing_times, {"t": [0.0, 1.0, 2.0, 3.0], "y": [1.0, -1.0, 1.0, -1.0]},
           t=VECTOR, y=VECTOR, level=REAL, direction=("None", "str", "overflow")),
+    *rows(measurements.extrema, {"t": [0.0, 1.0, 2.0, 3.0, 4.0], "y": [0.0, 1.0, 0.0, -1.0, 0.0],
+                                 "dy": [1.0, 0.0, -1.0, 0.0, 1.0]},
+          t=VECTOR, y=VECTOR, dy=VECTOR),
     *rows(measurements.damped_frequency, {"crossings": [0.0, 1.0, 2.0]}, crossings=VECTOR),
     *rows(measurements.damping_ratio_from_extrema, {"values": [1.0, -0.5, 0.25]}, values=VECTOR,
           rest=REAL),
@@ -339,6 +368,11 @@ ROWS: list[Row] = [
     *rows(loop_transfer, lambda: {"loop": _loop()}, loop=OBJECT, break_at=("str", "empty"),
           channel=("str", "nan", "negative", "overflow")),
     *rows(margins, lambda: {"loop": _loop()}, loop=OBJECT, pade=("str", "negative", "zero")),
+    *rows(design_of, lambda: {"loop": _loop()}, loop=OBJECT),
+    *rows(find_plant, lambda: {"loop": _loop()}, loop=OBJECT),
+    *rows(step_metrics, lambda: {"result": _step()}, result=OBJECT, signal=("None", "str"),
+          goal=("str", "complex", "nan", "inf"), settling_threshold=POSITIVE + ("overflow",),
+          rise_limits=VECTOR),
     *rows(design_check, lambda: {"loop": _loop()}, loop=OBJECT, design=("str",)),
     *rows(spectral_abscissa, {"sys": control.tf([1.0], [1.0, 2.0, 1.0])}, sys=OBJECT),
     # the arguments are checked before any loop is built: their good call builds none (_no_loop)

@@ -39,7 +39,8 @@ def step_metrics(result, signal: str = "state", column: str | int = 0, *, goal=N
         start, times from the log's first sample.
 
     Raises:
-        ValueError: An empty log, a step of zero size, a bad threshold or limits.
+        ValueError: An empty log, a ``signal`` that was not logged, a step of zero size, a
+            ``goal`` that is not finite, a bad threshold or limits.
         TypeError: ``result`` of another kind.
 
     Example:
@@ -47,6 +48,9 @@ def step_metrics(result, signal: str = "state", column: str | int = 0, *, goal=N
         >>> step_metrics(r)["Overshoot"]  # 100 exp(-pi zeta / sqrt(1 - zeta^2)) (7.24)
     """
     if isinstance(result, SimulationResult):
+        if not isinstance(signal, str) or signal not in result.signals:
+            raise ValueError(f"signal must be one of the logged signals {sorted(result.signals)}, "
+                             f"got {signal!r}")
         s = result[signal]
     elif isinstance(result, Signal):
         s = result
