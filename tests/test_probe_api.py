@@ -220,6 +220,8 @@ ROWS: list[Row] = [
           model=OBJECT),
     *rows(scenes.make_arm_control_model, {"name": "two_link_arm"}, name=OBJECT,
           base_pose=("str", "nan", "inf", "empty"), instance_name=("None", "empty")),
+    *rows(GearReduction, lambda: {"plant": models.make_plant("two_link_arm", gear_ratio=1e5)[0]},
+          motor_damping=("overflow",)),
     *rows(GearReduction, lambda: {"plant": _plant()}, plant=OBJECT, motor_damping=NONNEGATIVE,
           gear_ratio=POSITIVE[1:]),
     *rows(actuator_gear_ratios, lambda: {"plant": _plant()}, plant=OBJECT),

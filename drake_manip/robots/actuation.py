@@ -34,7 +34,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import ArgumentTypeError, as_gain_vector
+from .._checks import ArgumentTypeError, as_gain_vector, check_result
 from .control_model import check_control_model
 
 __all__ = ["GearReduction", "GearReduction_", "actuator_gear_ratios", "actuator_rotor_inertias",
@@ -106,8 +106,9 @@ def GearReduction_(T):
 
         Raises:
             ValueError: A bad plant, a plant without actuators, a damping or
-                ratio of the wrong length or sign, or a ``gear_ratio`` that
-                differs from the plant's actuators' ratios.
+                ratio of the wrong length or sign, a ``gear_ratio`` that
+                differs from the plant's actuators' ratios, or a reflected damping
+                eta^2 b_m that overflows.
 
         Example::
 
@@ -130,6 +131,9 @@ def GearReduction_(T):
                         f"ratio {eta.tolist()}; set the ratio once, in make_plant(gear_ratio=...) "
                         "(or the URDF's drake:gear_ratio), and leave gear_ratio out here")
             bm = as_gain_vector("motor_damping", motor_damping, nu, unit="N m s/rad at the motor")
+            with np.errstate(over="ignore"):
+                check_result("the reflected damping eta^2 b_m", eta**2 * bm,
+                             {"motor_damping": bm, "gear_ratio": eta})
             Impl._declare(self, eta, bm, plant.MakeActuationMatrix().T, plant.num_positions(),
                           converter)
 
