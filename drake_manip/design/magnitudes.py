@@ -67,7 +67,8 @@ def check_magnitudes(obj, kinds: Mapping[str, str], *, zero_allowed: tuple[str, 
             if not low <= abs(value) <= high:
                 where = f" at index {index}" if values.size > 1 else ""
                 zero = " or 0" if field in zero_allowed else ""
+                bounds = f"{low:g} and {high:g}" if low > 0.0 else f"{-high:g} and {high:g}"
                 raise ValueError(
-                    f"{owner}.{field} must lie between {low:g} and {high:g} ({unit}){zero}, got "
+                    f"{owner}.{field} must lie between {bounds} ({unit}){zero}, got "
                     f"{float(value)!r}{where}: a value outside that range makes the mass matrix "
                     "overflow or the model's geometry degenerate")
