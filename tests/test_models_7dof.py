@@ -150,5 +150,5 @@ def test_frame_pose_is_the_end_effector_at_the_given_positions():
     X = frame_pose(plant, q)
     wrist = np.array([0.0, 0.0, D_BS + D_SE + D_EW])
     np.testing.assert_allclose(X.translation(), wrist + D_WF * _ry(0.5) @ [0, 0, 1], atol=1e-12)
-    with pytest.raises(RuntimeError, match="nope"):
+    with pytest.raises(ValueError, match="nope"):
         frame_pose(plant, np.zeros(7), frame="nope")
