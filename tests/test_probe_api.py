@@ -194,7 +194,7 @@ ROWS: list[Row] = [
     *rows(models.add_model_to_builder, lambda: {"builder": DiagramBuilder(), "name": "two_link_arm"},
           builder=OBJECT, name=OBJECT, time_step=NONNEGATIVE + ("tiny",)),
     *rows(models.add_model, lambda: {"plant": MultibodyPlant(time_step=0.0), "name": "prismatic_1dof"},
-          plant=OBJECT, name=OBJECT),
+          plant=OBJECT, name=OBJECT, parser=("str", "complex"), params=("str",)),
     *rows(models.frame_pose, lambda: {"plant": _plant(), "positions": [0.1, 0.2]},
           plant=OBJECT, positions=VECTOR, frame=("None", "str")),
     *rows(models.model_urdf, {"name": "rp_arm"}, name=OBJECT, m1=POSITIVE + ("overflow", "tiny")),

@@ -218,6 +218,8 @@ def _add(
         raise ValueError(f"plant must not be finalized to add model {name!r}")
     if parser is None:
         parser = Parser(plant)
+    elif not isinstance(parser, Parser):
+        raise ArgumentTypeError(f"parser must be a Parser of the plant, got {type(parser).__name__}")
     elif parser.plant() is not plant:
         raise ValueError("parser must be a Parser of the given plant (parser.plant() is plant)")
     package_map = parser.package_map()
