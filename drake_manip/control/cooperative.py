@@ -56,11 +56,11 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import Solve
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from .._checks import check_positive
+from .._checks import ArgumentTypeError, check_array, check_nonnegative, check_positive, check_size
 from ._elementwise import clamp
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
-from .grasped_object import (DISTRIBUTIONS, GraspedObject, distribute_wrench, grasp_matrix,
-                             object_dynamics)
+from .grasped_object import (DISTRIBUTIONS, GraspedObject, _distribute_wrench, _object_dynamics,
+                             distribute_wrench, grasp_matrix, object_dynamics)
 from .operational_task import POSE_SIZE, OperationalTask, TaskFrame, pose_error, pose_vector
 from .servo import servo_gains
 from .task_dynamics import DEFAULT_SINGULARITY_THRESHOLD, effort_limits, operational_space_terms
@@ -81,10 +81,15 @@ __all__ = [
 def _as_transform(name, X):
     if isinstance(X, RigidTransform):
         return X
-    X = np.asarray(X, dtype=float)
+    X = check_array(name, X)
     if X.shape == (3,):
         return RigidTransform(X)
     if X.shape == (4, 4):
+        R = X[:3, :3]
+        if not (np.allclose(R.T @ R, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0.0
+                and np.array_equal(X[3], [0.0, 0.0, 0.0, 1.0])):
+            raise ValueError(f"{name} as a 4 x 4 matrix must be a rigid transform (a rotation, a "
+                             f"translation and the last row 0 0 0 1), got {X!r}")
         return RigidTransform(X)
     raise ValueError(f"{name} must be a RigidTransform, a 4 x 4 matrix or a translation, got {X!r}")
 
@@ -150,12 +155,23 @@ def grasping_positions(arm, X_WO, q_guess=None, *, tolerance=1e-12, iterations=5
 
     Raises:
         RuntimeError: No configuration reaches the pose.
+        ValueError: A bad ``X_WO``, ``q_guess``, ``tolerance`` or ``iterations``
+            (ArgumentTypeError, also a TypeError, for an ``arm`` that is not a CooperatingArm).
     """
+    if not isinstance(arm, CooperatingArm):
+        raise ArgumentTypeError(f"arm must be a CooperatingArm, got {type(arm).__name__}")
+    tolerance = check_positive("tolerance", tolerance, unit="rad, m", owner="grasping_positions")
+    iterations = check_size("iterations", iterations, owner="grasping_positions")
     model = arm.control_model
     frame = model.GetFrameByName(arm.frame)
     X_WE = _as_transform("X_WO", X_WO) @ arm.X_EO.inverse()
-    q0 = (model.GetPositions(model.CreateDefaultContext()) if q_guess is None
-          else np.asarray(q_guess, dtype=float))
+    if q_guess is None:
+        q0 = model.GetPositions(model.CreateDefaultContext())
+    else:
+        q0 = check_array("q_guess", q_guess, unit="rad")
+        if q0.shape != (model.num_positions(),):
+            raise ValueError(f"q_guess must have {model.num_positions()} entries (the arm's positions), "
+                             f"got shape {q0.shape}")
     ik = InverseKinematics(model)
     ik.AddPositionConstraint(frame, np.zeros(3), model.world_frame(), X_WE.translation() - 1e-4,
                              X_WE.translation() + 1e-4)
@@ -225,7 +241,7 @@ def augmented_object_terms(arms, contexts, obj, *,
     X_WO = frame0.CalcPoseInWorld(contexts[0]) @ first.X_EO
     V_WO = terms[0].J @ first.control_model.GetVelocities(contexts[0])
     gravity = first.control_model.gravity_field().gravity_vector()
-    Lambda_L, mu_L, p_L = object_dynamics(obj, X_WO.rotation(), V_WO[:3], gravity)
+    Lambda_L, mu_L, p_L = _object_dynamics(obj, X_WO.rotation().matrix(), V_WO[:3], gravity)
     points = np.array([arm.control_model.GetFrameByName(arm.frame).CalcPoseInWorld(c).translation()
                        for arm, c in zip(arms, contexts)])
     return AugmentedObjectTerms(
@@ -291,6 +307,8 @@ class CooperativeController(LeafSystem):
                  distribution="min_norm", posture_omega=5.0, posture_zeta=1.0,
                  singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD, torque_limits="model"):
         super().__init__()
+        if isinstance(arms, CooperatingArm) or not hasattr(arms, "__iter__") or isinstance(arms, str):
+            raise ArgumentTypeError(f"arms must be a non-empty sequence of CooperatingArm, got {arms!r}")
         arms = tuple(arms)
         if not arms or not all(isinstance(a, CooperatingArm) for a in arms):
             raise ValueError("arms must be a non-empty sequence of CooperatingArm")
@@ -309,7 +327,9 @@ class CooperativeController(LeafSystem):
         self._distribution = distribution
         self._threshold = singularity_threshold
         if posture_omega is not None:
-            self._kp0, self._kv0, _ = servo_gains(1, omega=posture_omega, zeta=posture_zeta)
+            self._kp0, self._kv0, _ = servo_gains(
+                1, omega=check_positive("posture_omega", posture_omega, unit="rad/s"),
+                zeta=check_nonnegative("posture_zeta", posture_zeta))
         else:
             self._kp0 = self._kv0 = None
         self._state_ports, self._caches, self._arm_data = [], [], []
@@ -433,8 +453,8 @@ class CooperativeController(LeafSystem):
         if self._acceleration_d.HasValue(context):
             f = f + self._acceleration_d.Eval(context)
         Lambda_L, mu_L, p_L = terms.object_terms
-        shares = distribute_wrench(Lambda_L @ f + mu_L + p_L, terms.X_WO.translation(),
-                                   terms.grasp_points, self._distribution)
+        shares = _distribute_wrench(Lambda_L @ f + mu_L + p_L, terms.X_WO.translation(),
+                                    terms.grasp_points, self._distribution)
         taus, us = [], []
         for arm, data, arm_terms, c, W in zip(self._arms, self._arm_data, terms.arm_terms,
                                               contexts, shares):

@@ -39,7 +39,9 @@ from typing import ClassVar, Union
 
 import numpy as np
 
-from .._checks import check_array, check_choice, check_fields, check_nonnegative
+from .._checks import (ArgumentTypeError, check_array, check_choice, check_fields, check_nonnegative,
+                       check_result, overflow_checked)
+from .magnitudes import check_magnitudes
 
 __all__ = ["DEFAULT_EFFORT_LIMIT", "PLANES", "STANDARD_GRAVITY", "TwoLinkParams", "TwoLinkTerms",
            "two_link_terms", "two_link_position", "two_link_jacobian", "two_link_potential_energy"]
@@ -60,6 +62,9 @@ FloatOrSeq = Union[float, Sequence[float]]
 @dataclass(frozen=True)
 class TwoLinkParams:
     """Parameters of ``two_link_arm``: the planar RR arm of Fig 7.16 with point masses.
+
+    Masses, lengths, the rotor inertia and the gear ratio are held to the physical ranges of
+    :mod:`~drake_manip.design.magnitudes` (e.g. 1e-6 to 1e6 kg), which keep M(q) finite.
 
     Args:
         m1: Point mass at the end of link 1, kg (> 0).
@@ -101,6 +106,9 @@ class TwoLinkParams:
 
     def __post_init__(self) -> None:
         check_fields(self, self._FIELDS, per_joint=self._PER_JOINT, size=2)
+        check_magnitudes(self, {"m1": "mass", "m2": "mass", "l1": "length", "l2": "length",
+                                "rotor_inertia": "inertia", "gear_ratio": "gear_ratio"},
+                         zero_allowed=("rotor_inertia",))
         check_choice("plane", self.plane, PLANES, owner="TwoLinkParams")
 
 
@@ -135,10 +143,11 @@ def _params(params):
     if params is None:
         return TwoLinkParams()
     if not isinstance(params, TwoLinkParams):
-        raise ValueError(f"params must be a TwoLinkParams, got {type(params).__name__}")
+        raise ArgumentTypeError(f"params must be a TwoLinkParams, got {type(params).__name__}")
     return params
 
 
+@overflow_checked
 def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
                    gravity: float = STANDARD_GRAVITY) -> TwoLinkTerms:
     """M(q), the Coriolis/centrifugal vector and g(q) of (7.53), in closed form.
@@ -149,6 +158,10 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
         params: The arm's parameters (default: the model's defaults);
             rotor inertia and gear ratio add eta^2 I_m to m11 and m22 (7.50).
         gravity: Magnitude of gravity [m/s^2] (used in the vertical plane).
+
+    Raises:
+        ValueError: ``q`` or ``qdot`` not two finite numbers, ``gravity`` negative or not
+            finite, or a term that overflows (e.g. the centrifugal torques of a huge ``qdot``).
     """
     p = _params(params)
     q1, q2 = _pair("q", q, "rad")
@@ -169,6 +182,9 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
         g = gravity * np.array([(m1 + m2) * l1 * c1 + m2 * l2 * c12, m2 * l2 * c12])
     else:
         g = np.zeros(2)
+    given = {"q": q, "qdot": qdot, "gravity": gravity}
+    v = np.asarray(check_result("v", v, {**given, "qdot": np.asarray(qdot)}))
+    g = np.asarray(check_result("g", g, {**given, "q": np.asarray(q)}))
     return TwoLinkTerms(M=M, m112=float(m112), m122=float(m122), v=v, g=g)
 
 

@@ -49,7 +49,9 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PrismaticSpring, RevoluteSpring
 
-from .._checks import check_nonnegative, check_period, check_positive
+from pydrake.systems.framework import DiagramBuilder_
+
+from .._checks import ArgumentTypeError, check_array, check_nonnegative, check_period, check_positive
 from .control_model import add_implicit_damping
 from .frame_names import find_frame
 from .parameters import FlexibleJointParams, Iiwa14Params, ModelParams, PrismaticParams, RPParams, TwoLinkParams
@@ -109,7 +111,8 @@ def _params_type(name: str) -> type:
         return _CATALOG[name]
     except (KeyError, TypeError):
         raise ValueError(
-            f"unknown model {name!r}; the models are: {', '.join(model_names())}"
+            f"unknown model {name!r}; the models are: {', '.join(model_names())} "
+            "(name must be one of them)"
         ) from None
 
 
@@ -193,6 +196,19 @@ def _scaled_params(params: ModelParams, mass_scale: float, include_damping: bool
 
 
 
+def _time_step(value, owner: str) -> float:
+    """0 (a continuous plant) or a discrete plant's period, at least ``MIN_PERIOD``."""
+    dt = check_nonnegative("time_step", value, unit="s", owner=owner)
+    return dt if dt == 0.0 else check_period("time_step", dt, owner=owner)
+
+
+def _check_plant(plant, owner: str, *, finalized: bool) -> None:
+    if not isinstance(plant, MultibodyPlant):
+        raise ArgumentTypeError(f"{owner}.plant must be a MultibodyPlant, got {type(plant).__name__}")
+    if finalized and not plant.is_finalized():
+        raise ValueError(f"{owner}.plant must be finalized (call plant.Finalize())")
+
+
 def _add(
     plant: MultibodyPlant,
     name: str,
@@ -204,6 +220,8 @@ def _add(
         raise ValueError(f"plant must not be finalized to add model {name!r}")
     if parser is None:
         parser = Parser(plant)
+    elif not isinstance(parser, Parser):
+        raise ArgumentTypeError(f"parser must be a Parser of the plant, got {type(parser).__name__}")
     elif parser.plant() is not plant:
         raise ValueError("parser must be a Parser of the given plant (parser.plant() is plant)")
     package_map = parser.package_map()
@@ -263,6 +281,7 @@ def add_model(
             (the message lists the valid keys), invalid parameter value, finalized plant, or a
             parser of another plant.
     """
+    _check_plant(plant, "add_model", finalized=False)
     p = _resolve_params(name, params, overrides)
     return _add(plant, name, p, parser)
 
@@ -284,9 +303,10 @@ def make_plant(
         ``(plant, loaded_model)``.
 
     Raises:
-        ValueError: As :func:`add_model`, or a negative ``time_step``.
+        ValueError: As :func:`add_model`, or a ``time_step`` that is negative or positive but
+            below ``MIN_PERIOD`` (1e-6 s).
     """
-    dt = check_nonnegative("time_step", time_step, unit="s", owner="make_plant")
+    dt = _time_step(time_step, "make_plant")
     p = _resolve_params(name, params, overrides)
     plant = MultibodyPlant(time_step=dt)
     loaded = _add(plant, name, p, None)
@@ -377,8 +397,12 @@ def add_model_to_builder(
 
     Raises:
         ValueError: As :func:`make_plant`.
+        TypeError: ``builder`` is not a ``DiagramBuilder`` (an ``ArgumentTypeError``).
     """
-    dt = check_nonnegative("time_step", time_step, unit="s", owner="add_model_to_builder")
+    dt = _time_step(time_step, "add_model_to_builder")
+    if not isinstance(builder, tuple(DiagramBuilder_[T] for T in DiagramBuilder_.param_list)):
+        raise ArgumentTypeError(
+            f"add_model_to_builder.builder must be a DiagramBuilder, got {type(builder).__name__}")
     p = _resolve_params(name, params, overrides)
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=dt)
     loaded = _add(plant, name, p, None)
@@ -395,14 +419,21 @@ def frame_pose(plant, positions, frame: str = END_EFFECTOR_FRAME):
         frame: The frame's name (default: the catalogue's ``end_effector``).
 
     Raises:
-        ValueError: The plant has no frame ``frame`` (the message lists its frames,
-            closest first).
+        ValueError: ``positions`` is not finite or has the wrong length, or ``frame`` is not a
+            frame of the plant (the message lists its frames, closest first;
+            ``ArgumentTypeError``, also a ``TypeError``, for a ``plant`` that is not a
+            MultibodyPlant).
 
     Example:
         >>> model, _ = make_plant("iiwa14")
         >>> X0 = frame_pose(model, [0.1, 0.6, -0.1, -1.3, 0.2, 0.9, 0.3])
     """
+    _check_plant(plant, "frame_pose", finalized=True)
+    q = check_array("positions", positions, unit="rad or m", owner="frame_pose")
+    if q.shape != (plant.num_positions(),):
+        raise ValueError(f"frame_pose.positions must have length {plant.num_positions()} "
+                         f"(plant.num_positions()), got shape {q.shape}")
     frame_F = find_frame(plant, frame, name="frame_pose.frame")
     context = plant.CreateDefaultContext()
-    plant.SetPositions(context, positions)
+    plant.SetPositions(context, q)
     return frame_F.CalcPoseInWorld(context)
