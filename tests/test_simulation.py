@@ -16,7 +16,8 @@ from pydrake.systems.framework import LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 
 from drake_manip.control.pd import PDController
-from drake_manip.loops.simulation import LoopBuilder, Signal, SimulationDiverged, SimulationResult
+from drake_manip.loops.simulation import (LoopBuilder, NonFiniteInput, Signal, SimulationDiverged,
+                                          SimulationResult)
 from drake_manip.loops.wiring import connect_actuation, connect_applied_forces
 from plants import add_prismatic_mass
 
@@ -161,7 +162,8 @@ def test_nan_in_the_loop_names_time_and_state():
 
 def test_nan_actuation_at_the_start():
     loop = _pd_loop(goal=(math.nan, 0.0))
-    with pytest.raises(SimulationDiverged, match=r"failed at t = 0 s with plant state x_x = 0.25, x_v = 0"):
+    with pytest.raises(NonFiniteInput, match=r"input port 'desired_state' of system ::pd on a mass::pd "
+                                             r"fed by output 'y0' of ::pd on a mass::goal"):
         loop.simulate(1.0, positions=[0.25])
 
 
