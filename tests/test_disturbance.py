@@ -120,7 +120,6 @@ def test_step_force_on_a_mass():
     ((Step(0.0, [1.0, 2.0, 3.0]),), "value has 3 values; the disturbance has size 2"),
     ((Sinusoid([1.0, 2.0, 3.0], 1.0),), "amplitude has 3 values; the disturbance has size 2"),
     ((Noise([0.1, 0.2, 0.3]),), "std has 3 values; the disturbance has size 2"),
-    ((Constant(math.nan),), "value must be finite"),
     ((1.0,), "components must be Constant, Step, Sinusoid or Noise, got float"),
 ])
 def test_wrong_components(components, message):
@@ -130,6 +129,7 @@ def test_wrong_components(components, message):
 
 @pytest.mark.parametrize("make, message", [
     (lambda: Step(-1.0, 1.0), "time must be non-negative"),
+    (lambda: Constant(math.nan), "Constant.value must be finite"),
     (lambda: Sinusoid(1.0, -2.0), "frequency must be non-negative"),
     (lambda: Noise(1.0, period=0.0), "period must be positive"),
     (lambda: Noise(-1.0), "std must be non-negative"),

@@ -72,7 +72,9 @@ class FigureRun:
         results: Named :class:`~drake_manip.loops.simulation.SimulationResult` runs.
         comparisons: Predictions against measurements.
         plot: Draws the response into a matplotlib Figure.
-        notes: Free text for the summary (settings used).
+        notes: Free text for the summary (settings used); :func:`~drake_manip.figures.runner.run_figure`
+            adds ``"saturation"`` (a prediction that fails while actuators saturated) and
+            ``"gain_limits"`` (user gains past a limit of section 7.4.1).
         attachments: Further files for the figure's folder, name -> text or bytes
             (e.g. ``"replay.html"``, a Meshcat replay).
     """
@@ -83,6 +85,26 @@ class FigureRun:
     plot: Callable
     notes: dict = field(default_factory=dict)
     attachments: dict = field(default_factory=dict)
+
+    @property
+    def agrees(self) -> bool:
+        """Every comparison agrees with the chapter's prediction."""
+        return all(c.agrees for c in self.comparisons)
+
+    @property
+    def saturation(self) -> dict:
+        """``{actuator name: largest fraction of a run}`` its command spent at its effort limit.
+
+        Taken over every result (see
+        :attr:`~drake_manip.loops.results.SimulationResult.saturation`); actuators that never
+        reached their limit are left out.
+        """
+        worst: dict = {}
+        for result in self.results.values():
+            for name, fraction in getattr(result, "saturation", {}).items():
+                if fraction > 0:
+                    worst[name] = max(worst.get(name, 0.0), float(fraction))
+        return worst
 
 
 @dataclass(frozen=True)

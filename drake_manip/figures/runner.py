@@ -15,16 +15,19 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ..design.limits import GainLimitError, GainLimitWarning, check_gain_limits
+from ..loops.divergence import ActuatorSaturationWarning
 from ..output.control_picture import control_diagram
 from ..output.loop_report import ANALYSIS_FILE, write_loop_report
 from . import Figure, FigureRun
 
-__all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]
+__all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "saturation_note", "write_figure"]
 
 #: Nesting depth of the written diagram: the composite controllers drawn with
 #: their inside (servo and decoupling of computed torque, for instance).
@@ -42,6 +45,14 @@ class FigureOutput:
 def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> FigureOutput:
     """Runs ``figure`` and, when ``out_dir`` is given, writes its files.
 
+    Actuator saturation does not pass silently: the simulations' saturation warnings are
+    gathered into the run, and a figure whose prediction fails while actuators saturated says
+    so in ``run.notes["saturation"]``.  With user gains (``omega``, ``zeta`` or ``period``
+    given) the closed-loop frequency is checked against the gain limits of section 7.4.1 that
+    the figure's loop has (its sampling period, delay or resonance): a violated limit is a
+    :class:`~drake_manip.design.limits.GainLimitWarning` naming it, also kept in
+    ``run.notes["gain_limits"]``.
+
     Args:
         figure: The :class:`~drake_manip.figures.Figure`.
         out_dir: Root output folder (the figure writes to ``out_dir/<name>``),
@@ -51,13 +62,82 @@ def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> Fig
 
     Raises:
         ValueError: An option the figure does not take.
+
+    Example::
+
+        output = run_figure(get_figure("fig7_19"), omega=100.0)
+        output.run.notes.get("saturation")  # "actuators saturated 62 % of the run: ..."
     """
     given = figure.given_options(options)
+    warned = _check_gain_limits(given.get("omega"), dict(sampling_period=given.get("period")))
     start = time.perf_counter()
-    run = figure.run(duration=duration, **given)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ActuatorSaturationWarning)  # gathered below instead
+        run = figure.run(duration=duration, **given)
     seconds = time.perf_counter() - start
+    if given and warned is None:
+        warned = _check_gain_limits(run.notes.get("omega"), _loop_limits(run))
+    if warned is not None:
+        run.notes["gain_limits"] = warned
+    note = saturation_note(run)
+    if note is not None:
+        run.notes["saturation"] = note
     files = {} if out_dir is None else write_figure(figure, run, Path(out_dir) / figure.name)
     return FigureOutput(figure, run, files, seconds)
+
+
+def saturation_note(run: FigureRun) -> str | None:
+    """The note of a run whose prediction fails while actuators saturated, or None.
+
+    Args:
+        run: The :class:`~drake_manip.figures.FigureRun`.
+
+    Example::
+
+        saturation_note(run)   # "actuators saturated 62 % of the run: the prediction ..."
+    """
+    saturated = run.saturation
+    if not saturated or run.agrees:
+        return None
+    worst = max(saturated, key=saturated.get)
+    which = "" if len(saturated) == 1 else f" ({worst} the most)"
+    percent = 100 * saturated[worst]
+    amount = f"{percent:.0f}" if percent >= 9.5 else f"{percent:.2g}"
+    return (f"actuators saturated {amount} % of the run{which}: "
+            "the prediction assumes unsaturated torques")
+
+
+def _loop_limits(run: FigureRun) -> dict:
+    """The sampling period, delay and resonance a run's loop has, from its notes and diagram."""
+    notes = run.notes
+    limits = {k: notes.get(k) for k in ("sampling_period", "delay", "resonant_frequency")}
+    if limits["sampling_period"] is None:
+        periods = [e.period_sec() for s in _leaves(run.diagram)
+                   if type(s).__name__ != "DiscreteTimeDelay"
+                   and (e := s.GetUniquePeriodicDiscreteUpdateAttribute()) is not None]
+        limits["sampling_period"] = max(periods, default=None)
+    return limits
+
+
+def _leaves(system):
+    if hasattr(system, "GetSystems"):
+        for child in system.GetSystems():
+            yield from _leaves(child)
+    else:
+        yield system
+
+
+def _check_gain_limits(omega, limits: dict) -> str | None:
+    """Warns (GainLimitWarning) when ``omega`` passes one of ``limits``; returns the message."""
+    limits = {k: v for k, v in limits.items() if isinstance(v, (int, float)) and v > 0}
+    if not isinstance(omega, (int, float)) or not omega > 0 or not limits:
+        return None
+    try:
+        check_gain_limits(float(omega), **limits)
+    except GainLimitError as err:
+        warnings.warn(GainLimitWarning(str(err)), stacklevel=3)
+        return str(err)
+    return None
 
 
 def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:

@@ -37,14 +37,14 @@ import numpy as np
 from pydrake.systems.primitives import DiscreteTimeDelay
 from pydrake.trajectories import PiecewisePolynomial
 
-from .._checks import as_gain_vector, check_positive, check_sampling_period, check_size
+from .._checks import as_gain_vector, check_sampling_period
 from ..control.computed_torque import ComputedTorqueController
 from ..control.coupling import COUPLING_TERMS, JointCoupling, independent_joint_gains
 from ..control.energy import ENERGY_LABELS, EnergyMonitor
 from ..robots.disturbance import DisturbanceSource
 from ..robots.models import make_control_model, make_plant
 from ..control.pd import PDController
-from .simulation import ControlLoop, LoopBuilder
+from .simulation import ControlLoop, LoopBuilder, check_delay, check_log_period
 from .trajectories import DesiredTrajectorySource, set_point
 from .wiring import connect_actuation, connect_applied_forces
 
@@ -92,12 +92,10 @@ def _loop_start(name, plant, desired, log_period):
     return loop, source
 
 
-def _check_timing(sampling_period, delay, delay_steps):
+def _check_timing(sampling_period, delay, delay_steps, log_period):
     period = check_sampling_period(sampling_period)
-    if delay is not None:
-        delay = check_positive("delay", delay, unit="s")
-        delay_steps = check_size("delay_steps", delay_steps)
-    return period, delay, delay_steps
+    delay, delay_steps = check_delay(delay, delay_steps)
+    return period, delay, delay_steps, check_log_period(log_period)
 
 
 def _add_disturbance(loop, plant, disturbance, log_period):
@@ -210,7 +208,8 @@ def build_independent_pd_loop(
                                          desired=[0.5, 0.3], disturbance=[Constant([2.0, -1.0])])
         result = loop.simulate(5.0, positions=[0.0, 0.0])
     """
-    period, delay, delay_steps = _check_timing(sampling_period, delay, delay_steps)
+    period, delay, delay_steps, log_period = _check_timing(sampling_period, delay, delay_steps,
+                                                           log_period)
     plant, loaded = make_plant(model, **dict(plant_params or {}))
     model_plant, _ = make_plant(model, **dict(plant_params or {}))
     n = plant.num_positions()
@@ -333,7 +332,7 @@ def build_computed_torque_loop(
                                           desired=[0.5, 0.3], disturbance=[Constant([2.0, -1.0])])
         result = loop.simulate(3.0, positions=[0.5, 0.3])
     """
-    _, delay, delay_steps = _check_timing(None, delay, delay_steps)
+    _, delay, delay_steps, log_period = _check_timing(None, delay, delay_steps, log_period)
     params = dict(plant_params or {})
     plant, loaded = make_plant(model, time_step=time_step, **params)
     estimates = None

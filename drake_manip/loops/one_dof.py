@@ -42,7 +42,7 @@ from pydrake.systems.primitives import (ConstantVectorSource, DiscreteTimeDelay,
                                         Multiplexer, TrajectorySource, ZeroOrderHold)
 from pydrake.trajectories import PiecewisePolynomial
 
-from .._checks import check_positive, check_sampling_period, check_size
+from .._checks import check_positive, check_sampling_period
 from ..control.compensation import MassFrictionCompensation, as_beta, plant_beta
 from ..robots.disturbance import DisturbanceSource
 from ..robots.friction import FrictionModel, JointFriction
@@ -50,7 +50,7 @@ from ..design.gains import physical_gains
 from ..robots.models import make_plant
 from ..control.pd import PDController
 from ..control.servo import UnitMassServo, servo_gains
-from .simulation import ControlLoop, LoopBuilder
+from .simulation import ControlLoop, LoopBuilder, check_delay, check_log_period
 from .trajectories import DesiredTrajectorySource, set_point
 from .wiring import connect_actuation, connect_applied_forces
 
@@ -207,9 +207,8 @@ def build_one_dof_loop(
         raise ValueError(
             f"friction_estimate must be a FrictionModel or None, got {type(friction_estimate).__name__}")
     period = check_sampling_period(sampling_period)
-    if delay is not None:
-        delay = check_positive("delay", delay)
-        delay_steps = check_size("delay_steps", delay_steps)
+    delay, delay_steps = check_delay(delay, delay_steps)
+    log_period = check_log_period(log_period)
     if controller is None:
         given = [k for k, v in (("omega", omega), ("kp", kp), ("kv", kv), ("ki", ki),
                                 ("mass_estimate", mass_estimate),

@@ -25,7 +25,7 @@ from pydrake.systems.analysis import GetIntegrationSchemes, ResetIntegratorFromF
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from .._checks import check_period, check_positive
+from .._checks import MIN_PERIOD, check_period, check_positive, check_size
 from .divergence import (ActuatorSaturationWarning, DivergenceMonitor, NonFiniteInput,
                          SimulationDiverged, UnconnectedInput, check_inputs, current_limits,
                          simulation_limits, unconnected_input)
@@ -36,6 +36,38 @@ _FIXED_STEP_SCHEMES = ("explicit_euler", "runge_kutta2", "semi_explicit_euler")
 
 __all__ = ["ActuatorSaturationWarning", "ControlLoop", "LoopBuilder", "NonFiniteInput", "Signal",
            "SimulationDiverged", "SimulationResult", "UnconnectedInput", "simulation_limits"]
+
+
+def check_delay(delay, delay_steps) -> tuple[float | None, int]:
+    """Returns a checked delay [s] and number of delay-line samples N, each sample at least 1 us.
+
+    Args:
+        delay: None (no delay) or the delay in s, at least 1 us.
+        delay_steps: N, a positive integer; the line samples every delay / N seconds, which
+            must be at least 1 us too.
+
+    Raises:
+        ValueError: A delay or a sample period delay / N below 1 us, or a bad N.
+    """
+    if delay is None:
+        return None, delay_steps
+    delay = check_period("delay", delay)
+    delay_steps = check_size("delay_steps", delay_steps)
+    if delay / delay_steps < MIN_PERIOD:
+        raise ValueError(
+            f"delay / delay_steps must be at least {MIN_PERIOD:g} s, got {delay!r} / {delay_steps} = "
+            f"{delay / delay_steps!r}: the delay line would update over {1 / MIN_PERIOD:.0e} times "
+            "per simulated second (use fewer delay_steps)")
+    return delay, delay_steps
+
+
+def check_log_period(log_period) -> float | None:
+    """Returns None (log every step) or a log period [s] of at least 1 us.
+
+    Args:
+        log_period: None or the period in s.
+    """
+    return None if log_period is None else check_period("log_period", log_period)
 
 
 class LoopBuilder:

@@ -23,13 +23,13 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from .._checks import check_array, check_nonnegative, check_positive, check_size
+from .._checks import check_array, check_nonnegative, check_number, check_period, check_size
 
 __all__ = ["Constant", "Step", "Sinusoid", "Noise", "DisturbanceSource", "DisturbanceSource_"]
 
 
-def _vector(name, value, size=None, domain="finite", unit="N or N m"):
-    arr = np.atleast_1d(check_array(name, value, domain, unit=unit))
+def _vector(name, value, size=None, domain="finite", unit="N or N m", owner=None):
+    arr = np.atleast_1d(check_array(name, value, domain, unit=unit, owner=owner))
     if arr.ndim != 1:
         raise ValueError(f"{name} must be a scalar or a vector, got shape {arr.shape}")
     if size is not None and arr.shape[0] != size:
@@ -56,6 +56,9 @@ class Constant:
 
     value: object
 
+    def __post_init__(self):
+        _vector("value", self.value, owner="Constant")
+
     def evaluate(self, t: float, size: int) -> np.ndarray:
         return _vector("value", self.value, size)
 
@@ -76,6 +79,7 @@ class Step:
 
     def __post_init__(self):
         check_nonnegative("time", self.time, unit="s", owner="Step")
+        _vector("value", self.value, owner="Step")
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         v = _vector("value", self.value, size)
@@ -100,6 +104,8 @@ class Sinusoid:
 
     def __post_init__(self):
         check_nonnegative("frequency", self.frequency, unit="rad/s", owner="Sinusoid")
+        check_number("phase", self.phase, unit="rad", owner="Sinusoid")
+        _vector("amplitude", self.amplitude, owner="Sinusoid")
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         return _vector("amplitude", self.amplitude, size) * math.sin(self.frequency * t + self.phase)
@@ -116,7 +122,7 @@ class Noise:
 
     Args:
         std: Standard deviation in N or N m, >= 0, a scalar or one per coordinate.
-        period: The hold period in s, > 0.
+        period: The hold period in s, at least 1 us.
         seed: A non-negative integer.
     """
 
@@ -125,11 +131,11 @@ class Noise:
     seed: int = 0
 
     def __post_init__(self):
-        check_positive("period", self.period, unit="s", owner="Noise")
+        check_period("period", self.period, owner="Noise")
         if (isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer))
                 or self.seed < 0):
             raise ValueError(f"Noise.seed must be a non-negative integer, got {self.seed!r}")
-        _vector("Noise.std", self.std, domain="nonnegative")
+        _vector("std", self.std, domain="nonnegative", owner="Noise")
 
     def evaluate(self, t: float, size: int) -> np.ndarray:
         std = _vector("std", self.std, size)
