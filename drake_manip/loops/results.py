@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import re
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -224,17 +225,18 @@ class SimulationResult:
                 times, values and labels disagree in length (the message names the file).
         """
         try:
-            with np.load(path, allow_pickle=False) as data:
+            data = np.load(path, allow_pickle=False)
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                raise _NotAResult("it holds one array, not the named arrays of save_npz")
+            with data:
                 return _read_result(cls, data)
         except _NotAResult as err:
             raise ValueError(f"{path} is not a SimulationResult file: {err}") from None
-        except (OSError, EOFError, zipfile.BadZipFile, ValueError, KeyError, TypeError) as err:
+        except (OSError, EOFError, zipfile.BadZipFile, zlib.error, ValueError, KeyError,
+                TypeError) as err:
             what = " ".join(str(err).split()) or type(err).__name__
             raise ValueError(f"{path} cannot be read as a SimulationResult: "
                              f"{type(err).__name__}: {what}") from None
-        except AttributeError:  # a .npy array: np.load returned an ndarray, not an archive
-            raise ValueError(f"{path} is not a SimulationResult file: it holds one array, "
-                             "not the named arrays of save_npz") from None
 
     def save_csv(self, directory) -> list[Path]:
         """Writes one ``<name>.csv`` per signal (a ``time`` column, then the labels), atomically.
