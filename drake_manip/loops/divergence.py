@@ -267,6 +267,9 @@ class DivergenceMonitor:
         self.diagram_name, self.plant, self.limits = diagram.get_name(), plant, limits
         self.names = plant.GetStateNames(add_model_instance_prefix=False)
         self.nq = plant.num_positions()
+        self._bounds = np.concatenate([np.full(self.nq, limits.divergence_limit),
+                                       np.full(plant.num_velocities(),
+                                               min(limits.divergence_limit, limits.rate_limit))])
         floor = limits.min_step if limits.min_step is not None else 1e-6 * duration
         self.min_step = min(floor, 0.5 * max_step)
         self.failure: dict = {}
@@ -320,19 +323,8 @@ class DivergenceMonitor:
         self.t_last = t
         plant_context = self.plant.GetMyContextFromRoot(root_context)
         x = self.plant.GetPositionsAndVelocities(plant_context)
-        bad = ~np.isfinite(x) | (np.abs(x) > limits.divergence_limit)
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            finite = math.isfinite(x[i])
-            why = f"passed the divergence limit {limits.divergence_limit:g}" if finite else "is not finite"
-            return self._fail(t, "state limit" if finite else "not finite",
-                              f"plant state {self.names[i]} = {x[i]:.6g} {why}", self.names[i], x[i])
-        v = x[self.nq:]
-        fast = np.abs(v) > limits.rate_limit
-        if fast.any():
-            i = self.nq + int(np.flatnonzero(fast)[0])
-            return self._fail(t, "rate limit", f"plant velocity {self.names[i]} = {x[i]:.6g} passed "
-                              f"the rate limit {limits.rate_limit:g}", self.names[i], x[i])
+        if not (np.abs(x) <= self._bounds).all():  # one test for the state and rate limits (and NaN)
+            return self._state_failure(t, x)
         if self._watch_actuation and t - self._t_u >= self._u_interval:
             u = self._port.Eval(plant_context)
             big = ~(np.abs(u) <= limits.torque_limit)
@@ -363,6 +355,19 @@ class DivergenceMonitor:
                     f"{limits.max_wall_time:g} s, at {t - self.t_start:.6g} s of simulated time"),
                     "wall time", wall)
         return EventStatus.Succeeded()
+
+    def _state_failure(self, t, x):
+        limits = self.limits
+        bad = ~np.isfinite(x) | (np.abs(x) > limits.divergence_limit)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            finite = math.isfinite(x[i])
+            why = f"passed the divergence limit {limits.divergence_limit:g}" if finite else "is not finite"
+            return self._fail(t, "state limit" if finite else "not finite",
+                              f"plant state {self.names[i]} = {x[i]:.6g} {why}", self.names[i], x[i])
+        i = self.nq + int(np.flatnonzero(np.abs(x[self.nq:]) > limits.rate_limit)[0])
+        return self._fail(t, "rate limit", f"plant velocity {self.names[i]} = {x[i]:.6g} passed "
+                          f"the rate limit {limits.rate_limit:g}", self.names[i], x[i])
 
     def _fail(self, t, reason, what, signal, value):
         verb = "was stopped" if reason in ("step collapse", "wall time") else "diverged"
