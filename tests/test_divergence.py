@@ -21,7 +21,7 @@ from drake_manip.loops import (NonFiniteInput, SimulationDiverged, UnconnectedIn
                                build_one_dof_loop, simulation_limits)
 from drake_manip.loops.divergence import SimulationLimits, current_limits
 from drake_manip.loops.simulation import LoopBuilder
-from drake_manip.loops.wiring import connect_actuation
+from drake_manip.loops.wiring import connect_actuation, connect_applied_forces
 from drake_manip.robots.disturbance import Noise, Sinusoid
 from plants import add_prismatic_mass
 
@@ -62,6 +62,27 @@ def test_the_torque_limit_stops_a_run_on_its_actuation():
     assert t_cross <= err.time <= t_cross + 0.2
     assert err.value == pytest.approx(k * x0 * math.cosh(math.sqrt(k) * err.time), rel=1e-4)
     assert "actuation x_actuator[0]" in str(err) and "torque limit 100" in str(err)
+
+
+def test_the_torque_limit_watches_the_applied_generalized_forces_too():
+    """f = k x into applied_generalized_force, zero actuation: x'' = k x as above."""
+    k, x0, torque = 4.0, 0.1, 100.0
+    lb = LoopBuilder("pushed")
+    plant = lb.add("plant", add_prismatic_mass(MultibodyPlant(0.0), 1.0))
+    zero = lb.add("zero", ConstantVectorSource(np.zeros(1)))
+    push = lb.add("push", MatrixGain(np.array([[k, 0.0]])))
+    lb.connect(zero.get_output_port(), plant.get_actuation_input_port())
+    lb.connect(plant.get_state_output_port(), push.get_input_port())
+    connect_applied_forces(lb.builder, plant, [push.get_output_port()])
+    lb.log("state", plant.get_state_output_port(), ["x", "xdot"])
+    with pytest.raises(SimulationDiverged) as info:
+        lb.build(plant).simulate(10.0, positions=[x0], torque_limit=torque, rate_limit=1e9,
+                                 divergence_limit=1e9)
+    err = info.value
+    t_cross = math.acosh(torque / (k * x0)) / math.sqrt(k)
+    assert err.reason == "torque limit" and err.signal == "applied_generalized_force[0]"
+    assert t_cross <= err.time <= t_cross + 0.2
+    assert err.value == pytest.approx(k * x0 * math.cosh(math.sqrt(k) * err.time), rel=1e-4)
 
 
 def test_the_issue_case_a_stiff_sampled_pd_stops_on_step_collapse():

@@ -6,7 +6,9 @@ A :class:`ControlLoop` simulation is watched after every integrator step by a
 
 - a plant state entry is not finite or passes ``divergence_limit``;
 - a generalized velocity passes ``rate_limit`` (rad/s or m/s);
-- the plant's actuation input passes ``torque_limit`` (N m or N) or is not finite;
+- the plant's actuation or applied generalized force input passes ``torque_limit`` (N m or N)
+  or is not finite (both read every millisecond of simulated time, or every 1/1000 of a
+  shorter run);
 - the integration step collapses: ``collapse_steps`` consecutive steps averaged less than
   ``min_step`` seconds (by default 1e-6 of the duration: the run would take over a million steps);
 - the run took longer than ``max_wall_time`` seconds of wall-clock time.
@@ -103,7 +105,8 @@ class SimulationLimits:
     Args:
         divergence_limit: Largest |x| of a plant state entry.
         rate_limit: Largest |v| of a generalized velocity [rad/s or m/s].
-        torque_limit: Largest |u| of the plant's actuation input [N m or N].
+        torque_limit: Largest |u| of the plant's actuation and applied generalized force inputs
+            [N m or N].
         min_step: Floor of the average integration step [s] (None: 1e-6 of the duration).
         collapse_steps: Number of consecutive steps averaged against ``min_step``.
         max_wall_time: Wall-clock budget [s] (None: no budget).
@@ -145,7 +148,7 @@ def simulation_limits(max_wall_time=None, *, divergence_limit=None, rate_limit=N
         max_wall_time: Wall-clock budget of each simulation [s].
         divergence_limit: Largest |x| of a plant state entry.
         rate_limit: Largest |v| [rad/s or m/s].
-        torque_limit: Largest |u| of the actuation [N m or N].
+        torque_limit: Largest |u| of the actuation and applied generalized forces [N m or N].
         min_step: Floor of the average integration step [s].
         collapse_steps: Number of consecutive steps averaged against ``min_step``.
 
@@ -283,7 +286,8 @@ class DivergenceMonitor:
                                   if a.input_start() <= j < a.input_start() + a.num_inputs())
                              for j in range(len(self.effort))]
         self._port = plant.get_actuation_input_port()
-        self._watch_actuation = False
+        self._forces = plant.get_applied_generalized_force_input_port()
+        self._watch_actuation = self._watch_forces = False
         # The actuation is read every `_u_interval` of simulated time, not every step: reading
         # it re-evaluates the controller, which the next step would otherwise do once.
         self._u_interval = min(1e-3, duration / 1000.0)
@@ -296,6 +300,7 @@ class DivergenceMonitor:
         """
         plant_context = self.plant.GetMyContextFromRoot(root_context)
         self._watch_actuation = self.effort.size > 0 and self._port.HasValue(plant_context)
+        self._watch_forces = self._forces.HasValue(plant_context)
         self.t_start = self.t_last = self._t_window = self._t_u = root_context.get_time()
         self._steps = 0
         self._wall_start = time.perf_counter()
@@ -325,17 +330,20 @@ class DivergenceMonitor:
         x = self.plant.GetPositionsAndVelocities(plant_context)
         if not (np.abs(x) <= self._bounds).all():  # one test for the state and rate limits (and NaN)
             return self._state_failure(t, x)
-        if self._watch_actuation and t - self._t_u >= self._u_interval:
-            u = self._port.Eval(plant_context)
-            big = ~(np.abs(u) <= limits.torque_limit)
-            if big.any():
-                j = int(np.flatnonzero(big)[0])
-                name = f"{self.actuator_names[self._actuator_of[j]]}[{j}]"
-                why = "is not finite" if not math.isfinite(u[j]) else \
-                    f"passed the torque limit {limits.torque_limit:g}"
-                return self._fail(t, "torque limit" if math.isfinite(u[j]) else "not finite",
-                                  f"actuation {name} = {u[j]:.6g} {why}", name, u[j])
-            self.saturated_time += (t - self._t_u) * (np.abs(u) >= self.effort)
+        if t - self._t_u >= self._u_interval:
+            if self._watch_forces:
+                f = self._forces.Eval(plant_context)
+                if not (np.abs(f) <= limits.torque_limit).all():
+                    j = int(np.flatnonzero(~(np.abs(f) <= limits.torque_limit))[0])
+                    return self._torque_failure(t, f"{self._forces.get_name()}[{j}]",
+                                                "applied generalized force", f[j])
+            if self._watch_actuation:
+                u = self._port.Eval(plant_context)
+                if not (np.abs(u) <= limits.torque_limit).all():
+                    j = int(np.flatnonzero(~(np.abs(u) <= limits.torque_limit))[0])
+                    return self._torque_failure(
+                        t, f"{self.actuator_names[self._actuator_of[j]]}[{j}]", "actuation", u[j])
+                self.saturated_time += (t - self._t_u) * (np.abs(u) >= self.effort)
             self._t_u = t
         self._steps += 1
         if self._steps >= limits.collapse_steps:
@@ -368,6 +376,12 @@ class DivergenceMonitor:
         i = self.nq + int(np.flatnonzero(np.abs(x[self.nq:]) > limits.rate_limit)[0])
         return self._fail(t, "rate limit", f"plant velocity {self.names[i]} = {x[i]:.6g} passed "
                           f"the rate limit {limits.rate_limit:g}", self.names[i], x[i])
+
+    def _torque_failure(self, t, name, what, value):
+        finite = math.isfinite(value)
+        why = f"passed the torque limit {self.limits.torque_limit:g}" if finite else "is not finite"
+        return self._fail(t, "torque limit" if finite else "not finite",
+                          f"{what} {name} = {value:.6g} {why}", name, value)
 
     def _fail(self, t, reason, what, signal, value):
         verb = "was stopped" if reason in ("step collapse", "wall time") else "diverged"

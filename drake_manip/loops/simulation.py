@@ -197,8 +197,8 @@ class ControlLoop:
                 or a non-finite one, stops the run.
             rate_limit: A generalized velocity whose magnitude passes this [rad/s or m/s]
                 (default 1e4) stops the run.
-            torque_limit: An actuation entry whose magnitude passes this [N m or N]
-                (default 1e9), or a non-finite one, stops the run.
+            torque_limit: An actuation or applied generalized force entry whose magnitude
+                passes this [N m or N] (default 1e9), or a non-finite one, stops the run.
             min_step: The step-collapse floor [s]: 2000 consecutive steps averaging less
                 stop the run (default: 1e-6 of ``duration``, at most half of ``max_step``).
             max_wall_time: Wall-clock budget [s] (default: none).
