@@ -291,6 +291,8 @@ class DivergenceMonitor:
         # The actuation is read every `_u_interval` of simulated time, not every step: reading
         # it re-evaluates the controller, which the next step would otherwise do once.
         self._u_interval = min(1e-3, duration / 1000.0)
+        self.t_start = self.t_last = self._t_window = self._t_u = 0.0
+        self._steps, self._wall_start = 0, time.perf_counter()
 
     def start(self, root_context) -> None:
         """Resets the counters at the run's first time.

@@ -237,7 +237,6 @@ class ControlLoop:
             raise ValueError("give either context or positions/velocities, not both")
         for sink, _ in self.logs.values():
             sink.FindMutableLog(context).Clear()
-        check_inputs(self.diagram, context)
         simulator = Simulator(self.diagram, context)
         step = max_step if max_step is not None else 0.1
         ResetIntegratorFromFlags(simulator, integrator, step)
@@ -249,12 +248,13 @@ class ControlLoop:
             step = min(0.1, duration / 50.0)
             sim_integrator.set_maximum_step_size(step)
         watch = DivergenceMonitor(self.diagram, self.plant, limits, duration=duration, max_step=step)
-        if monitor:
-            watch.start(context)
-            simulator.set_monitor(watch.check)
         start = context.get_time()
         try:
             simulator.Initialize()
+            check_inputs(self.diagram, context)  # after the initialization events set the state
+            if monitor:
+                watch.start(context)
+                simulator.set_monitor(watch.check)
             simulator.AdvanceTo(start + duration)
         except RuntimeError as err:
             result = self._collect(context, watch if monitor else None)
