@@ -50,6 +50,7 @@ SLOW = frozenset([
     "test_jacobian_transpose.py::test_two_link_energy_decreases_by_the_dissipated_power",
     "test_loop_analysis.py::test_delay_margin_predicts_where_the_simulated_loop_stops_converging",
     "test_loop_analysis.py::test_step_metrics_equal_step_info_of_the_linear_model",
+    "test_saturation.py::test_fig7_19_with_omega_100_says_its_actuators_saturated",
     "test_studies_executors.py::test_every_executor_gives_the_serial_table",
     "test_studies_executors.py::test_a_killed_worker_loses_no_run",
     "test_studies_executors.py::test_an_interrupted_study_resumed_equals_one_run_through",

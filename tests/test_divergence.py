@@ -237,6 +237,13 @@ def test_a_period_below_one_microsecond_is_refused_at_construction(build, name):
         build()
 
 
+def test_a_max_step_that_would_need_over_1e8_steps_is_refused():
+    loop = _feedback_loop(-1.0)
+    with pytest.raises(ValueError, match=r"max_step must be at least duration / 1e\+08 = 2e-08 s, "
+                                         r"got 1e-300: the run would take over 1e\+08 steps"):
+        loop.simulate(2.0, max_step=TINY)
+
+
 def test_a_log_period_below_one_microsecond_is_refused_by_the_builder():
     lb = LoopBuilder("loop")
     src = lb.add("src", ConstantVectorSource(np.zeros(1)))

@@ -161,3 +161,24 @@ def test_the_sampling_period_of_the_figure_loop_is_checked_against_user_gains():
         warnings.simplefilter("error", GainLimitWarning)
         assert "gain_limits" not in run_figure(figure, omega=8.0).run.notes
         assert "gain_limits" not in run_figure(figure).run.notes  # the figure's own gains
+
+
+def test_fig7_19_with_omega_100_says_its_actuators_saturated():
+    """The figure's arm starts off its trajectory: omega = 100 commands more than the 1000 N m limit.
+
+    The time at the limit is read off the logged torque (1 ms samples) independently of the monitor.
+    """
+    from drake_manip.figures import get_figure
+    from drake_manip.robots.parameters import DEFAULT_EFFORT_LIMIT
+
+    output = run_figure(get_figure("fig7_19"), omega=100.0)
+    run = output.run
+    assert not run.agrees
+    tau = run.results["perfect"]["tau"]
+    at_limit = np.any(np.abs(tau.values) >= DEFAULT_EFFORT_LIMIT, axis=1)
+    assert np.max(np.abs(tau.values)) > DEFAULT_EFFORT_LIMIT
+    logged_fraction = at_limit.mean()
+    recorded = max(run.results["perfect"].saturation.values())
+    assert recorded == pytest.approx(logged_fraction, abs=3e-3)
+    assert run.notes["saturation"].startswith("actuators saturated ")
+    assert run.notes["saturation"].endswith(" % of the run: the prediction assumes unsaturated torques")

@@ -31,6 +31,9 @@ from .divergence import (ActuatorSaturationWarning, DivergenceMonitor, NonFinite
                          simulation_limits, unconnected_input)
 from .results import Signal, SimulationResult, check_signal_name
 
+#: The most steps a run may be asked to take by its max_step.
+_MAX_STEPS = 1e8
+
 # Drake's schemes without an error estimate: they always run at the maximum step.
 _FIXED_STEP_SCHEMES = ("explicit_euler", "runge_kutta2", "semi_explicit_euler")
 
@@ -191,7 +194,8 @@ class ControlLoop:
             integrator: Drake integrator scheme ("runge_kutta3", "runge_kutta5",
                 "implicit_euler", ...), used for continuous state.
             accuracy: Target accuracy of error-controlled integrators.
-            max_step: Largest integration step [s] (default: min(0.1 s, duration / 50)).
+            max_step: Largest integration step [s] (default: min(0.1 s, duration / 50)), at
+                least duration / 1e8.
             fixed_step: Run the integrator at ``max_step`` without error control.
             divergence_limit: A plant state entry whose magnitude passes this (default 1e6),
                 or a non-finite one, stops the run.
@@ -213,7 +217,8 @@ class ControlLoop:
             SimulationDiverged: The run passed a limit above, or the integrator failed.
             NonFiniteInput: A NaN or inf on an input port at the start.
             UnconnectedInput: A required input port is not connected.
-            ValueError: A non-positive duration, accuracy, max_step or limit, an unknown
+            ValueError: A non-positive duration, accuracy or limit, a max_step that is not
+                positive or would need over 1e8 steps, an unknown
                 integrator, or positions or velocities of the wrong length or not finite.
 
         Example::
@@ -230,7 +235,11 @@ class ControlLoop:
                      torque_limit=torque_limit, min_step=min_step, max_wall_time=max_wall_time)
         limits = replace(current_limits(), **{k: v for k, v in given.items() if v is not None})
         if max_step is not None:
-            check_positive("max_step", max_step)
+            check_positive("max_step", max_step, unit="s")
+            if duration / max_step > _MAX_STEPS:
+                raise ValueError(
+                    f"max_step must be at least duration / {_MAX_STEPS:.0e} = {duration / _MAX_STEPS:g} s, "
+                    f"got {max_step!r}: the run would take over {_MAX_STEPS:.0e} steps")
         if context is None:
             context = self.create_context(positions=positions, velocities=velocities)
         elif positions is not None or velocities is not None:
