@@ -228,6 +228,7 @@ def check_inputs(diagram, root_context) -> None:
                 bad.append((system, port, value))
     if not bad:
         return
+    bad.sort(key=lambda b: type(b[0]).__name__ == "VectorLogSink")  # a consumer that acts first
     feeders = diagram.connection_map()
     troubled = {id(system) for system, _, _ in bad}
 
