@@ -270,7 +270,7 @@ class DivergenceMonitor:
     def __init__(self, diagram, plant, limits: SimulationLimits, *, duration, max_step):
         self.diagram_name, self.plant, self.limits = diagram.get_name(), plant, limits
         self.names = plant.GetStateNames(add_model_instance_prefix=False)
-        self.nq = plant.num_positions()
+        self.nq, self.duration = plant.num_positions(), duration
         self._bounds = np.concatenate([np.full(self.nq, limits.divergence_limit),
                                        np.full(plant.num_velocities(),
                                                min(limits.divergence_limit, limits.rate_limit))])
@@ -354,8 +354,8 @@ class DivergenceMonitor:
             if average < self.min_step:
                 return self._fail(t, "step collapse", (
                     f"the integration step collapsed: the last {self._steps} steps averaged "
-                    f"{average:.3g} s, below the floor min_step = {self.min_step:.3g} s (the run "
-                    "would take millions of steps; the loop is likely unstable or too stiff)"),
+                    f"{average:.3g} s, below the floor min_step = {self.min_step:.3g} s: the run "
+                    f"would take {self.duration / average:.2g} steps (an unstable or too stiff loop)"),
                     "step size", average)
             self._steps, self._t_window = 0, t
         if limits.max_wall_time is not None:
