@@ -23,6 +23,7 @@ import numpy as np
 
 from ..design.limits import GainLimitError, GainLimitWarning, check_gain_limits
 from ..loops.divergence import ActuatorSaturationWarning
+from ..loops.results import percent
 from ..output.control_picture import control_diagram
 from ..output.loop_report import ANALYSIS_FILE, write_loop_report
 from . import Figure, FigureRun
@@ -101,9 +102,7 @@ def saturation_note(run: FigureRun) -> str | None:
         return None
     worst = max(saturated, key=saturated.get)
     which = "" if len(saturated) == 1 else f" ({worst} the most)"
-    percent = 100 * saturated[worst]
-    amount = f"{percent:.0f}" if percent >= 9.5 else f"{percent:.2g}"
-    return (f"actuators saturated {amount} % of the run{which}: "
+    return (f"actuators saturated {percent(saturated[worst])} % of the run{which}: "
             "the prediction assumes unsaturated torques")
 
 

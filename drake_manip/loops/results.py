@@ -28,6 +28,16 @@ _NAME_PART = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+\- ]*")
 _SATURATION_NAMES, _SATURATION_FRACTIONS = "saturation_names", "saturation_fractions"
 
 
+def percent(fraction: float) -> str:
+    """A fraction as a percentage for a message: two significant digits below 10 %, whole above.
+
+    Args:
+        fraction: The fraction, e.g. 0.0042 ("0.42") or 0.62 ("62").
+    """
+    value = 100 * float(fraction)
+    return f"{value:.0f}" if value >= 9.5 else f"{value:.2g}"
+
+
 def check_signal_name(name) -> str:
     """Returns ``name`` if it can be a file name inside a folder, or raises ValueError.
 

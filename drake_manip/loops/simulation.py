@@ -29,7 +29,7 @@ from .._checks import MIN_PERIOD, check_period, check_positive, check_size
 from .divergence import (ActuatorSaturationWarning, DivergenceMonitor, NonFiniteInput,
                          SimulationDiverged, UnconnectedInput, check_inputs, current_limits,
                          simulation_limits, unconnected_input)
-from .results import Signal, SimulationResult, check_signal_name
+from .results import Signal, SimulationResult, check_signal_name, percent
 
 #: The most steps a run may be asked to take by its max_step.
 _MAX_STEPS = 1e8
@@ -281,12 +281,11 @@ class ControlLoop:
                 time=t, signal=signal, value=value, result=result) from err
         result = self._collect(context, watch if monitor else None)
         if result.saturated:
-            worst = max(result.saturated.values())
-            which = ", ".join(f"{name} {100 * frac:.0f} %" for name, frac in result.saturated.items())
+            which = ", ".join(f"{name} {percent(frac)} %" for name, frac in result.saturated.items())
             warnings.warn(ActuatorSaturationWarning(
-                f"simulation of '{self.diagram.get_name()}': actuators saturated at their effort "
-                f"limits ({which} of the run; at most {100 * worst:.0f} %): the plant clamped "
-                "the commanded torques"), stacklevel=2)
+                f"simulation of '{self.diagram.get_name()}': actuators at their effort limits for "
+                f"part of the run ({which}); the plant clamped the commanded torques "
+                "(see result.saturation)"), stacklevel=2)
         return result
 
     def _describe_state(self, root_context, max_entries=8):
