@@ -142,23 +142,40 @@ def test_the_wall_clock_budget_stops_the_run_and_keeps_the_logs():
     err = info.value
     assert err.reason == "wall time" and err.signal == "wall time" and err.value > 0.3
     assert err.time < 100.0
-    assert "max_wall_time = 0.3 s" in str(err) and "was stopped" in str(err)
+    assert "past max_wall_time = 0.3 s" in str(err) and "was stopped" in str(err)
     assert err.result["state"].time.size > 0
 
 
 def test_simulation_limits_sets_the_defaults_inside_the_block_only():
     assert current_limits() == SimulationLimits()
-    with simulation_limits(max_wall_time=0.3) as limits:
-        assert limits.max_wall_time == 0.3 and current_limits() is limits
-        with pytest.raises(SimulationDiverged, match="max_wall_time = 0.3 s"):
-            _slow_loop().simulate(100.0)
-        with simulation_limits(rate_limit=1.0):
-            assert current_limits().max_wall_time == 0.3 and current_limits().rate_limit == 1.0
-            # an argument of simulate() wins over the block's default
-            result = _feedback_loop(-1.0).simulate(1.0, positions=[2.0], rate_limit=10.0)
-            np.testing.assert_allclose(result["state"]["x"][-1], 2 * math.cos(1.0), rtol=1e-5)
-        assert current_limits().rate_limit == SimulationLimits().rate_limit
-    assert current_limits().max_wall_time is None
+    with simulation_limits(rate_limit=1.0) as limits:
+        assert current_limits() is limits and limits.rate_limit == 1.0
+        with pytest.raises(SimulationDiverged, match="rate limit 1"):
+            _feedback_loop(-1.0).simulate(1.0, positions=[2.0])  # |v| = 2 sin t passes 1
+        # an argument of simulate() wins over the block's default
+        result = _feedback_loop(-1.0).simulate(1.0, positions=[2.0], rate_limit=10.0)
+        np.testing.assert_allclose(result["state"]["x"][-1], 2 * math.cos(1.0), rtol=1e-5)
+        with simulation_limits(min_step=1e-3):
+            assert current_limits().rate_limit == 1.0 and current_limits().min_step == 1e-3
+        assert current_limits().min_step is None
+    assert current_limits() == SimulationLimits()
+
+
+def test_the_wall_clock_budget_of_a_block_is_shared_by_its_runs():
+    start = time.perf_counter()
+    with simulation_limits(max_wall_time=0.5):
+        with pytest.raises(SimulationDiverged) as first:
+            _slow_loop().simulate(100.0, max_wall_time=60.0)  # the block's end comes first
+        assert "the wall-clock budget of its simulation_limits block" in str(first.value)
+        with pytest.raises(SimulationDiverged) as second:
+            _slow_loop().simulate(100.0)  # starts with the budget used up: stops at once
+        assert second.value.reason == "wall time"
+        with simulation_limits(max_wall_time=100.0):  # a nested block keeps the earlier end
+            with pytest.raises(SimulationDiverged):
+                _slow_loop().simulate(100.0)
+    assert first.value.reason == "wall time" and 0.5 <= time.perf_counter() - start
+    assert second.value.result["state"].time.size <= 3
+    assert current_limits().deadline is None
 
 
 @pytest.mark.parametrize("kwargs, message", [

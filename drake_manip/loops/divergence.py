@@ -11,7 +11,8 @@ A :class:`ControlLoop` simulation is watched after every integrator step by a
   shorter run);
 - the integration step collapses: ``collapse_steps`` consecutive steps averaged less than
   ``min_step`` seconds (by default 1e-6 of the duration: the run would take over a million steps);
-- the run took longer than ``max_wall_time`` seconds of wall-clock time.
+- the run took longer than ``max_wall_time`` seconds of wall-clock time, or the
+  :func:`simulation_limits` block it runs in used up its own ``max_wall_time``.
 
 The monitor also adds up, per actuator, the time its command was at or beyond the
 JointActuator's effort limit (where MultibodyPlant clamps it): the result's ``saturation``.
@@ -23,7 +24,7 @@ Failures that are not divergences have their own errors, found before the first 
 :func:`simulation_limits` sets the defaults of every ``simulate()`` run inside it::
 
     with simulation_limits(max_wall_time=60.0):
-        figure.run()   # each simulate() inside stops after 60 s of wall-clock time
+        figure.run()   # every simulate() inside stops once the block has run 60 s
 """
 
 from __future__ import annotations
@@ -109,7 +110,9 @@ class SimulationLimits:
             [N m or N].
         min_step: Floor of the average integration step [s] (None: 1e-6 of the duration).
         collapse_steps: Number of consecutive steps averaged against ``min_step``.
-        max_wall_time: Wall-clock budget [s] (None: no budget).
+        max_wall_time: Wall-clock budget of one run [s] (None: no budget).
+        deadline: ``time.perf_counter()`` value at which every run stops (None: none), set by
+            :func:`simulation_limits`.
     """
 
     divergence_limit: float = 1e6
@@ -118,6 +121,7 @@ class SimulationLimits:
     min_step: float | None = None
     collapse_steps: int = 2000
     max_wall_time: float | None = None
+    deadline: float | None = None
 
     def __post_init__(self):
         for name in ("divergence_limit", "rate_limit", "torque_limit"):
@@ -142,10 +146,12 @@ def simulation_limits(max_wall_time=None, *, divergence_limit=None, rate_limit=N
                       torque_limit=None, min_step=None, collapse_steps=None):
     """Sets the default limits of every ``simulate()`` inside the block (None keeps a default).
 
-    An argument given to ``simulate()`` itself still wins.
+    ``max_wall_time`` is the budget of the whole block: a simulation running when the block
+    has used it up stops with :class:`SimulationDiverged`, whatever it was given itself.  For
+    the other limits an argument given to ``simulate()`` still wins.
 
     Args:
-        max_wall_time: Wall-clock budget of each simulation [s].
+        max_wall_time: Wall-clock budget of the block [s] (nested blocks keep the earlier end).
         divergence_limit: Largest |x| of a plant state entry.
         rate_limit: Largest |v| [rad/s or m/s].
         torque_limit: Largest |u| of the actuation and applied generalized forces [N m or N].
@@ -157,10 +163,13 @@ def simulation_limits(max_wall_time=None, *, divergence_limit=None, rate_limit=N
         with simulation_limits(max_wall_time=30.0):
             run_figure(get_figure("fig7_19"), omega=1e4)   # stops with SimulationDiverged
     """
-    given = dict(max_wall_time=max_wall_time, divergence_limit=divergence_limit,
-                 rate_limit=rate_limit, torque_limit=torque_limit, min_step=min_step,
-                 collapse_steps=collapse_steps)
-    limits = replace(_LIMITS.get(), **{k: v for k, v in given.items() if v is not None})
+    given = dict(divergence_limit=divergence_limit, rate_limit=rate_limit,
+                 torque_limit=torque_limit, min_step=min_step, collapse_steps=collapse_steps)
+    outer = _LIMITS.get()
+    if max_wall_time is not None:
+        end = time.perf_counter() + check_positive("max_wall_time", max_wall_time, unit="s")
+        given["deadline"] = end if outer.deadline is None else min(end, outer.deadline)
+    limits = replace(outer, **{k: v for k, v in given.items() if v is not None})
     token = _LIMITS.set(limits)
     try:
         yield limits
@@ -293,7 +302,7 @@ class DivergenceMonitor:
         # it re-evaluates the controller, which the next step would otherwise do once.
         self._u_interval = min(1e-3, duration / 1000.0)
         self.t_start = self.t_last = self._t_window = self._t_u = 0.0
-        self._steps, self._wall_start = 0, time.perf_counter()
+        self._steps, self._wall_start, self._wall_end = 0, time.perf_counter(), None
 
     def start(self, root_context) -> None:
         """Resets the counters at the run's first time.
@@ -307,6 +316,10 @@ class DivergenceMonitor:
         self.t_start = self.t_last = self._t_window = self._t_u = root_context.get_time()
         self._steps = 0
         self._wall_start = time.perf_counter()
+        budget, deadline = self.limits.max_wall_time, self.limits.deadline
+        ends = ([] if budget is None else [self._wall_start + budget]) + \
+            ([] if deadline is None else [deadline])
+        self._wall_end = min(ends, default=None)
         self.saturated_time[:] = 0.0
         self.failure.clear()
 
@@ -358,13 +371,13 @@ class DivergenceMonitor:
                     f"would take {self.duration / average:.2g} steps (an unstable or too stiff loop)"),
                     "step size", average)
             self._steps, self._t_window = 0, t
-        if limits.max_wall_time is not None:
-            wall = time.perf_counter() - self._wall_start
-            if wall > limits.max_wall_time:
-                return self._fail(t, "wall time", (
-                    f"the run took {wall:.3g} s of wall-clock time, over max_wall_time = "
-                    f"{limits.max_wall_time:g} s, at {t - self.t_start:.6g} s of simulated time"),
-                    "wall time", wall)
+        if self._wall_end is not None and (now := time.perf_counter()) > self._wall_end:
+            wall = now - self._wall_start
+            budget = (f"max_wall_time = {limits.max_wall_time:g} s" if self._wall_end != limits.deadline
+                      else "the wall-clock budget of its simulation_limits block")
+            return self._fail(t, "wall time", (
+                f"the run took {wall:.3g} s of wall-clock time, past {budget}, "
+                f"at {t - self.t_start:.6g} s of simulated time"), "wall time", wall)
         return EventStatus.Succeeded()
 
     def _state_failure(self, t, x):
