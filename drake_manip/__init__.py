@@ -61,6 +61,8 @@ _HOMES = {
     "add_model_to_builder": "robots", "add_user_robot": "robots", "make_control_model": "robots",
     "make_plant": "robots", "make_user_plant": "robots", "match_discrete_plant": "robots",
     "UserRobotWarning": "robots",
+    "simulation_limits": "loops", "NonFiniteInput": "loops", "UnconnectedInput": "loops",
+    "ActuatorSaturationWarning": "loops",
 }
 
 
@@ -149,6 +151,10 @@ __all__ = [
     "make_user_plant",
     "match_discrete_plant",
     "UserRobotWarning",
+    "simulation_limits",
+    "NonFiniteInput",
+    "UnconnectedInput",
+    "ActuatorSaturationWarning",
     "max_admissible_omega",
     "physical_gains",
     "plant_beta",
