@@ -22,12 +22,13 @@ import logging
 import math
 import multiprocessing
 import time
+import warnings
 from collections import OrderedDict
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
 
-from ..loops import SimulationDiverged
+from ..loops import ActuatorSaturationWarning, SimulationDiverged
 from .metrics import METRICS, run_metrics
 
 __all__ = ["EXECUTORS", "built_loop", "clear_cache", "connect_scheduler", "execute", "run_batch", "run_one"]
@@ -90,7 +91,10 @@ def run_one(scenario, values: dict, seed: int, duration: float, *, reuse: bool =
         if scenario.prepare is not None:
             scenario.prepare(loop, context, values, np.random.default_rng(seed))
         try:
-            result, stopped = loop.simulate(duration, context=context, **scenario.simulate), None
+            with warnings.catch_warnings():
+                # The table's saturated_fraction records it per run; one warning per run would bury the study's output.
+                warnings.simplefilter("ignore", ActuatorSaturationWarning)
+                result, stopped = loop.simulate(duration, context=context, **scenario.simulate), None
         except SimulationDiverged as err:
             result, stopped = err.result, err.time
         row.update(run_metrics(loop, result, diverged_time=stopped))
