@@ -7,12 +7,57 @@ transfer at a connection, their margins, the closed-loop poles against the
 design, and the exact gain limit of a loop family.
 """
 
-from .design_check import Design, DesignCheck, Mode, design_check, design_of, mode_of
-from .linearization import closed_loop, find_plant, loop_transfer, operating_context
-from .margins import Margins, margins
-from .measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema, extrema, interpolate_cubic, overshoot)
-from .stability_limit import rule_against_exact, spectral_abscissa, stability_limit
-from .step_metrics import step_metrics
+import sys
+import types
+
+# Each public name and the module it is imported from on first use (module __getattr__), so that
+# importing the logged-response measurements does not import python-control.
+_HOMES = {
+    "Design": "design_check", "DesignCheck": "design_check", "Mode": "design_check",
+    "design_check": "design_check", "design_of": "design_check", "mode_of": "design_check",
+    "closed_loop": "linearization", "find_plant": "linearization",
+    "loop_transfer": "linearization", "operating_context": "linearization",
+    "Margins": "margins", "margins": "margins",
+    "crossing_times": "measurements", "damped_frequency": "measurements",
+    "damping_ratio_from_extrema": "measurements", "extrema": "measurements",
+    "interpolate_cubic": "measurements", "overshoot": "measurements",
+    "rule_against_exact": "stability_limit", "spectral_abscissa": "stability_limit",
+    "stability_limit": "stability_limit", "step_metrics": "step_metrics",
+}
+
+
+def __getattr__(name):
+    """Imports a public name's module on first use."""
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_HOMES))
+
+
+class _Package(types.ModuleType):
+    """This package: ``design_check`` and ``margins`` are the functions, not their modules.
+
+    Importing a submodule binds it as an attribute of the package; the two functions named
+    like their modules are returned in its place, as the package's public names.
+    """
+
+    def __getattribute__(self, name):
+        value = super().__getattribute__(name)
+        if name in ("design_check", "margins") and isinstance(value, types.ModuleType):
+            return getattr(value, name)
+        return value
+
+
+sys.modules[__name__].__class__ = _Package
+
 
 __all__ = ['Design', 'DesignCheck', 'Margins', 'Mode', 'closed_loop', 'crossing_times', 'damped_frequency',
            'damping_ratio_from_extrema', 'design_check', 'design_of', 'extrema', 'find_plant',

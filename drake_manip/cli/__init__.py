@@ -4,11 +4,17 @@
 Commands:
 
 ``drake-manip list [--format text|markdown]``
-    Every registered figure with its title, chapter section and equations.
-``drake-manip run FIG [--duration S] [--out DIR] [--omega W] [--zeta Z] [--period S] [--csv]``
+    Every registered figure with its title, chapter section, equations and
+    options (read from the figure modules' source: no figure is imported).
+``drake-manip run FIG [--duration S] [--out DIR] [FIGURE OPTIONS] [--csv] [--analysis] [--max-wall-time SECONDS]``
     Builds and simulates one figure, writes ``DIR/FIG/`` (diagram.dot,
-    diagram.svg, response.png, the logs as .npz, summary.json) and prints the
-    chapter's predictions against the measurements.
+    diagram.svg, response.png, the logs as .npz, summary.json, written into a
+    temporary folder that replaces ``DIR/FIG`` when complete) and prints the
+    chapter's predictions against the measurements.  The figure options are
+    those the figure takes (``drake-manip run FIG --help``): ``--omega``,
+    ``--zeta``, ``--period`` (a sampled controller), ``--mass-scale`` (model
+    error), ``--ki`` (the integral gain), each within the figure's range; a
+    duration outside the figure's range is refused before anything runs.
 ``drake-manip diagram FIG [--format svg|png|pdf|dot|mermaid] [--depth N|all] [--show logs,scene,wiring] [--style control|drake] [--out PATH]``
     The figure's control structure alone, as a picture (the format from
     ``--format``, else from the suffix of ``--out``, else SVG).
@@ -17,7 +23,7 @@ Commands:
     as (omega_n, zeta) against the design, the gain, phase and delay margins
     at the plant's actuation, and ``bode.png``, ``poles.png`` and
     ``analysis.json`` in DIR.
-``drake-manip demo [FIG ...] [--out DIR] [--no-studies]``
+``drake-manip demo [FIG ...] [--out DIR] [--no-studies] [--max-wall-time SECONDS]``
     Every figure (or the ones named), with a progress bar on stderr, then the
     summary table and the gallery ``DIR/index.html``; with no FIG named, also
     the studies of :mod:`drake_manip.studies.demo` and ``DIR/studies.html``.
@@ -55,7 +61,8 @@ def main(argv=None) -> int:
     Args:
         argv: The arguments after the program's name (default: ``sys.argv[1:]``).
     """
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_named_figure(argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as stop:  # --help, --version, or a usage error already printed
@@ -63,26 +70,41 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
-    from ..loops.simulation import SimulationDiverged
-
     try:
         return _COMMANDS[args.command](args)
     except CommandError as err:
         message, status = str(err), err.status
     except ValueError as err:
         message, status = one_line(err), EXIT_USAGE
-    except SimulationDiverged as err:
-        message, status = one_line(err), EXIT_FAILED
     except OSError as err:
         where = f": {err.filename}" if err.filename else ""
         message, status = f"{err.strerror or one_line(err)}{where}", EXIT_USAGE
     except KeyboardInterrupt:
         message, status = "interrupted", 130
     except Exception as err:  # any other failure: one line, never a traceback
-        message, status = f"{type(err).__name__}: {one_line(err)}", EXIT_FAILED
+        if _is_divergence(err):
+            message, status = one_line(err), EXIT_FAILED
+        else:
+            message, status = f"{type(err).__name__}: {one_line(err)}", EXIT_FAILED
     sys.stdout.flush()
     print(f"{PROG} {args.command}: error: {message}", file=sys.stderr)
     return status
+
+
+def _named_figure(argv):
+    """The catalogue entry of the figure a ``run``, ``diagram`` or ``analyze`` names, else None."""
+    if len(argv) < 2 or argv[0] not in ("run", "diagram", "analyze"):
+        return None
+    from .. import figures
+
+    entries = {e.name: e for e in figures.catalogue()}
+    return next((entries[word] for word in argv[1:] if word in entries), None)
+
+
+def _is_divergence(err) -> bool:
+    """Whether ``err`` is a SimulationDiverged (its module is loaded if one was raised)."""
+    simulation = sys.modules.get("drake_manip.loops.simulation")
+    return simulation is not None and isinstance(err, simulation.SimulationDiverged)
 
 
 if __name__ == "__main__":

@@ -8,13 +8,14 @@ from __future__ import annotations
 import argparse
 import difflib
 import math
+import os
 import re
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-__all__ = ['CommandError', 'EXIT_FAILED', 'EXIT_OK', 'EXIT_USAGE', 'PROG', 'Parser', 'Progress', 'add_figure_options', 'comparison_line', 'depth_option', 'figure_options', 'find_figure', 'heading', 'nonnegative_option', 'one_line', 'parse_number', 'positive_option', 'show_option', 'writable_dir']
+__all__ = ['CommandError', 'EXIT_FAILED', 'EXIT_OK', 'EXIT_USAGE', 'PROG', 'Parser', 'Progress', 'add_figure_options', 'comparison_line', 'depth_option', 'figure_options', 'find_figure', 'heading', 'nonnegative_option', 'one_line', 'parse_number', 'positive_option', 'show_option', 'wall_time_limit', 'writable_dir']
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
@@ -53,11 +54,17 @@ def parse_number(text: str, what: str) -> float:
 
 
 def positive_option(unit: str):
-    """An argparse type for a positive number in ``unit``."""
+    """An argparse type for a positive number in ``unit``.
+
+    Args:
+        unit: The unit named in the error ("" for a pure number).
+    """
+    what = f"a positive number [{unit}]" if unit else "a positive number"
+
     def parse(text: str) -> float:
-        value = parse_number(text, f"a positive number [{unit}]")
+        value = parse_number(text, what)
         if value <= 0:
-            raise argparse.ArgumentTypeError(f"a positive number [{unit}] expected, got {text!r}")
+            raise argparse.ArgumentTypeError(f"{what} expected, got {text!r}")
         return value
     return parse
 
@@ -96,32 +103,71 @@ def show_option(text: str):
     return names
 
 
-def add_figure_options(parser):
-    """Adds ``--omega``, ``--zeta`` and ``--period`` to ``parser``; each figure takes some of them."""
-    group = parser.add_argument_group(
-        "figure options", "each figure takes only some of these ('drake-manip list' shows which); "
-        "an option the figure does not take is refused")
-    group.add_argument("--omega", type=positive_option("rad/s"), metavar="W",
-                       help="closed-loop natural frequency omega [rad/s] (7.27, 7.28)")
-    group.add_argument("--zeta", type=nonnegative_option, metavar="Z",
-                       help="closed-loop damping ratio zeta (7.28)")
-    group.add_argument("--period", type=positive_option("s"), metavar="S",
-                       help="controller sampling period [s] (default: a continuous law)")
+_OPTION_TYPES = {"omega": "positive", "zeta": "nonnegative", "period": "positive",
+                 "mass_scale": "positive", "ki": "nonnegative"}
+_METAVARS = {"omega": "W", "zeta": "Z", "period": "T", "mass_scale": "S", "ki": "KI"}
+
+
+def _option_type(name: str, unit: str):
+    if _OPTION_TYPES.get(name) == "nonnegative":
+        return nonnegative_option
+    return positive_option(unit)
+
+
+def add_figure_options(parser, entry=None):
+    """Adds the figure options (``--omega``, ``--zeta``, ``--period``, ``--mass-scale``, ``--ki``).
+
+    Args:
+        parser: The sub-command's parser.
+        entry: The figure named on the command line (a :class:`~drake_manip.figures.FigureEntry`),
+            or None. With a figure, only its own options are shown, with their ranges; the
+            others are still parsed (hidden) so that the figure refuses them by name.
+    """
+    from ..figures import OPTIONS
+
+    if entry is None:
+        group = parser.add_argument_group(
+            "figure options", "each figure takes only some of these ('drake-manip run FIG --help' "
+            "lists a figure's own); an option the figure does not take is refused")
+    else:
+        group = parser.add_argument_group(f"options of {entry.name}" if entry.options else
+                                          f"{entry.name} takes no figure options")
+    for option in OPTIONS.values():
+        unit = f" [{option.unit}]" if option.unit else ""
+        if entry is None:
+            text = f"{option.help}{unit}"
+        elif option.name in entry.options:
+            low, high = entry.option_range(option.name)
+            text = f"{option.help}{unit}; {low:g} to {high:g} (default: the figure's own)"
+        else:
+            text = argparse.SUPPRESS
+        group.add_argument(option.flag, dest=option.name, type=_option_type(option.name, option.unit),
+                           metavar=_METAVARS[option.name], help=text)
 
 
 def figure_options(args) -> dict:
-    """The figure options given on the command line (None where not given)."""
-    return {k: getattr(args, k) for k in ("omega", "zeta", "period")}
+    """The figure options given on the command line (None where not given).
+
+    Args:
+        args: The parsed command line.
+    """
+    from ..figures import OPTION_NAMES
+
+    return {k: getattr(args, k, None) for k in OPTION_NAMES}
 
 
 def find_figure(name: str):
-    """The figure called ``name``; a CommandError with the closest name otherwise."""
+    """The figure called ``name``; a CommandError with the closest name otherwise.
+
+    Args:
+        name: The figure's name as typed, e.g. ``fig7_09``.
+    """
     from .. import figures
 
     try:
         return figures.get_figure(name)
     except ValueError:
-        names = [f.name for f in figures.all_figures()]
+        names = [f.name for f in figures.catalogue()]
         padded = re.sub(r"_(\d)$", r"_0\1", name)  # fig7_9 is fig7_09
         close = [padded] if padded in names else difflib.get_close_matches(name, names, n=1)
         hint = f"; did you mean {close[0]}?" if close else ""
@@ -129,11 +175,28 @@ def find_figure(name: str):
         raise CommandError(f"unknown figure {name!r}{hint} (the figures: {listed})") from None
 
 
-def writable_dir(path) -> Path:
-    """``path`` as a folder that exists and can be written; a CommandError otherwise."""
+def writable_dir(path, *, create: bool = True) -> Path:
+    """``path`` as a folder that can be written; a CommandError otherwise.
+
+    Args:
+        path: The output folder.
+        create: Create it (and test a write into it); with False nothing is created: the
+            folder, or the closest of its parents that exists, must be a writable folder.
+    """
     folder = Path(path)
     if folder.exists() and not folder.is_dir():
         raise CommandError(f"cannot write to output folder {str(folder)!r}: it is a file")
+    if not create:
+        existing = folder.absolute()
+        while not existing.exists():
+            existing = existing.parent
+        if not existing.is_dir():
+            raise CommandError(f"cannot write to output folder {str(folder)!r}: "
+                               f"{str(existing)!r} is a file")
+        if not os.access(existing, os.W_OK | os.X_OK):
+            raise CommandError(f"cannot write to output folder {str(folder)!r}: "
+                               f"permission denied on {str(existing)!r}")
+        return folder
     try:
         folder.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=folder):
@@ -142,6 +205,48 @@ def writable_dir(path) -> Path:
         raise CommandError(
             f"cannot write to output folder {str(folder)!r}: {err.strerror or err}") from None
     return folder
+
+
+def wall_time_limit(seconds):
+    """A context manager stopping what runs inside it after ``seconds`` of wall-clock time.
+
+    With :func:`drake_manip.loops.simulation_limits` a simulation running too long stops with
+    :class:`~drake_manip.loops.simulation.SimulationDiverged` (time, reason, logs kept).
+
+    Args:
+        seconds: The budget [s], or None for none.
+    """
+    import contextlib
+
+    if seconds is None:
+        return contextlib.nullcontext()
+    try:
+        from ..loops import simulation_limits
+    except ImportError:
+        return _alarm(seconds)
+    return simulation_limits(max_wall_time=seconds)
+
+
+def _alarm(seconds):
+    """A wall-clock budget by SIGALRM: a CommandError (exit 1) when it is spent."""
+    import contextlib
+    import signal
+
+    @contextlib.contextmanager
+    def limit():
+        def spent(signum, frame):
+            raise CommandError(f"stopped after --max-wall-time {seconds:g} s of wall-clock time",
+                               EXIT_FAILED)
+
+        previous = signal.signal(signal.SIGALRM, spent)
+        signal.setitimer(signal.ITIMER_REAL, seconds)
+        try:
+            yield
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
+
+    return limit()
 
 
 def comparison_line(c) -> str:

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from .common import (EXIT_FAILED, EXIT_OK, CommandError, comparison_line, find_figure, heading,
-                     one_line, figure_options, Progress, writable_dir)
+                     one_line, figure_options, Progress, wall_time_limit, writable_dir)
 from .study_commands import demo_studies
 
 __all__ = ['cmd_demo', 'cmd_diagram', 'cmd_list', 'cmd_run', 'figures_markdown', 'criterion', 'format_suffix', 'table_lines']
@@ -17,12 +17,12 @@ def figures_markdown(figures=None) -> str:
     """The Markdown table of the figures (the one README.md shows).
 
     Args:
-        figures: The figures to list (default: every registered figure).
+        figures: The figures to list (default: every figure of the catalogue).
     """
     if figures is None:
         from .. import figures as registry
 
-        figures = registry.all_figures()
+        figures = registry.catalogue()
     lines = ["| Figure | Name | Section | Equations | What it shows |",
              "|---|---|---|---|---|"]
     for f in figures:
@@ -32,10 +32,10 @@ def figures_markdown(figures=None) -> str:
 
 
 def cmd_list(args) -> int:
-    """``drake-manip list``: every figure, as text or a Markdown table."""
+    """``drake-manip list``: every figure, as text or a Markdown table (no figure is imported)."""
     from .. import figures
 
-    figs = figures.all_figures()
+    figs = figures.catalogue()
     if args.format == "markdown":
         sys.stdout.write(figures_markdown(figs))
         return EXIT_OK
@@ -46,25 +46,29 @@ def cmd_list(args) -> int:
     for f in figs:
         print(f"{f.name:<{width}}  Fig {f.number}: {f.title}")
         eqs = ", ".join(f"({e})" for e in f.equations) or "none"
-        opts = " ".join(f"--{o}" for o in f.options) or "none"
+        opts = " ".join(figures.OPTIONS[o].flag for o in f.options) or "none"
         print(f"{'':<{width}}  section {f.section}; equations {eqs}; options {opts}; "
-              f"default duration {f.default_duration:g} s")
+              f"default duration {f.default_duration:g} s (at least {f.min_duration:g} s)")
     return EXIT_OK
 
 
 def cmd_run(args) -> int:
-    """``drake-manip run FIG``: simulates one figure, writes its files, prints its table."""
-    from ..figures.runner import run_figure
+    """``drake-manip run FIG``: simulates one figure, writes its files, prints its table.
+
+    Every check (the figure, its options and their ranges, the duration, the output folder)
+    comes before anything runs or is created.
+    """
+    from ..figures.runner import run_figure, write_figure
 
     figure = find_figure(args.figure)
-    out = writable_dir(args.out)
-    output = run_figure(figure, out, duration=args.duration, **figure_options(args))
+    options = figure.given_options(figure_options(args))
+    duration = figure.check_duration(args.duration)
+    out = writable_dir(args.out, create=False)
+    with wall_time_limit(args.max_wall_time):
+        output = run_figure(figure, None, duration=duration, **options)
     folder = out / figure.name
-    written = [Path(p).name for p in output.files.values()]
-    if args.csv:
-        for name, result in output.run.results.items():
-            result.save_csv(folder / "csv" / name)
-            written.append(f"csv/{name}/")
+    files = write_figure(figure, output.run, folder, analysis=args.analysis, csv=args.csv)
+    written = [f"csv/{k[4:]}/" if k.startswith("csv:") else Path(p).name for k, p in files.items()]
     print(heading(figure))
     for c in output.run.comparisons:
         print("  " + comparison_line(c))
@@ -154,7 +158,8 @@ def cmd_demo(args) -> int:
     for i, figure in enumerate(figs):
         progress.show(i, f"running {figure.name}")
         try:
-            output = run_figure(figure, out)
+            with wall_time_limit(args.max_wall_time):
+                output = run_figure(figure, out)
         except Exception as err:  # one figure's failure is reported, the others still run
             failed.append(figure.name)
             rows.append((figure.name, f"failed: {type(err).__name__}: {one_line(err)}",

@@ -7,10 +7,20 @@ import argparse
 
 from .common import PROG, Parser, add_figure_options, depth_option, positive_option, show_option
 
-__all__ = ['build_parser']
+__all__ = ['DEFAULT_MAX_WALL_TIME', 'build_parser']
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of every ``drake-manip`` command."""
+DEFAULT_MAX_WALL_TIME = 600.0
+"""Seconds of wall-clock time a figure's run may take unless ``--max-wall-time`` says otherwise."""
+
+
+def build_parser(entry=None) -> argparse.ArgumentParser:
+    """The argument parser of every ``drake-manip`` command.
+
+    Args:
+        entry: The figure named on the command line (a
+            :class:`~drake_manip.figures.FigureEntry`), or None: ``run``, ``diagram`` and
+            ``analyze`` then offer that figure's own options and duration range.
+    """
     from .._version import __version__
 
     parser = Parser(prog=PROG, description="Khatib's Manipulator Control (CS223A chapter 7) "
@@ -26,13 +36,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="simulate one figure, write its files, compare with the chapter")
     p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
-    p.add_argument("--duration", type=positive_option("s"), metavar="S",
-                   help="simulated time [s] (default: the figure's own)")
+    duration = ("simulated time [s] (default: the figure's own)" if entry is None else
+                f"simulated time [s], {entry.min_duration:g} to {entry.max_duration:g} "
+                f"(default {entry.default_duration:g})")
+    p.add_argument("--duration", type=positive_option("s"), metavar="S", help=duration)
     p.add_argument("--out", default="out", metavar="DIR",
                    help="output folder; the figure writes DIR/FIG/ (default: out)")
     p.add_argument("--csv", action="store_true",
                    help="also write every logged signal as CSV in DIR/FIG/csv/<run>/")
-    add_figure_options(p)
+    p.add_argument("--analysis", action="store_true",
+                   help="also write the loop analysis: analysis.json, bode.png, poles.png "
+                   "(as 'analyze' does)")
+    p.add_argument("--max-wall-time", type=positive_option("s"), default=DEFAULT_MAX_WALL_TIME,
+                   metavar="SECONDS", help="stop a run that takes longer than this [s] of "
+                   f"wall-clock time (default {DEFAULT_MAX_WALL_TIME:g})")
+    add_figure_options(p, entry)
 
     p = sub.add_parser("diagram", help="the figure's control structure alone, as a picture")
     p.add_argument("figure", metavar="FIG", help="figure name, e.g. fig7_09 (see 'list')")
@@ -46,7 +64,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="'control': the control structure (default); 'drake': Drake's own picture")
     p.add_argument("--out", metavar="PATH",
                    help="output file, '-' for stdout (default: FIG.<format> here)")
-    add_figure_options(p)
+    add_figure_options(p, entry)
 
     p = sub.add_parser("analyze", help="the figure's loop linearized: poles against the design, "
                        "margins, bode.png and poles.png")
@@ -57,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="plain text (default) or a JSON object")
     p.add_argument("--out", default=".", metavar="DIR",
                    help="folder for bode.png, poles.png, analysis.json (default: here)")
-    add_figure_options(p)
+    add_figure_options(p, entry)
 
     p = sub.add_parser("demo", help="run every figure, print the summary table, write the gallery")
     p.add_argument("figures", nargs="*", metavar="FIG", help="figures to run (default: all)")
@@ -65,6 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output folder; also gets index.html (default: out)")
     p.add_argument("--no-studies", dest="studies", action="store_false",
                    help="skip the studies page (run when no FIG is named)")
+    p.add_argument("--max-wall-time", type=positive_option("s"), default=DEFAULT_MAX_WALL_TIME,
+                   metavar="SECONDS", help="stop a figure's run that takes longer than this [s] "
+                   f"of wall-clock time (default {DEFAULT_MAX_WALL_TIME:g})")
 
     p = sub.add_parser("sweep", help="a parameter sweep or Monte Carlo study of a scenario")
     p.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'scenarios')")

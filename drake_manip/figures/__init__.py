@@ -15,11 +15,52 @@ import importlib
 import pkgutil
 import re
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Callable
 
-__all__ = ["Comparison", "Figure", "FigureRun", "all_figures", "get_figure", "register"]
+__all__ = ["Comparison", "Figure", "FigureEntry", "FigureRun", "MAX_DURATION", "OPTIONS",
+           "Option", "all_figures", "catalogue", "entry_of", "get_figure", "register"]
 
-OPTION_NAMES = ("omega", "zeta", "period")
+
+@dataclass(frozen=True)
+class Option:
+    """A figure option of the command line (``--omega``, ``--mass-scale``, ...).
+
+    Args:
+        name: The keyword of ``Figure.run``, e.g. ``"mass_scale"``.
+        unit: Its unit, "" for a pure number.
+        low: The smallest value a figure accepts unless it states its own range.
+        high: The largest value a figure accepts unless it states its own range.
+        help: What it sets, with the chapter's equation.
+    """
+
+    name: str
+    unit: str
+    low: float
+    high: float
+    help: str
+
+    @property
+    def flag(self) -> str:
+        """The command-line flag, e.g. ``--mass-scale``."""
+        return "--" + self.name.replace("_", "-")
+
+
+OPTIONS = {o.name: o for o in (
+    Option("omega", "rad/s", 0.1, 100.0, "closed-loop natural frequency omega (7.27, 7.28)"),
+    Option("zeta", "", 0.0, 10.0, "closed-loop damping ratio zeta (7.28)"),
+    Option("period", "s", 1e-4, 0.5, "sampling period T of the controller, which holds its "
+           "command between samples (section 7.4.1; default: a continuous law)"),
+    Option("mass_scale", "", 0.1, 10.0, "model error: the controller's mass or mass matrix "
+           "estimate is mass_scale times the true one, M^ = s M (7.65)"),
+    Option("ki", "1/s^3", 0.0, 1e4, "integral gain k'_i of the unit-mass PID servo (7.43)"),
+)}
+"""Every figure option: a figure takes some of them (``Figure.options``)."""
+
+OPTION_NAMES = tuple(OPTIONS)
+
+MAX_DURATION = 100.0
+"""The longest simulated time [s] a figure runs unless it states its own ``max_duration``."""
 
 
 @dataclass(frozen=True)
@@ -97,8 +138,14 @@ class Figure:
         section: The chapter section, e.g. "7.3".
         equations: Equation numbers the figure reproduces.
         run: ``run(duration=None, **options) -> FigureRun``.
-        options: Which of ``omega``, ``zeta``, ``period`` ``run`` accepts.
+        options: Which of :data:`OPTIONS` (``omega``, ``zeta``, ``period``,
+            ``mass_scale``, ``ki``) ``run`` accepts.
         default_duration: Simulated time [s] when none is given.
+        min_duration: The shortest simulated time [s] for which its predictions
+            are meaningful; a shorter one is refused by :meth:`check_duration`.
+        max_duration: The longest simulated time [s] it accepts.
+        ranges: ``(option, low, high)`` triples narrowing :data:`OPTIONS`' ranges
+            to where the figure's predictions hold.
         diagram: ``diagram(**options) -> Diagram``, the figure's Diagram built
             without simulating it (optional: without it the picture comes from
             a short run).
@@ -117,29 +164,46 @@ class Figure:
     default_duration: float = 5.0
     diagram: Callable | None = None
     blocks: tuple = ()
+    min_duration: float = 0.01
+    max_duration: float = MAX_DURATION
+    ranges: tuple = ()
 
     def __post_init__(self):
         if not re.fullmatch(r"[a-z0-9_]+", self.name):
             raise ValueError(f"name must be lower-case letters, digits and '_', got {self.name!r}")
         if isinstance(self.blocks, str) or not all(isinstance(b, str) for b in self.blocks):
             raise TypeError(f"blocks must be a tuple of block names, got {self.blocks!r}")
-        unknown = set(self.options) - set(OPTION_NAMES)
-        if unknown:
-            raise ValueError(f"options must be among {OPTION_NAMES}, got {sorted(unknown)}")
+        _check_identity(self)
 
-    def given_options(self, options: dict) -> dict:
-        """The options that are set (not None), checked against those the figure takes.
+    def option_range(self, name: str) -> tuple:
+        """``(low, high)``: the values of option ``name`` the figure accepts.
+
+        Args:
+            name: One of :data:`OPTION_NAMES`.
+        """
+        return _option_range(self, name)
+
+    def check_duration(self, duration) -> float:
+        """``duration`` [s] (the default when None), refused outside [min_duration, max_duration].
+
+        Args:
+            duration: Simulated time [s], or None for ``default_duration``.
 
         Raises:
-            ValueError: An option the figure does not take.
+            ValueError: A duration the figure's predictions cannot use, or beyond its maximum.
         """
-        given = {k: v for k, v in options.items() if v is not None}
-        unknown = set(given) - set(self.options)
-        if unknown:
-            takes = ", ".join(self.options) or "no options"
-            raise ValueError(
-                f"figure {self.name} does not take {', '.join(sorted(unknown))} (it takes {takes})")
-        return given
+        return _check_duration(self, duration)
+
+    def given_options(self, options: dict) -> dict:
+        """The options that are set (not None), checked against those the figure takes and their ranges.
+
+        Args:
+            options: Option name -> value or None.
+
+        Raises:
+            ValueError: An option the figure does not take, or a value outside its range.
+        """
+        return _given_options(self, options)
 
     @property
     def sort_key(self):
@@ -154,6 +218,89 @@ class Figure:
             return tuple(int(x) for x in re.findall(r"\d+", text))
 
         return (numbers(self.section), numbers(self.number), self.name)
+
+
+@dataclass(frozen=True)
+class FigureEntry:
+    """A figure's identity and options as its module states them, read without importing it.
+
+    Args:
+        name, number, title, section, equations, options, default_duration, min_duration,
+            max_duration, ranges: As in :class:`Figure`.
+        module: The figure module that registers it (``"pd_goal"``).
+    """
+
+    name: str
+    number: str
+    title: str
+    section: str
+    equations: tuple
+    options: tuple = ()
+    default_duration: float = 5.0
+    min_duration: float = 0.01
+    max_duration: float = MAX_DURATION
+    ranges: tuple = ()
+    module: str = ""
+
+    sort_key = Figure.sort_key
+    option_range = Figure.option_range
+    check_duration = Figure.check_duration
+    given_options = Figure.given_options
+
+
+def _check_identity(figure):
+    unknown = set(figure.options) - set(OPTION_NAMES)
+    if unknown:
+        raise ValueError(f"options must be among {OPTION_NAMES}, got {sorted(unknown)}")
+    if not 0 < figure.min_duration <= figure.default_duration <= figure.max_duration:
+        raise ValueError(f"figure {figure.name}: 0 < min_duration <= default_duration <= "
+                         f"max_duration must hold, got {figure.min_duration!r}, "
+                         f"{figure.default_duration!r}, {figure.max_duration!r}")
+    for item in figure.ranges:
+        if len(item) != 3 or item[0] not in figure.options or not item[1] <= item[2]:
+            raise ValueError(f"figure {figure.name}: ranges must be (option, low, high) with low "
+                             f"<= high for options it takes, got {item!r}")
+
+
+def _option_range(figure, name: str) -> tuple:
+    if name not in OPTIONS:
+        raise ValueError(f"option must be one of {OPTION_NAMES}, got {name!r}")
+    for option, low, high in figure.ranges:
+        if option == name:
+            return float(low), float(high)
+    return OPTIONS[name].low, OPTIONS[name].high
+
+
+def _check_duration(figure, duration) -> float:
+    if duration is None:
+        return float(figure.default_duration)
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or duration != duration:
+        raise ValueError(f"figure {figure.name}: duration must be a number of seconds, got "
+                         f"{duration!r}")
+    if duration < figure.min_duration:
+        raise ValueError(f"figure {figure.name}: duration {duration:g} s is too short for its "
+                         f"predictions (at least {figure.min_duration:g} s, up to "
+                         f"{figure.max_duration:g} s)")
+    if duration > figure.max_duration:
+        raise ValueError(f"figure {figure.name}: duration {duration:g} s is beyond its maximum "
+                         f"{figure.max_duration:g} s (at least {figure.min_duration:g} s)")
+    return float(duration)
+
+
+def _given_options(figure, options: dict) -> dict:
+    given = {k: v for k, v in options.items() if v is not None}
+    unknown = set(given) - set(figure.options)
+    if unknown:
+        takes = ", ".join(figure.options) or "no options"
+        raise ValueError(
+            f"figure {figure.name} does not take {', '.join(sorted(unknown))} (it takes {takes})")
+    for name, value in given.items():
+        low, high = _option_range(figure, name)
+        if not (isinstance(value, (int, float)) and low <= value <= high):
+            unit = f" {OPTIONS[name].unit}" if OPTIONS[name].unit else ""
+            raise ValueError(f"figure {figure.name} takes {name} in [{low:g}, {high:g}]{unit}, "
+                             f"got {value!r}")
+    return given
 
 
 _REGISTRY: dict[str, Figure] = {}
@@ -180,7 +327,6 @@ def _load_all():
 def _module_registering(name: str) -> str | None:
     """The figure module whose source registers a ``Figure(name=<name>, ...)``, read without importing it."""
     import ast
-    from pathlib import Path
 
     for module in _figure_modules():
         source = Path(__path__[0], f"{module}.py")
@@ -198,6 +344,40 @@ def all_figures() -> list[Figure]:
     """Every registered figure, in chapter order."""
     _load_all()
     return sorted(_REGISTRY.values(), key=lambda f: f.sort_key)
+
+
+def catalogue() -> list[FigureEntry]:
+    """Every figure's :class:`FigureEntry`, in chapter order, read from the figure modules' source.
+
+    No figure module is imported (so no Drake): the ``Figure(...)`` calls of each module are
+    read with :mod:`ast`; a module whose call is not literal is imported and its registered
+    figures read.  Figures registered from elsewhere (``register``) are included.
+    """
+    from ._catalogue import read_entries
+
+    entries = {}
+    for module in _figure_modules():
+        found = read_entries(Path(__path__[0], f"{module}.py"), module)
+        if found is None:  # not literal: the module itself says
+            importlib.import_module(f"{__name__}.{module}")
+            found = [entry_of(f) for f in _REGISTRY.values()
+                     if f.run.__module__ == f"{__name__}.{module}"]
+        entries.update((e.name, e) for e in found)
+    for figure in _REGISTRY.values():
+        entries.setdefault(figure.name, entry_of(figure))
+    return sorted(entries.values(), key=lambda e: e.sort_key)
+
+
+def entry_of(figure: Figure) -> FigureEntry:
+    """The :class:`FigureEntry` of a registered figure.
+
+    Args:
+        figure: The :class:`Figure`.
+    """
+    return FigureEntry(figure.name, figure.number, figure.title, figure.section,
+                       tuple(figure.equations), tuple(figure.options), figure.default_duration,
+                       figure.min_duration, figure.max_duration, tuple(figure.ranges),
+                       getattr(figure.run, "__module__", "").rsplit(".", 1)[-1])
 
 
 def get_figure(name: str) -> Figure:

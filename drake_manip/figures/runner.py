@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import json
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,7 +22,6 @@ from pathlib import Path
 import numpy as np
 
 from ..output.control_picture import control_diagram
-from ..output.loop_report import ANALYSIS_FILE, write_loop_report
 from . import Figure, FigureRun
 
 __all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "write_figure"]
@@ -60,51 +60,99 @@ def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> Fig
     return FigureOutput(figure, run, files, seconds)
 
 
-def write_figure(figure: Figure, run: FigureRun, folder: Path) -> dict:
-    """Writes the files of one figure run into ``folder``; returns them by kind."""
+def write_figure(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool = True,
+                 csv: bool = False) -> dict:
+    """Writes the files of one figure run into ``folder``; returns them by kind.
+
+    The files are written into a temporary folder beside ``folder``, each through
+    :func:`~drake_manip._files.atomic_path`, ``summary.json`` last; the finished folder then
+    replaces ``folder`` by a rename.  An interrupted write leaves ``folder`` as it was: never
+    some files without their summary.
+
+    Args:
+        figure: The :class:`~drake_manip.figures.Figure` that ran.
+        run: Its :class:`~drake_manip.figures.FigureRun`.
+        folder: The figure's folder, e.g. ``out/fig7_09``.
+        analysis: Also write the loop analysis (``analysis.json``, ``bode.png``, ``poles.png``)
+            of a loop Drake can linearize.
+        csv: Also write every logged signal as CSV in ``csv/<run>/``.
+    """
+    import shutil
+    import tempfile
+
+    folder = Path(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".partial", dir=folder.parent))
+    try:
+        names = _write_files(figure, run, work, analysis=analysis, csv=csv)
+        if folder.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".old",
+                                        dir=folder.parent))
+            os.replace(folder, old / folder.name)
+            os.replace(work, folder)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(work, folder)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    return {kind: folder / name for kind, name in names.items()}
+
+
+def _write_files(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool, csv: bool) -> dict:
+    """Writes the run's files into the existing ``folder``, the summary last; their names by kind."""
     # A bare matplotlib Figure draws with the Agg canvas without touching
     # pyplot's global backend, so a notebook's inline plots keep working.
     from matplotlib.figure import Figure as PlotFigure
 
-    folder.mkdir(parents=True, exist_ok=True)
+    from .._files import atomic_path, atomic_write_bytes, atomic_write_text
+
     files = {}
     picture = control_diagram(run.diagram, depth=DIAGRAM_DEPTH)
-    files["dot"] = folder / "diagram.dot"
-    files["dot"].write_text(picture.string())
-    files["svg"] = folder / "diagram.svg"
-    files["svg"].write_bytes(picture.draw(format="svg", prog="dot"))
+    files["dot"] = atomic_write_text(folder / "diagram.dot", picture.string())
+    files["svg"] = atomic_write_bytes(folder / "diagram.svg", picture.draw(format="svg", prog="dot"))
 
     fig = PlotFigure(figsize=(8, 5))
     run.plot(fig)
     fig.suptitle(f"Fig {figure.number}: {figure.title}", fontsize=11)
     fig.tight_layout()
     files["plot"] = folder / "response.png"
-    fig.savefig(files["plot"], dpi=110)
+    with atomic_path(files["plot"]) as tmp:
+        fig.savefig(tmp, dpi=110)
 
     for name, result in run.results.items():
-        files[f"log:{name}"] = result.save_npz(folder / f"{name}.npz")
+        files[f"log:{name}"] = folder / f"{name}.npz"
+        with atomic_path(files[f"log:{name}"]) as tmp:
+            result.save_npz(tmp)
+        if csv:
+            result.save_csv(folder / "csv" / name)
+            files[f"csv:{name}"] = folder / "csv" / name
 
-    try:  # the loop analysis: analysis.json, bode.png, poles.png (a loop Drake cannot linearize has none)
-        write_loop_report(run.diagram, folder)
-        files.update(analysis=folder / ANALYSIS_FILE, bode=folder / "bode.png", poles=folder / "poles.png")
-    except (ValueError, RuntimeError):
-        pass
+    if analysis:  # the loop analysis: analysis.json, bode.png, poles.png
+        from ..output.loop_report import ANALYSIS_FILE, write_loop_report
+
+        try:  # a loop Drake cannot linearize has none
+            write_loop_report(run.diagram, folder)
+            files.update(analysis=folder / ANALYSIS_FILE, bode=folder / "bode.png",
+                         poles=folder / "poles.png")
+        except (ValueError, RuntimeError):
+            pass
 
     for name, content in run.attachments.items():
         path = folder / name
         if isinstance(content, bytes):
-            path.write_bytes(content)
+            atomic_write_bytes(path, content)
         else:
-            path.write_text(content, encoding="utf-8")
+            atomic_write_text(path, content)
         files[f"attachment:{name}"] = path
 
     summary = dict(name=figure.name, number=figure.number, title=figure.title,
                    section=figure.section, equations=list(figure.equations),
                    comparisons=[c.as_dict() for c in run.comparisons], notes=run.notes,
                    files={k: p.name for k, p in files.items()})
-    files["summary"] = folder / "summary.json"
-    files["summary"].write_text(json.dumps(summary, indent=2, default=_json_value))
-    return files
+    files["summary"] = atomic_write_text(folder / "summary.json",
+                                         json.dumps(summary, indent=2, default=_json_value))
+    return {kind: path.relative_to(folder) for kind, path in files.items()}
 
 
 def _json_value(value):
