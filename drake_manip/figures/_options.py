@@ -12,8 +12,8 @@ import numpy as np
 
 from .._checks import check_nonnegative, check_positive
 
-__all__ = ["PRECISE", "design_options", "duration_or_default", "integrate_rk4", "omega_option",
-           "zeta_option"]
+__all__ = ["PRECISE", "design_options", "duration_or_default", "held_command_motion", "integrate_rk4",
+           "omega_option", "zeta_option"]
 
 PRECISE = dict(integrator="runge_kutta5", accuracy=1e-10)
 """Keyword arguments of :meth:`ControlLoop.simulate` for the figures' runs."""
@@ -76,3 +76,46 @@ def integrate_rk4(rate, x0, t_end: float, step: float, *, breaks=()):
             times.append(a + (i + 1) * h)
             states.append(x)
     return np.asarray(times), np.asarray(states)
+
+
+def held_command_motion(t, *, command, period: float, x0: float = 0.0, v0: float = 0.0,
+                        gain: float = 1.0, steps=()):
+    """Exact motion of x'' = gain u_k + a(t) under a command held between samples.
+
+    The command u_k = ``command(x_k, v_k)`` is computed from the state at the sample
+    t_k = k T and held over [t_k, t_{k+1}) (a sampled servo with a zero-order hold);
+    a(t) is the sum of the steps ``(t_s, a_s)`` that have begun (a constant disturbance
+    f_dist / m from t_s).  The acceleration is constant between consecutive sample and
+    step times, so the motion is a parabola there: the solution is exact.
+
+    Args:
+        t: Times [s] at which to evaluate x (from 0).
+        command: ``(x_k, v_k) -> u_k``, the sampled law.
+        period: T [s].
+        x0, v0: The state at t = 0.
+        gain: The factor of the command (m^ / m for a model-based portion with a mass error).
+        steps: ``(t_s, a_s)`` pairs of the acceleration steps.
+
+    Returns:
+        x at ``t``.
+    """
+    t = np.asarray(t, dtype=float)
+    t_end = float(t.max())
+    n = int(np.floor(t_end / period + 1e-9)) + 1
+    samples = np.arange(n + 1) * period
+    marks = np.unique(np.concatenate([samples, [s for s, _ in steps if 0.0 < s < t_end]]))
+    marks = marks[np.concatenate([[True], np.diff(marks) > 1e-12])]
+    starts, xs, vs, accs = [], [], [], []
+    x, v, u = float(x0), float(v0), 0.0
+    for a, b in zip(marks[:-1], marks[1:]):
+        k = int(np.floor(a / period + 1e-9))
+        if abs(a - k * period) <= 1e-12:
+            u = float(command(x, v))
+        acc = gain * u + sum(a_s for t_s, a_s in steps if t_s <= a + 1e-12)
+        starts.append(a), xs.append(x), vs.append(v), accs.append(acc)
+        h = b - a
+        x, v = x + v * h + 0.5 * acc * h * h, v + acc * h
+    starts, xs, vs, accs = map(np.asarray, (starts, xs, vs, accs))
+    i = np.clip(np.searchsorted(starts, t + 1e-12, side="right") - 1, 0, len(starts) - 1)
+    s = t - starts[i]
+    return xs[i] + vs[i] * s + 0.5 * accs[i] * s * s

@@ -260,6 +260,6 @@ def diagram(omega=None):
 FIGURE = register(Figure(
     name="fig7_20", number="7.20", title="Two arms moving one object in its operational space",
     section="7.7", equations=("7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
-    run=run, options=("omega",), default_duration=1.5, diagram=diagram,
+    run=run, options=("omega",), default_duration=1.5, min_duration=1.5, diagram=diagram,
     blocks=("x_d (object pose)", "object servo F' (7.85), F_+ = Lambda_+ F' + mu_+ + p_+, shares",
             "two arms and the bar (weld + weld constraint)", "left grasp force (weld reaction)")))

@@ -8,7 +8,14 @@ plant's applied force, kept apart from the actuation).
 Fig 7.13 (``fig7_13``): the goal servo with the model-based portion.  The
 error obeys e'' + k'_v e' + k'_p e = f_dist / m (7.39) and comes to rest at
 e = f_dist / (m k'_p) = f_dist / k_p (7.40, 7.41); doubling omega (k'_p four
-times larger) divides it by four.
+times larger) divides it by four.  With a mass estimate m^ = s m (``mass_scale``)
+the loop is e'' + s k'_v e' + s k'_p e = f_dist / m and the rest error
+f_dist / (m^ k'_p), still f_dist / k_p with the physical k_p = m^ k'_p.  With the
+servo sampled every T (``period``) the command is held between samples; the
+motion is then the exact parabolas of :func:`~drake_manip.figures._options.held_command_motion`
+and the rest error is the same, the equilibrium of the held law being that of (7.40).
+
+Fig 7.14's PID integral gain k'_i can be given (``ki``): (7.44, 7.45) with that k'_i.
 
 Fig 7.14 (``fig7_14``): the 1-DOF prismatic arm at rest at its goal when the
 disturbance steps in.  Under PD (7.42) it comes to rest at x = x_d + f_dist / k_p;
@@ -33,6 +40,7 @@ import numpy as np
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
+from .._checks import check_period, check_positive
 from ..robots.disturbance import Step
 from ..robots.friction import FrictionModel
 from ..design import (analyze_second_order, disturbance_steady_state_error, pid_characteristic_roots,
@@ -40,7 +48,7 @@ from ..design import (analyze_second_order, disturbance_steady_state_error, pid_
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, design_options, duration_or_default, integrate_rk4
+from ._options import PRECISE, design_options, duration_or_default, held_command_motion, integrate_rk4
 
 __all__ = ["FIGURE_7_13", "FIGURE_7_14", "build_pd", "build_pid", "build_saturated_pid", "build_servo",
            "diagram_fig7_13", "diagram_fig7_14", "pid_gains", "recovery_time", "run_fig7_13",
@@ -59,11 +67,21 @@ def pid_gains(omega: float, zeta: float):
     return (2 * zeta + 1) * omega**2, (2 * zeta + 1) * omega, omega**3
 
 
-def build_servo(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST):
-    """Fig 7.13: goal servo, model-based portion, mass with friction and a disturbance step."""
+def build_servo(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST,
+                mass_scale: float = 1.0, period: float | None = None):
+    """Fig 7.13: goal servo, model-based portion, mass with friction and a disturbance step.
+
+    Args:
+        omega, zeta: The servo's design (7.27, 7.28).
+        step_time: When the disturbance steps in [s].
+        f_dist: The disturbance [N].
+        mass_scale: s of the mass estimate m^ = s m.
+        period: The servo's sampling period T [s] (None: continuous).
+    """
     return build_one_dof_loop(
         name=f"Fig 7.13 disturbance rejection (omega = {omega:g})", controller="servo",
         plant_params=dict(mass=MASS, damping=DAMPING), omega=omega, zeta=zeta,
+        mass_estimate=mass_scale * MASS, sampling_period=period,
         friction_estimate=FrictionModel(viscous=DAMPING), desired=GOAL,
         disturbance=(Step(step_time, f_dist),))
 
@@ -75,16 +93,23 @@ def build_pd(omega: float, zeta: float, step_time: float, *, f_dist: float = F_D
         omega=omega, zeta=zeta, desired=GOAL, disturbance=(Step(step_time, f_dist),))
 
 
-def build_pid(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST):
-    """Fig 7.14 under PID: the servo (7.43) with :func:`pid_gains` and the model-based portion."""
-    kp1, kv1, ki1 = pid_gains(omega, zeta)
+def build_pid(omega: float, zeta: float, step_time: float, *, f_dist: float = F_DIST, ki=None):
+    """Fig 7.14 under PID: the servo (7.43) with :func:`pid_gains` and the model-based portion.
+
+    Args:
+        omega, zeta: The design of :func:`pid_gains`.
+        step_time: When the disturbance steps in [s].
+        f_dist: The disturbance [N].
+        ki: k'_i instead of the design's omega^3.
+    """
+    kp1, kv1, ki1 = _pid_gains(omega, zeta, ki)
     return build_one_dof_loop(
         name="Fig 7.14 prismatic arm, PID", controller="servo", plant_params=dict(mass=MASS),
         kp=kp1, kv=kv1, ki=ki1, desired=GOAL, disturbance=(Step(step_time, f_dist),))
 
 
 def build_saturated_pid(omega: float, zeta: float, anti_windup: str, *, f_dist: float = F_DIST,
-                        effort_limit: float = SATURATION_LIMIT):
+                        effort_limit: float = SATURATION_LIMIT, ki=None):
     """Fig 7.14's saturated start: the PID of :func:`build_pid` with an actuator limited to f_max.
 
     The disturbance acts from t = 0.  ``anti_windup="clamp"`` bounds the
@@ -96,8 +121,9 @@ def build_saturated_pid(omega: float, zeta: float, anti_windup: str, *, f_dist: 
         anti_windup: ``"clamp"`` or ``"conditional"``.
         f_dist: The disturbance [N].
         effort_limit: f_max [N].
+        ki: k'_i instead of the design's omega^3.
     """
-    kp1, kv1, ki1 = pid_gains(omega, zeta)
+    kp1, kv1, ki1 = _pid_gains(omega, zeta, ki)
     limit = effort_limit / (MASS * ki1) if anti_windup == "clamp" else None
     return build_one_dof_loop(
         name=f"Fig 7.14 saturated start, PID, anti-windup {anti_windup}", controller="servo",
@@ -125,6 +151,18 @@ def recovery_time(t, e, band: float) -> float:
 _design = design_options(8.0, 1.0)  # omega [rad/s], zeta
 
 
+def _pid_gains(omega: float, zeta: float, ki=None):
+    """:func:`pid_gains`, with k'_i replaced by the ``ki`` option when given."""
+    kp1, kv1, ki1 = pid_gains(omega, zeta)
+    return kp1, kv1, ki1 if ki is None else check_positive("ki", ki)
+
+
+def _servo_options(period, mass_scale):
+    """Fig 7.13's ``period`` (None: continuous) and ``mass_scale`` (default 1), checked."""
+    period = None if period is None else check_period("period", period, owner="fig7_13")
+    return period, 1.0 if mass_scale is None else check_positive("mass_scale", mass_scale)
+
+
 def _step_time_7_13(duration: float) -> float:
     """When the disturbance steps in, Fig 7.13: min(1 s, duration / 3)."""
     return min(1.0, duration / 3)
@@ -135,23 +173,25 @@ def _step_time_7_14(duration: float) -> float:
     return min(0.5, duration / 4)
 
 
-def diagram_fig7_13(omega=None, zeta=None):
+def diagram_fig7_13(omega=None, zeta=None, period=None, mass_scale=None):
     """The Diagram of the loop designed for omega, its step at the default duration's time, not
     simulated.
 
-    ``omega``, ``zeta`` as in :func:`run_fig7_13`.
+    ``omega``, ``zeta``, ``period``, ``mass_scale`` as in :func:`run_fig7_13`.
     """
     omega, zeta = _design(omega, zeta)
-    return build_servo(omega, zeta, _step_time_7_13(FIGURE_7_13.default_duration)).diagram
+    period, scale = _servo_options(period, mass_scale)
+    return build_servo(omega, zeta, _step_time_7_13(FIGURE_7_13.default_duration),
+                       mass_scale=scale, period=period).diagram
 
 
-def diagram_fig7_14(omega=None, zeta=None):
+def diagram_fig7_14(omega=None, zeta=None, ki=None):
     """The Diagram of the PID loop, its step at the default duration's time, not simulated.
 
-    ``omega``, ``zeta`` as in :func:`run_fig7_14`.
+    ``omega``, ``zeta``, ``ki`` as in :func:`run_fig7_14`.
     """
     omega, zeta = _design(omega, zeta)
-    return build_pid(omega, zeta, _step_time_7_14(FIGURE_7_14.default_duration)).diagram
+    return build_pid(omega, zeta, _step_time_7_14(FIGURE_7_14.default_duration), ki=ki).diagram
 
 
 def _step_response(analysis, t, t0, rest):
@@ -159,40 +199,53 @@ def _step_response(analysis, t, t0, rest):
     return np.where(t >= t0, analysis.response(np.maximum(t - t0, 0.0), 0.0, 0.0, x_eq=rest), 0.0)
 
 
-def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
+def run_fig7_13(duration=None, omega=None, zeta=None, period=None, mass_scale=None) -> FigureRun:
     """Goal move, then a disturbance step; omega and 2 omega; the rest error against (7.41).
 
     Args:
         duration: Simulated time [s] (default 4 s; the step comes at min(1 s, duration / 3)).
         omega: Designed closed-loop frequency [rad/s] of the first run (default 8).
         zeta: Designed damping ratio (default 1).
+        period: The servo's sampling period T [s] (default: continuous).
+        mass_scale: s of the mass estimate m^ = s m (default 1, a perfect estimate).
 
     Raises:
-        ValueError: A non-positive duration or omega, a negative zeta.
+        ValueError: A non-positive duration, omega or mass_scale, a negative zeta, a period
+            below the simulation's resolution.
     """
     duration = duration_or_default(duration, FIGURE_7_13.default_duration)
     omega, zeta = _design(omega, zeta)
+    period, scale = _servo_options(period, mass_scale)
     step_time = _step_time_7_13(duration)
     results, errors, predicted, rest = {}, {}, {}, {}
     comparisons = []
     loop = None
     for key, w in (("omega", omega), ("two_omega", 2 * omega)):
-        lp = build_servo(w, zeta, step_time)
+        lp = build_servo(w, zeta, step_time, mass_scale=scale, period=period)
         loop = loop or lp
         kp1, kv1 = unit_mass_gains(w, zeta)
         res = lp.simulate(duration, positions=[0.0], velocities=[0.0], **PRECISE)
         s = res["state"]
         e = s["x"] - GOAL
-        unit = analyze_second_order(1.0, kv1, kp1)
-        rest[key] = disturbance_steady_state_error(F_DIST, mass=MASS, kp_prime=kp1)  # (7.41)
-        # (7.39): the goal response plus the response to f_dist / m from the step on.
-        predicted[key] = unit.response(s.time, -GOAL, 0.0) + _step_response(unit, s.time, step_time,
-                                                                             rest[key])
+        # (7.41) with the physical k_p = m^ k'_p.
+        rest[key] = disturbance_steady_state_error(F_DIST, mass=scale * MASS, kp_prime=kp1)
+        if period is None:
+            # (7.39), e'' + s k'_v e' + s k'_p e = f_dist / m: the goal response plus the
+            # response to f_dist / m from the step on.
+            unit = analyze_second_order(1.0, scale * kv1, scale * kp1)
+            predicted[key] = unit.response(s.time, -GOAL, 0.0) + _step_response(
+                unit, s.time, step_time, rest[key])
+            shape = "closed form of (7.39)"
+        else:
+            x = held_command_motion(s.time, command=lambda x, v: -kp1 * (x - GOAL) - kv1 * v,
+                                    period=period, gain=scale, steps=((step_time, F_DIST / MASS),))
+            predicted[key] = x - GOAL
+            shape = f"exact motion under the command held every T = {period:g} s"
         results[key], errors[key] = res, (s.time, e)
         comparisons += [
             Comparison(f"steady-state error f_dist / k_p, omega = {w:g} rad/s [m]", rest[key],
                        float(e[-1]), 1e-6, "=", "7.41"),
-            Comparison(f"max |e - closed form of (7.39)|, omega = {w:g} rad/s [m]", 0.0,
+            Comparison(f"max |e - {shape}|, omega = {w:g} rad/s [m]", 0.0,
                        float(np.max(np.abs(e - predicted[key]))), 1e-6, "=", "7.39"),
         ]
     comparisons.append(Comparison("ratio of the rest errors, omega / 2 omega", 4.0,
@@ -204,7 +257,8 @@ def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
         for key, w in (("omega", omega), ("two_omega", 2 * omega)):
             t, e = errors[key]
             plot_simulated(ax, t, e, f"e = x - x_d, omega = {w:g} rad/s")
-            plot_prediction(ax, t, predicted[key], "closed form (7.39)" if key == "omega" else None)
+            plot_prediction(ax, t, predicted[key], ("closed form (7.39)" if period is None else
+                                                    "held command, exact") if key == "omega" else None)
             ax.axhline(rest[key], color="gray", linestyle=":", linewidth=1.0)
             ax.annotate(f"f_dist / k_p = {rest[key]:.4g} m (7.41)", (t[-1], rest[key]),
                         textcoords="offset points", xytext=(-150, 4), fontsize=7)
@@ -216,26 +270,28 @@ def run_fig7_13(duration=None, omega=None, zeta=None) -> FigureRun:
 
     return FigureRun(diagram=loop.diagram, results=results, comparisons=comparisons, plot=plot,
                      notes=dict(mass=MASS, damping=DAMPING, f_dist=F_DIST, goal=GOAL, omega=omega,
-                                zeta=zeta, step_time=step_time, **PRECISE))
+                                zeta=zeta, step_time=step_time, sampling_period=period,
+                                mass_scale=scale, **PRECISE))
 
 
-def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
+def run_fig7_14(duration=None, omega=None, zeta=None, ki=None) -> FigureRun:
     """The arm at its goal, a disturbance step; PD rests at x_d + f_dist / k_p, PID at x_d.
 
     Args:
         duration: Simulated time [s] (default 4 s; the step comes at min(0.5 s, duration / 4)).
         omega: Designed closed-loop frequency [rad/s] (default 8).
         zeta: Designed damping ratio (default 1).
+        ki: The PID's k'_i (default omega^3 of :func:`pid_gains`).
 
     Raises:
-        ValueError: A non-positive duration or omega, a negative zeta.
+        ValueError: A non-positive duration, omega or ki, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE_7_14.default_duration)
     omega, zeta = _design(omega, zeta)
     step_time = _step_time_7_14(duration)
-    pd, pid = build_pd(omega, zeta, step_time), build_pid(omega, zeta, step_time)
+    pd, pid = build_pd(omega, zeta, step_time), build_pid(omega, zeta, step_time, ki=ki)
     kp = pd.info["kp"]
-    kp1, kv1, ki1 = pid_gains(omega, zeta)
+    kp1, kv1, ki1 = _pid_gains(omega, zeta, ki)
     res_pd = pd.simulate(duration, positions=[GOAL], velocities=[0.0], **PRECISE)
     res_pid = pid.simulate(duration, positions=[GOAL], velocities=[0.0], **PRECISE)
     s_pd, s_pid = res_pd["state"], res_pid["state"]
@@ -273,7 +329,7 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
                    "7.45"),
     ]
 
-    res_saturated = {k: build_saturated_pid(omega, zeta, k).simulate(
+    res_saturated = {k: build_saturated_pid(omega, zeta, k, ki=ki).simulate(
         duration, positions=[0.0], velocities=[0.0], **PRECISE) for k in ("clamp", "conditional")}
     saturated = {k: v["state"] for k, v in res_saturated.items()}
     band = RECOVERY_BAND * GOAL
@@ -334,11 +390,18 @@ def run_fig7_14(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE_7_13 = register(Figure(
     name="fig7_13", number="7.13", title="Disturbance rejection: steady-state error f_dist / k_p",
     section="7.4", equations=("7.38", "7.39", "7.40", "7.41"),
-    run=run_fig7_13, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_13,
+    run=run_fig7_13, options=("omega", "zeta", "period", "mass_scale"), default_duration=4.0,
+    min_duration=3.0, diagram=diagram_fig7_13,
+    # The held law is stable up to 2 omega T = 1 (zeta = 1); the default 2 omega = 16 rad/s.
+    ranges=(("period", 1e-4, 0.05),),
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
 
 FIGURE_7_14 = register(Figure(
     name="fig7_14", number="7.14", title="1-DOF prismatic arm under a disturbance: PD, then PID",
     section="7.4.2", equations=("7.41", "7.42", "7.43", "7.44", "7.45"),
-    run=run_fig7_14, options=("omega", "zeta"), default_duration=4.0, diagram=diagram_fig7_14,
+    run=run_fig7_14, options=("omega", "zeta", "ki"), default_duration=4.0, min_duration=3.0,
+    diagram=diagram_fig7_14,
+    # At the default design the slowest root of (7.45) is then faster than -4 rad/s: the PID runs
+    # settle to 1e-6 m within min_duration (-2 rad/s at k'_i = 300, -2.3 at 2000).
+    ranges=(("ki", 450.0, 1000.0),),
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))

@@ -330,11 +330,11 @@ def _exact_limit_comparison(exact, omega_poles):
 FIGURE_SAMPLING = register(Figure(
     name="limit_sampling", number="7.4.1", title="Gain limit: a sampled servo, omega against omega_s / 5",
     section="7.4.1", equations=("7.22",), run=run_sampling, options=("zeta", "period"),
-    default_duration=2.0, diagram=diagram_sampling,
+    default_duration=2.0, min_duration=2.0, diagram=diagram_sampling,
     blocks=("goal x_d", "servo", "model-based portion", "plant")))
 
 FIGURE_DELAY = register(Figure(
     name="limit_delay", number="7.4.1", title="Gain limit: a time delay, omega against omega_delay / 3",
-    section="7.4.1", equations=("7.22",), run=run_delay, options=("zeta",), default_duration=4.0,
+    section="7.4.1", equations=("7.22",), run=run_delay, options=("zeta",), default_duration=4.0, min_duration=4.0,
     diagram=diagram_delay,
     blocks=("goal x_d", "servo", "model-based portion", "time delay", "plant")))

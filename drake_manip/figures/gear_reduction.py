@@ -203,6 +203,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_15", number="7.15", title="Gear reduction: gains with the reflected motor inertia",
     section="7.5", equations=("7.46", "7.47", "7.48", "7.49", "7.50", "7.51", "7.52"),
-    run=run, options=("omega", "zeta"), default_duration=5.0, diagram=diagram,
+    run=run, options=("omega", "zeta"), default_duration=5.0, min_duration=5.0, diagram=diagram,
     blocks=("goal x_d", "PD tau_L = -k_p e - k_v e'", "motor command tau_m = tau_L / eta",
             "gear reduction tau_L = eta tau_m", "carriage (I_L, eta^2 I_m in M)")))

@@ -300,6 +300,7 @@ FIGURE = register(Figure(
     name="fig7_28", number="7.28", title="Hybrid position/force control: pressing on a wall while sliding",
     section="7.7", equations=("7.83", "7.85", "7.40", "7.41"),
     run=run, options=("omega", "zeta"), default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
+    min_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
     diagram=diagram,
     blocks=("x_d(t): slide along the wall", "F_d",
             "motion servo F' = x''_d - k'_v e' - k'_p e (7.85)",

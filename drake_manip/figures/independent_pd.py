@@ -296,12 +296,12 @@ def run_7_18(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE_7_17 = register(Figure(
     name="fig7_17", number="7.17", title="Independent joint PD on multi-link arms",
     section="7.6", equations=("7.56", "7.57", "7.58", "7.59", "7.60", "7.61", "7.62"),
-    run=run_7_17, options=("omega", "zeta"), default_duration=8.0, diagram=diagram_7_17,
+    run=run_7_17, options=("omega", "zeta"), default_duration=8.0, min_duration=8.0, diagram=diagram_7_17,
     blocks=("goal q_d", "independent PD (7.59)", "plant")))
 
 FIGURE_7_18 = register(Figure(
     name="fig7_18", number="7.18", title="Coupling torques as disturbances on each joint's PD",
     section="7.6", equations=("7.53", "7.54", "7.55", "7.56", "7.57"),
-    run=run_7_18, options=("omega", "zeta"), default_duration=3.0, diagram=diagram_7_18,
+    run=run_7_18, options=("omega", "zeta"), default_duration=3.0, min_duration=3.0, diagram=diagram_7_18,
     blocks=("desired trajectory q_d(t)", "independent PD (7.59)", "plant",
             "coupling d = rest of the arm (Fig 7.18)")))

@@ -13,8 +13,8 @@ Compared with the chapter:
   own e'' + k'_v e' + k'_p e = 0 (7.68), in closed form;
 - the linearized closed loop (Drake's ``Linearize`` of the whole Diagram with
   the continuous plant) has the designed poles -zeta omega +- i omega sqrt(1 - zeta^2);
-- control model with every mass 20% high and no friction: the motion is the
-  solution of (7.65), q'' = M^-1 [M^ tau' + (v^ - v) + (g^ - g)] - M^-1 b q',
+- control model with every mass and inertia s times the true one (s = 1.2, the
+  ``mass_scale`` option) and no friction: the motion is the solution of (7.65), q'' = M^-1 [M^ tau' + (v^ - v) + (g^ - g)] - M^-1 b q',
   integrated independently (RK4 on the closed forms of 7.53);
 - Drake's C++ ``InverseDynamicsController`` with the same gains in the same
   loop gives the same motion;
@@ -31,6 +31,7 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
+from .._checks import check_positive
 from ..design import analyze_second_order, unit_mass_gains
 from ..loops.joint_loops import build_computed_torque_loop, build_independent_pd_loop
 from ..robots.models import make_plant
@@ -48,7 +49,7 @@ Q_START = np.array([-0.3, 0.6])
 Q_GOAL = np.array([0.9, -0.4])
 T_MOVE = 1.5
 E0 = np.array([0.1, -0.1])
-MASS_SCALE = 1.2
+MASS_SCALE = 1.2  # the control model's masses / the true ones (the default of mass_scale)
 
 
 def predict_7_65(trajectory, params, estimates, kp, kv, x0, duration, step=1e-3):
@@ -103,26 +104,45 @@ def _perfect_loop(kp, kv, trajectory):
                                       desired=trajectory, name="Fig 7.19 computed torque")
 
 
-def diagram(omega=None, zeta=None):
+def _mass_scale(mass_scale) -> float:
+    """The wrong model's mass scale: the option, checked, or :data:`MASS_SCALE`."""
+    return MASS_SCALE if mass_scale is None else check_positive("mass_scale", mass_scale)
+
+
+def diagram(omega=None, zeta=None, mass_scale=None):
     """The Diagram of computed torque with a perfect model, not simulated.
 
-    ``omega``, ``zeta`` as in :func:`run`.
+    ``omega``, ``zeta``, ``mass_scale`` as in :func:`run`.
     """
+    _mass_scale(mass_scale)
     return _perfect_loop(*_gains(*_design(omega, zeta)), _trajectory()).diagram
 
 
-def run(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Computed torque with a perfect and a wrong model, against (7.65-7.68) and Drake's controller."""
+def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
+    """Computed torque with a perfect and a wrong model, against (7.65-7.68) and Drake's controller.
+
+    Args:
+        duration: Simulated time [s] (default 3 s; the quintic ends at 1.5 s).
+        omega: Designed closed-loop frequency [rad/s] (default 6).
+        zeta: Designed damping ratio (default 0.7).
+        mass_scale: s, the wrong model's masses and inertias over the true ones (default 1.2):
+            its motion follows (7.65).
+
+    Raises:
+        ValueError: A non-positive duration, omega or mass_scale, a negative zeta.
+    """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)
+    scale = _mass_scale(mass_scale)
+    error = f"{100 * (scale - 1):+.0f}% mass error"
     kp, kv = _gains(omega, zeta)
     trajectory = _trajectory()
     plant_params = dict(damping=DAMPING)
     perfect = _perfect_loop(kp, kv, trajectory)
     wrong = build_computed_torque_loop(plant_params=plant_params, kp=kp, kv=kv,
-                                       mass_scale=MASS_SCALE, include_damping=False,
+                                       mass_scale=scale, include_damping=False,
                                        desired=trajectory,
-                                       name="Fig 7.19 computed torque, 20% mass error, no friction")
+                                       name=f"Fig 7.19 computed torque, {error}, no friction")
     drake_model, _ = make_plant("two_link_arm", **plant_params)
     drake = build_computed_torque_loop(
         plant_params=plant_params, control_model=drake_model, desired=trajectory,
@@ -168,11 +188,11 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         # A double pole (zeta = 1) is computed only to about sqrt(machine epsilon) relative.
         Comparison("perfect model: max |pole of Linearize - designed pole| [rad/s]", 0.0,
                    pole_error, 1e-9 if abs(zeta - 1.0) > 1e-3 else 1e-6 * omega, "=", "7.68"),
-        Comparison("20% mass error, no friction: max |x - (7.65) integrated| [rad, rad/s]", 0.0,
+        Comparison(f"{error}, no friction: max |x - (7.65) integrated| [rad, rad/s]", 0.0,
                    model_gap, 1e-6, "=", "7.65"),
         Comparison("Drake's InverseDynamicsController, same gains: max |x - ours| [rad, rad/s]",
                    0.0, drake_gap, 1e-6, "=", "7.64, 7.67"),
-        Comparison("peak tracking error [rad]: computed torque (20% error) < independent PD + g^",
+        Comparison(f"peak tracking error [rad]: computed torque ({error}) < independent PD + g^",
                    peak_pd, peak_ct, 0.0, "<", "7.64 vs 7.59"),
     ]
 
@@ -188,7 +208,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         tw, tp = sw.time, results["independent_pd"]["state"].time
         xd_pred = x_pred[:, :2] - results["model_error"]["desired"].at(t_pred)[:, :2]
         for i in range(2):
-            plot_simulated(ax, tw, ew[:, i], f"e{i + 1}, computed torque, masses +20%, no friction")
+            plot_simulated(ax, tw, ew[:, i], f"e{i + 1}, computed torque, {error}, no friction")
             plot_simulated(ax, tp, ep[:, i], f"e{i + 1}, independent PD + g^", alpha=0.7)
             plot_prediction(ax, t_pred, xd_pred[:, i], "(7.65) integrated" if i == 0 else None)
         finish_axes(ax, "joint error e = q - q_d [rad]", fontsize=6, title="model error vs no model")
@@ -196,7 +216,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     return FigureRun(
         diagram=perfect.diagram, results=results, comparisons=comparisons, plot=plot,
         notes=dict(omega=omega, zeta=zeta, kp_prime=kp, kv_prime=kv, q_start=Q_START,
-                   q_goal=Q_GOAL, t_move=T_MOVE, initial_error=E0, mass_scale=MASS_SCALE,
+                   q_goal=Q_GOAL, t_move=T_MOVE, initial_error=E0, mass_scale=scale,
                    damping=DAMPING, estimates=dataclasses.asdict(estimates),
                    poles=[str(p) for p in poles], **PRECISE))
 
@@ -204,6 +224,9 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_19", number="7.19", title="Joint-space dynamic control (computed torque)",
     section="7.6", equations=("7.63", "7.64", "7.65", "7.66", "7.67", "7.68"),
-    run=run, options=("omega", "zeta"), default_duration=3.0, diagram=diagram,
+    run=run, options=("omega", "zeta", "mass_scale"), default_duration=3.0, min_duration=3.0,
+    diagram=diagram,
+    # Within the 1000 N m effort limit: the first command M^ k'_p e(0) is about 0.38 omega^2 N m.
+    ranges=(("omega", 0.1, 40.0), ("mass_scale", 0.5, 2.0)),
     blocks=("desired trajectory q_d(t)", "servo tau' = q''_d - k'_v e' - k'_p e (7.67)",
             "decoupling M^ tau' + v^ + g^ (7.64)", "plant")))

@@ -122,5 +122,5 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_11", number="7.11", title="Nonlinear control of a mass with friction: f = m^ f' + b^(x')",
     section="7.3.1", equations=("7.29", "7.30", "7.31", "7.32", "7.33", "7.34"),
-    run=run, options=("omega", "zeta"), default_duration=4.0, diagram=diagram,
+    run=run, options=("omega", "zeta"), default_duration=4.0, min_duration=2.0, diagram=diagram,
     blocks=("goal x_d", "servo", "model-based portion", "plant", "friction b(x, x')")))

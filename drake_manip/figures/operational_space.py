@@ -315,6 +315,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_21", number="7.21", title="Operational space dynamic control",
     section="7.7", equations=("7.75", "7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
-    run=run, options=("omega", "zeta"), default_duration=2.0, diagram=diagram,
+    run=run, options=("omega", "zeta"), default_duration=2.0, min_duration=1.2, diagram=diagram,
     blocks=("x_d, x'_d, x''_d (straight line)", "servo F' = x''_d - k'_v e' - k'_p e (7.85)",
             "F = Lambda^ F' + mu^ + p^, tau = J^T F (7.83)", "plant", "x = f(q), x' = J q'")))

@@ -154,5 +154,5 @@ FIGURE = register(Figure(
     name="fig7_05", number="7.5-7.8",
     title="Passive mass-spring and mass-spring-damper responses (m = 2, b = 4.8, k = 8)",
     section="7.2", equations=("7.4", "7.5", "7.7", "7.9", "7.11", "7.12", "7.14"),
-    run=run, options=(), default_duration=10.0, diagram=diagram,
+    run=run, options=(), default_duration=10.0, min_duration=6.0, diagram=diagram,
     blocks=("plant",)))

@@ -40,13 +40,26 @@ X0 = 0.0  # m
 
 
 def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, spring_only=False):
-    """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16)."""
+    """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16).
+
+    The linear PD law (7.20) is built from Drake's C++ blocks (``primitives=True``): a
+    simulation step costs no Python call.
+
+    Args:
+        omega: Designed closed-loop frequency [rad/s].
+        zeta: Designed damping ratio.
+        mass: The mass m [kg].
+        goal: The goal x_d [m].
+        spring_only: Keep only the spring k_p (k_v = 0).
+    """
     if spring_only:
         kp, _ = physical_gains(mass, omega, zeta)  # (7.25)
         return build_one_dof_loop(name="Fig 7.9 spring only (7.16)", controller="pd",
-                                  plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal)
+                                  plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal,
+                                  primitives=True)
     return build_one_dof_loop(name="Fig 7.9 simple goal control", controller="pd",
-                              plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal)
+                              plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal,
+                              primitives=True)
 
 
 def closed_loop_poles(loop, goal: float = GOAL) -> np.ndarray:
@@ -154,5 +167,5 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_09", number="7.9", title="Simple goal control with PD (passive behaviour)",
     section="7.3", equations=("7.15", "7.16", "7.20", "7.21", "7.22", "7.23", "7.24", "7.25", "7.26"),
-    run=run, options=("omega", "zeta"), default_duration=6.0, diagram=diagram,
+    run=run, options=("omega", "zeta"), default_duration=6.0, min_duration=2.0, diagram=diagram,
     blocks=("goal x_d", "PD controller", "plant")))

@@ -223,5 +223,5 @@ def run(duration=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_02", number="7.2", title="End-effector potential field through the Jacobian transpose",
     section="7.7", equations=("7.69", "7.70", "7.71", "7.72", "7.73", "7.74"),
-    run=run, options=(), default_duration=6.0, diagram=diagram,
+    run=run, options=(), default_duration=6.0, min_duration=5.0, diagram=diagram,
     blocks=("x_goal", "tau = J^T(-k_p (x - x_goal) - k_v x') + g^", "plant")))

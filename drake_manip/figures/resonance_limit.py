@@ -192,6 +192,6 @@ def run_resonance(duration=None, zeta=None) -> FigureRun:
 FIGURE_RESONANCE = register(Figure(
     name="limit_resonance", number="7.4.1",
     title="Gain limit: a flexible joint, omega against omega_res / 2",
-    section="7.4.1", equations=("7.22",), run=run_resonance, options=("zeta",), default_duration=6.0,
+    section="7.4.1", equations=("7.22",), run=run_resonance, options=("zeta",), default_duration=6.0, min_duration=6.0,
     diagram=diagram_resonance,
     blocks=("goal x_d", "servo", "model-based portion", "plant", "motor encoder", "link angle")))

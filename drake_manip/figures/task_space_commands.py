@@ -396,7 +396,7 @@ def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE_7_3 = register(Figure(
     name="fig7_03", number="7.3", title="Control with inverse kinematics",
     section="7.1", equations=(), run=run_7_3, options=("omega", "zeta"),
-    default_duration=3.0, diagram=diagram_7_3,
+    default_duration=3.0, min_duration=3.0, diagram=diagram_7_3,
     blocks=("x_d(t) straight line", "inverse kinematics f(q_d) = x_d",
             "servo tau' = q''_d - k'_v e' - k'_p e (7.67)", "decoupling M^ tau' + v^ + g^ (7.64)",
             "plant")))
@@ -404,7 +404,7 @@ FIGURE_7_3 = register(Figure(
 FIGURE_7_4 = register(Figure(
     name="fig7_04", number="7.4", title="Resolved motion rate control (linearized kinematics)",
     section="7.1", equations=("7.1", "7.2"), run=run_7_4, options=("omega", "zeta"),
-    default_duration=3.0, diagram=diagram_7_4,
+    default_duration=3.0, min_duration=3.0, diagram=diagram_7_4,
     blocks=("x_d(t) straight line", "q_d = q + J^-1 (x_d - f(q)) (7.1, 7.2)",
             "servo tau' = q''_d - k'_v e' - k'_p e (7.67)", "decoupling M^ tau' + v^ + g^ (7.64)",
             "plant")))

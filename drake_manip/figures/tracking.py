@@ -13,7 +13,7 @@ fail, each against an independent fourth-order Runge-Kutta solution (numpy)
 of the predicted error equation, with the quintic's x''_d written out:
 
 - without the feed-forward x''_d: e'' + k'_v e' + k'_p e = -x''_d;
-- with a 20 % mass error m^ = 1.2 m (7.65 for one axis,
+- with a mass error m^ = s m (s = 1.2, the ``mass_scale`` option; 7.65 for one axis,
   x'' = (m^/m) f' + (b^ - b) x'/m with b^ = b):
   e'' = (m^/m - 1) x''_d - (m^/m) (k'_v e' + k'_p e).
 """
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._checks import check_positive
 from ..robots.friction import FrictionModel
 from ..design import analyze_second_order, unit_mass_gains
 from ..loops.one_dof import build_one_dof_loop
@@ -36,7 +37,7 @@ MASS = 2.0  # kg
 DAMPING = 0.5  # N s/m, the joint's viscous friction
 SEGMENT = (0.0, 2.0, 0.0, 1.0)  # t0, t1 [s], x0, x1 [m]
 INITIAL_ERROR = 0.2  # m
-MASS_SCALE = 1.2  # m^ / m of the mass-error run
+MASS_SCALE = 1.2  # m^ / m of the mass-error run (the default of the mass_scale option)
 
 
 def quintic_acceleration(t, t0=SEGMENT[0], t1=SEGMENT[1], x0=SEGMENT[2], x1=SEGMENT[3]):
@@ -64,33 +65,41 @@ def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bo
 _design = design_options(6.0, 1.0)  # omega [rad/s], zeta
 
 
-def diagram(omega=None, zeta=None):
+def _mass_scale(mass_scale) -> float:
+    """The mass-error run's m^ / m: the option, checked, or :data:`MASS_SCALE`."""
+    return MASS_SCALE if mass_scale is None else check_positive("mass_scale", mass_scale)
+
+
+def diagram(omega=None, zeta=None, mass_scale=None):
     """The Diagram of tracking with a perfect model, not simulated.
 
-    ``omega``, ``zeta`` as in :func:`run`.
+    ``omega``, ``zeta``, ``mass_scale`` as in :func:`run`.
     """
+    _mass_scale(mass_scale)
     return build(*_design(omega, zeta)).diagram
 
 
-def run(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Simulates tracking from zero and non-zero initial error, without feed-forward, with m^ = 1.2 m.
+def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
+    """Simulates tracking from zero and non-zero initial error, without feed-forward, with m^ = s m.
 
     Args:
         duration: Simulated time [s] (default 4 s; the quintic ends at 2 s).
         omega: Designed closed-loop frequency [rad/s] (default 6).
         zeta: Designed damping ratio (default 1).
+        mass_scale: s = m^ / m of the mass-error run (default 1.2): its error follows (7.65).
 
     Raises:
-        ValueError: A non-positive duration or omega, a negative zeta.
+        ValueError: A non-positive duration, omega or mass_scale, a negative zeta.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)
+    scale = _mass_scale(mass_scale)
     kp1, kv1 = unit_mass_gains(omega, zeta)
     runs = {
         "tracking": (build(omega, zeta), 0.0),
         "initial_error": (build(omega, zeta), INITIAL_ERROR),
         "no_feedforward": (build(omega, zeta, feedforward=False), 0.0),
-        "mass_error": (build(omega, zeta, mass_scale=MASS_SCALE), 0.0),
+        "mass_error": (build(omega, zeta, mass_scale=scale), 0.0),
     }
     results, errors = {}, {}
     for key, (loop, e0) in runs.items():
@@ -104,7 +113,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     t_rk, y = integrate_rk4(lambda t, e: np.array([e[1], -quintic_acceleration(t) - kv1 * e[1] - kp1 * e[0]]),
                             [0.0, 0.0], duration, 1e-3, breaks=t_break)
     pred["no_feedforward"] = (t_rk, y[:, 0])
-    r = MASS_SCALE  # m^/m
+    r = scale  # m^/m
     t_rk, y = integrate_rk4(
         lambda t, e: np.array([e[1], (r - 1.0) * quintic_acceleration(t) - r * (kv1 * e[1] + kp1 * e[0])]),
         [0.0, 0.0], duration, 1e-3, breaks=t_break)
@@ -123,7 +132,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         Comparison("max |e - RK4 of e'' + k'_v e' + k'_p e = -x''_d|, no feed-forward [m]", 0.0,
                    float(np.max(np.abs(errors["no_feedforward"][1] - at("no_feedforward")))), 1e-6,
                    "=", "7.35"),
-        Comparison("max |e - RK4 of (7.65)|, m^ = 1.2 m [m]", 0.0,
+        Comparison(f"max |e - RK4 of (7.65)|, m^ = {scale:g} m [m]", 0.0,
                    float(np.max(np.abs(errors["mass_error"][1] - at("mass_error")))), 1e-6, "=", "7.65"),
     ]
 
@@ -138,7 +147,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                     title=f"m = {MASS:g} kg, b = {DAMPING:g} N s/m, omega = {omega:g} rad/s, zeta = {zeta:g}")
         ax = fig.add_subplot(2, 1, 2)
         labels = {"tracking": "perfect model", "initial_error": f"e(0) = {INITIAL_ERROR:g} m",
-                  "no_feedforward": "no feed-forward x''_d", "mass_error": "m^ = 1.2 m"}
+                  "no_feedforward": "no feed-forward x''_d", "mass_error": f"m^ = {scale:g} m"}
         for key, label in labels.items():
             plot_simulated(ax, errors[key][0], errors[key][1], f"e, {label}")
         plot_prediction(ax, errors["initial_error"][0], pred["initial_error"], "predicted (7.37, 7.65)")
@@ -151,11 +160,11 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     return FigureRun(diagram=loop.diagram, results=results, comparisons=comparisons, plot=plot,
                      notes=dict(mass=MASS, damping=DAMPING, segment=SEGMENT, omega=omega, zeta=zeta,
                                 kp_prime=kp1, kv_prime=kv1, initial_error=INITIAL_ERROR,
-                                mass_scale=MASS_SCALE, **PRECISE))
+                                mass_scale=scale, **PRECISE))
 
 
 FIGURE = register(Figure(
     name="fig7_12", number="7.12", title="Trajectory tracking with acceleration feed-forward",
     section="7.3.2", equations=("7.35", "7.36", "7.37", "7.65"),
-    run=run, options=("omega", "zeta"), default_duration=4.0, diagram=diagram,
+    run=run, options=("omega", "zeta", "mass_scale"), default_duration=4.0, min_duration=2.5, diagram=diagram,
     blocks=("desired trajectory", "servo", "model-based portion", "plant")))
