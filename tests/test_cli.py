@@ -31,6 +31,7 @@ def toys(monkeypatch):
 
     monkeypatch.setattr(registry, "all_figures", all_figures)
     monkeypatch.setattr(registry, "get_figure", get_figure)
+    monkeypatch.setattr(registry, "catalogue", lambda: [registry.entry_of(f) for f in all_figures()])
 
     def add(figure):
         figs[figure.name] = figure

@@ -22,7 +22,11 @@ def assert_quiet(done):
 
 
 def test_run_of_a_figure_with_a_3d_replay_prints_no_fontconfig_or_meshcat_line(tmp_path):
-    done = drake_manip("run", "fig7_02", "--duration", "0.2", "--out", str(tmp_path), cwd=tmp_path)
+    from drake_manip.figures import catalogue
+
+    shortest = next(e.min_duration for e in catalogue() if e.name == "fig7_02")
+    done = drake_manip("run", "fig7_02", "--duration", f"{shortest:g}", "--out", str(tmp_path),
+                       cwd=tmp_path)
     assert done.returncode in (0, 1), done.stderr
     assert_quiet(done)
     assert (tmp_path / "fig7_02" / "diagram.svg").is_file()
@@ -63,7 +67,7 @@ def test_options_are_offered_and_taken_exactly_where_a_figure_takes_them(tmp_pat
         assert set(figure.options) <= offered
     assert {o for f in figures.all_figures() for o in f.options} == offered  # each works somewhere
     takes_period = [f.name for f in figures.all_figures() if "period" in f.options]
-    assert takes_period == ["limit_sampling"]
+    assert takes_period == ["fig7_13", "limit_sampling"]
     refused = drake_manip("run", "fig7_09", "--period", "0.01", "--out", str(tmp_path), cwd=tmp_path)
     assert refused.returncode == 2
     assert refused.stderr.strip().splitlines() == [

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-__all__ = ["Comparison", "Figure", "FigureEntry", "FigureRun", "MAX_DURATION", "OPTIONS",
+__all__ = ["Comparison", "Figure", "FigureEntry", "FigureRun",
            "Option", "all_figures", "catalogue", "entry_of", "get_figure", "register"]
 
 
