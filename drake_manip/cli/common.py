@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ['CommandError', 'EXIT_FAILED', 'EXIT_OK', 'EXIT_USAGE', 'PROG', 'Parser', 'Progress', 'add_figure_options', 'comparison_line', 'depth_option', 'figure_options', 'find_figure', 'heading', 'nonnegative_option', 'one_line', 'parse_number', 'positive_option', 'show_option', 'wall_time_limit', 'writable_dir']
+__all__ = ['CommandError', 'EXIT_FAILED', 'EXIT_OK', 'EXIT_USAGE', 'PROG', 'Parser', 'Progress', 'add_figure_options', 'comparison_line', 'depth_option', 'figure_options', 'find_entry', 'find_figure', 'heading', 'nonnegative_option', 'one_line', 'parse_number', 'positive_option', 'show_option', 'wall_time_limit', 'writable_dir']
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
@@ -156,6 +156,21 @@ def figure_options(args) -> dict:
     return {k: getattr(args, k, None) for k in OPTION_NAMES}
 
 
+def find_entry(name: str):
+    """The catalogue entry of the figure called ``name`` (nothing imported); as :func:`find_figure`.
+
+    Args:
+        name: The figure's name as typed, e.g. ``fig7_09``.
+    """
+    from .. import figures
+
+    entries = figures.catalogue()
+    for entry in entries:
+        if entry.name == name:
+            return entry
+    raise _unknown(name, [e.name for e in entries])
+
+
 def find_figure(name: str):
     """The figure called ``name``; a CommandError with the closest name otherwise.
 
@@ -167,12 +182,16 @@ def find_figure(name: str):
     try:
         return figures.get_figure(name)
     except ValueError:
-        names = [f.name for f in figures.catalogue()]
-        padded = re.sub(r"_(\d)$", r"_0\1", name)  # fig7_9 is fig7_09
-        close = [padded] if padded in names else difflib.get_close_matches(name, names, n=1)
-        hint = f"; did you mean {close[0]}?" if close else ""
-        listed = ", ".join(names) if names else "none are registered"
-        raise CommandError(f"unknown figure {name!r}{hint} (the figures: {listed})") from None
+        raise _unknown(name, [f.name for f in figures.catalogue()]) from None
+
+
+def _unknown(name: str, names: list) -> "CommandError":
+    """The CommandError of an unknown figure, with the closest name."""
+    padded = re.sub(r"_(\d)$", r"_0\1", name)  # fig7_9 is fig7_09
+    close = [padded] if padded in names else difflib.get_close_matches(name, names, n=1)
+    hint = f"; did you mean {close[0]}?" if close else ""
+    listed = ", ".join(names) if names else "none are registered"
+    return CommandError(f"unknown figure {name!r}{hint} (the figures: {listed})")
 
 
 def writable_dir(path, *, create: bool = True) -> Path:

@@ -7,7 +7,7 @@ import math
 import sys
 from pathlib import Path
 
-from .common import (EXIT_FAILED, EXIT_OK, CommandError, comparison_line, find_figure, heading,
+from .common import (EXIT_FAILED, EXIT_OK, CommandError, comparison_line, find_entry, find_figure, heading,
                      one_line, figure_options, Progress, wall_time_limit, writable_dir)
 from .study_commands import demo_studies
 
@@ -58,12 +58,13 @@ def cmd_run(args) -> int:
     Every check (the figure, its options and their ranges, the duration, the output folder)
     comes before anything runs or is created.
     """
+    entry = find_entry(args.figure)  # refusals read the catalogue: nothing is imported or built
+    options = entry.given_options(figure_options(args))
+    duration = entry.check_duration(args.duration)
+    out = writable_dir(args.out, create=False)
     from ..figures.runner import run_figure, write_figure
 
     figure = find_figure(args.figure)
-    options = figure.given_options(figure_options(args))
-    duration = figure.check_duration(args.duration)
-    out = writable_dir(args.out, create=False)
     with wall_time_limit(args.max_wall_time):
         output = run_figure(figure, None, duration=duration, **options)
     folder = out / figure.name
