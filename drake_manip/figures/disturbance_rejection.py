@@ -15,7 +15,9 @@ servo sampled every T (``period``) the command is held between samples; the
 motion is then the exact parabolas of :func:`~drake_manip.figures._options.held_command_motion`
 and the rest error is the same, the equilibrium of the held law being that of (7.40).
 
-Fig 7.14's PID integral gain k'_i can be given (``ki``): (7.44, 7.45) with that k'_i.
+Fig 7.14's PID integral gain k'_i can be given (``ki``): the PID run follows (7.44, 7.45) with
+that k'_i; the saturated start keeps the design's k'_i = omega^3, for which the anti-windup
+comparison is made.
 
 Fig 7.14 (``fig7_14``): the 1-DOF prismatic arm at rest at its goal when the
 disturbance steps in.  Under PD (7.42) it comes to rest at x = x_d + f_dist / k_p;
@@ -281,7 +283,8 @@ def run_fig7_14(duration=None, omega=None, zeta=None, ki=None) -> FigureRun:
         duration: Simulated time [s] (default 4 s; the step comes at min(0.5 s, duration / 4)).
         omega: Designed closed-loop frequency [rad/s] (default 8).
         zeta: Designed damping ratio (default 1).
-        ki: The PID's k'_i (default omega^3 of :func:`pid_gains`).
+        ki: The PID run's k'_i (default omega^3 of :func:`pid_gains`; the saturated start
+            keeps omega^3).
 
     Raises:
         ValueError: A non-positive duration, omega or ki, a negative zeta.
@@ -329,7 +332,7 @@ def run_fig7_14(duration=None, omega=None, zeta=None, ki=None) -> FigureRun:
                    "7.45"),
     ]
 
-    res_saturated = {k: build_saturated_pid(omega, zeta, k, ki=ki).simulate(
+    res_saturated = {k: build_saturated_pid(omega, zeta, k).simulate(
         duration, positions=[0.0], velocities=[0.0], **PRECISE) for k in ("clamp", "conditional")}
     saturated = {k: v["state"] for k, v in res_saturated.items()}
     band = RECOVERY_BAND * GOAL
@@ -362,7 +365,7 @@ def run_fig7_14(duration=None, omega=None, zeta=None, ki=None) -> FigureRun:
                     title=(f"at rest at x_d = {GOAL:g} m, f_dist = {F_DIST:g} N from t = {step_time:g} s\n"
                            f"m = {MASS:g} kg, omega = {omega:g} rad/s, zeta = {zeta:g}"))
         ax = fig.add_subplot(1, 2, 2)
-        z_max = SATURATION_LIMIT / (MASS * ki1)
+        z_max = SATURATION_LIMIT / (MASS * pid_gains(omega, zeta)[2])
         for anti_windup, label in (("clamp", f"clamping |z| <= f_max / (m k'_i) = {z_max:.3g} m s"),
                                    ("conditional", "conditional integration")):
             s_aw = saturated[anti_windup]
@@ -391,9 +394,11 @@ FIGURE_7_13 = register(Figure(
     name="fig7_13", number="7.13", title="Disturbance rejection: steady-state error f_dist / k_p",
     section="7.4", equations=("7.38", "7.39", "7.40", "7.41"),
     run=run_fig7_13, options=("omega", "zeta", "period", "mass_scale"), default_duration=4.0,
-    min_duration=3.0, diagram=diagram_fig7_13,
-    # The held law is stable up to 2 omega T = 1 (zeta = 1); the default 2 omega = 16 rad/s.
-    ranges=(("period", 1e-4, 0.05),),
+    min_duration=4.0, diagram=diagram_fig7_13,
+    # The held law is stable up to 2 omega T = 1 (zeta = 1); the default 2 omega = 16 rad/s.  With
+    # m^ = s m the loop's slowest pole is -5.5 rad/s at s = 1.25 and -6.4 rad/s at s = 0.8: the
+    # rest errors are reached to 1e-6 m three seconds after the step.
+    ranges=(("period", 1e-4, 0.05), ("mass_scale", 0.8, 1.25)),
     blocks=("goal x_d", "servo", "model-based portion", "disturbance f_dist", "plant")))
 
 FIGURE_7_14 = register(Figure(
