@@ -85,6 +85,18 @@ SLOW = frozenset([
     "test_readme.py::test_the_python_blocks_run",
     "test_readme.py::test_the_shell_commands_run",
     "test_task_transformation.py::test_damped_resolved_rate_stays_bounded_into_the_singularity",
+    "test_cli_catalogue.py::test_the_catalogue_read_from_source_is_the_registry",
+    "test_cli_options.py::test_mass_scale_of_fig7_12_sets_the_mass_error_run_to_765",
+    "test_cli_options.py::test_mass_scale_of_fig7_19_gives_the_765_motion_of_computed_torque",
+    "test_cli_options.py::test_period_of_fig7_13_samples_the_servo_and_keeps_the_rest_error",
+    "test_cli_options.py::test_mass_scale_of_fig7_13_scales_the_physical_gain_of_741",
+    "test_cli_options.py::test_ki_of_fig7_14_is_the_integral_gain_of_744",
+    "test_probe_cli.py::test_a_bad_command_line_is_refused_with_one_line_and_writes_nothing",
+    "test_probe_cli.py::test_an_output_folder_under_a_file_is_refused_before_running",
+    "test_probe_cli.py::test_a_refused_option_leaves_an_earlier_output_untouched",
+    "test_probe_cli.py::test_a_run_beyond_its_wall_time_stops_with_one_line_and_keeps_the_earlier_output",
+    "test_probe_cli.py::test_run_fig_help_lists_exactly_the_figures_own_options_with_their_ranges",
+    "test_probe_cli.py::test_run_imports_only_its_figure_module_and_not_python_control",
 ])
 SLOW_FIXTURES = frozenset([
     "test_benchmarks.py::tiny_run",
