@@ -42,8 +42,9 @@ X0 = 0.0  # m
 def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, spring_only=False):
     """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16).
 
-    The linear PD law (7.20) is built from Drake's C++ blocks (``primitives=True``): a
-    simulation step costs no Python call.
+    The spring-only loop is built from Drake's C++ blocks (``primitives=True``: a simulation
+    step costs no Python call); the figure's loop keeps the ``PDController`` whose gains the
+    loop analysis reads as the design.
 
     Args:
         omega: Designed closed-loop frequency [rad/s].
@@ -58,8 +59,7 @@ def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, 
                                   plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal,
                                   primitives=True)
     return build_one_dof_loop(name="Fig 7.9 simple goal control", controller="pd",
-                              plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal,
-                              primitives=True)
+                              plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal)
 
 
 def closed_loop_poles(loop, goal: float = GOAL) -> np.ndarray:
