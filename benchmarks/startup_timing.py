@@ -31,9 +31,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from .diagram_timing import REFERENCE, _env, _summary, _timed, _write_section
+from .diagram_timing import REFERENCE, _env, _summary, _timed
 
-__all__ = ["COMMANDS", "TARGETS", "main", "measure", "phases", "render_section"]
+__all__ = ["COMMANDS", "TARGETS", "main", "measure", "phases", "render_section", "write_section"]
 
 HERE = Path(__file__).resolve().parent
 COMMANDS = {"list": ["list"], "run fig7_09 --duration 3": ["run", "fig7_09", "--duration", "3",
@@ -49,19 +49,23 @@ t0 = time.perf_counter()
 import pydrake.multibody.plant
 t1 = time.perf_counter()
 import drake_manip
+from drake_manip.cli import main
 t2 = time.perf_counter()
 from drake_manip.figures import get_figure
 figure = get_figure("fig7_09")
 t3 = time.perf_counter()
 run = figure.run(3.0)
 t4 = time.perf_counter()
-from drake_manip.figures.runner import run_figure
+from drake_manip.figures.runner import write_figure
 t5 = time.perf_counter()
-run_figure(figure, Path(OUT), duration=3.0)
+write_figure(figure, run, Path(OUT) / figure.name, analysis=False)
 t6 = time.perf_counter()
-print(json.dumps({"import pydrake.multibody.plant": t1 - t0, "import drake_manip (the rest)": t2 - t1,
-                  "load the figure registry": t3 - t2, "build and simulate (figure.run)": t4 - t3,
-                  "run again and write diagram, plot, logs, summary (run_figure)": t6 - t5}))
+print(json.dumps({"import pydrake.multibody.plant": t1 - t0,
+                  "import drake_manip and its command line": t2 - t1,
+                  "import the figure's module (get_figure)": t3 - t2,
+                  "build and simulate (figure.run)": t4 - t3,
+                  "import the writer (figures.runner)": t5 - t4,
+                  "write diagram, plot, logs, summary (write_figure, as run does)": t6 - t5}))
 """
 
 
@@ -120,6 +124,23 @@ def render_section(results: dict) -> str:
     return "\n".join(lines)
 
 
+def write_section(path: Path, section: str):
+    """Replaces the text between this benchmark's markers in ``path`` (appends it if absent).
+
+    Args:
+        path: RESULTS.md.
+        section: The text from :func:`render_section`, markers included.
+    """
+    from drake_manip._files import atomic_write_text
+
+    text = path.read_text() if path.is_file() else ""
+    if BEGIN in text and END in text:
+        text = text[:text.index(BEGIN)] + section + text[text.index(END) + len(END):]
+    else:
+        text = text.rstrip() + "\n\n" + section + "\n"
+    atomic_write_text(path, text)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.startup_timing",
                                      description=__doc__.split("\n\n")[0])
@@ -137,7 +158,7 @@ def main(argv=None) -> int:
                        finished=time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()))
         out.mkdir(parents=True, exist_ok=True)
         (out / "startup_timing.json").write_text(json.dumps(results, indent=2) + "\n")
-    _write_section(out / "RESULTS.md", render_section(results))
+    write_section(out / "RESULTS.md", render_section(results))
     print(render_section(results))
     return 0
 
