@@ -33,7 +33,7 @@ def test_every_option_is_offered_where_a_figure_takes_it():
     takes = {o: sorted(e.name for e in catalogue() if o in e.options)
              for o in ("period", "mass_scale", "ki")}
     assert takes == {"period": ["fig7_13", "limit_sampling"],
-                     "mass_scale": ["fig7_12", "fig7_13", "fig7_19"], "ki": ["fig7_14"]}
+                     "mass_scale": ["fig7_11", "fig7_12", "fig7_13", "fig7_19"], "ki": ["fig7_14"]}
 
 
 def _quintic_acceleration(t, t1=2.0, dx=1.0):
@@ -159,3 +159,20 @@ def test_ki_of_fig7_14_is_the_integral_gain_of_744(tmp_path):
     assert np.max(np.abs(e - np.where(state.time < t_step, 0.0,
                                       other.sol(np.maximum(state.time, t_step))[1]))) > 1e-4
     assert math.isclose(summary["notes"]["kp_prime"], kp) and math.isclose(summary["notes"]["kv_prime"], kv)
+
+
+def test_mass_scale_of_fig7_11_makes_the_compensated_loop_x_dd_s_f_prime(tmp_path):
+    """m^ = 0.8 m, beta = b^: x'' = 0.8 f', i.e. omega' = sqrt(0.8) omega, zeta' = sqrt(0.8) zeta;
+    from rest at 0 toward x_d = 1 (underdamped): x = 1 - e^(-zeta' omega' t) (cos w_d t +
+    zeta' omega' / w_d sin w_d t)."""
+    status, summary, folder = run_cli(tmp_path, "fig7_11", "--mass-scale", "0.8")
+    assert status == 0 and summary["notes"]["mass_scale"] == 0.8
+    w, z = 4.0 * math.sqrt(0.8), 0.7 * math.sqrt(0.8)  # omega = 4, zeta = 0.7
+    wd = w * math.sqrt(1 - z * z)
+    state = log(folder, "compensated", "state")
+    t = state.time
+    x = 1.0 - np.exp(-z * w * t) * (np.cos(wd * t) + z * w / wd * np.sin(wd * t))
+    assert np.max(np.abs(state["x"] - x)) < 1e-6
+    unscaled = 1.0 - np.exp(-0.7 * 4.0 * t) * (np.cos(4.0 * math.sqrt(0.51) * t)
+                                               + 0.7 / math.sqrt(0.51) * np.sin(4.0 * math.sqrt(0.51) * t))
+    assert np.max(np.abs(state["x"] - unscaled)) > 1e-2
