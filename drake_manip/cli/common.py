@@ -132,10 +132,17 @@ def add_figure_options(parser, entry=None):
     else:
         group = parser.add_argument_group(f"options of {entry.name}" if entry.options else
                                           f"{entry.name} takes no figure options")
+    takers = {}
+    if entry is None:
+        from ..figures import catalogue
+
+        for e in catalogue():
+            for name in e.options:
+                takers.setdefault(name, []).append(e.name)
     for option in OPTIONS.values():
         unit = f" [{option.unit}]" if option.unit else ""
         if entry is None:
-            text = f"{option.help}{unit}"
+            text = f"{option.help}{unit}; taken by {', '.join(takers.get(option.name, ['none']))}"
         elif option.name in entry.options:
             low, high = entry.option_range(option.name)
             text = f"{option.help}{unit}; {low:g} to {high:g} (default: the figure's own)"
@@ -247,9 +254,16 @@ def wall_time_limit(seconds):
 
 
 def _alarm(seconds):
-    """A wall-clock budget by SIGALRM: a CommandError (exit 1) when it is spent."""
+    """A wall-clock budget by SIGALRM: a CommandError (exit 1) when it is spent.
+
+    Only the main thread receives signals: elsewhere (and without ``setitimer``) there is none.
+    """
     import contextlib
     import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "setitimer"):
+        return contextlib.nullcontext()
 
     @contextlib.contextmanager
     def limit():

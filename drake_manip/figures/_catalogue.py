@@ -17,6 +17,7 @@ Example::
 from __future__ import annotations
 
 import ast
+import functools
 import operator
 from pathlib import Path
 
@@ -83,6 +84,14 @@ def read_entries(path: Path, module: str):
         The entries in source order, or None when an identity keyword is not literal
         (the caller imports the module instead).
     """
+    path = Path(path)
+    found = _read(str(path), module, path.stat().st_mtime_ns)
+    return None if found is None else list(found)
+
+
+@functools.lru_cache(maxsize=None)
+def _read(path: str, module: str, mtime_ns: int):
+    """:func:`read_entries` of one version of a file (its modification time in the key)."""
     from . import FigureEntry
 
     tree = ast.parse(Path(path).read_text(encoding="utf-8"))
@@ -100,4 +109,4 @@ def read_entries(path: Path, module: str):
         except NotLiteral:
             return None
         entries.append(FigureEntry(module=module, **fields))
-    return entries
+    return tuple(entries)
