@@ -91,6 +91,7 @@ SLOW = frozenset([
     "test_cli_options.py::test_period_of_fig7_13_samples_the_servo_and_keeps_the_rest_error",
     "test_cli_options.py::test_mass_scale_of_fig7_13_scales_the_physical_gain_of_741",
     "test_cli_options.py::test_ki_of_fig7_14_is_the_integral_gain_of_744",
+    "test_cli_options.py::test_period_of_fig7_12_samples_the_tracking_servo_with_its_feedforward",
     "test_cli_options.py::test_mass_scale_of_fig7_11_makes_the_compensated_loop_x_dd_s_f_prime",
     "test_probe_cli.py::test_a_bad_command_line_is_refused_with_one_line_and_writes_nothing",
     "test_probe_cli.py::test_an_output_folder_under_a_file_is_refused_before_running",

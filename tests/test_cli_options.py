@@ -32,7 +32,7 @@ def log(folder, run, signal):
 def test_every_option_is_offered_where_a_figure_takes_it():
     takes = {o: sorted(e.name for e in catalogue() if o in e.options)
              for o in ("period", "mass_scale", "ki")}
-    assert takes == {"period": ["fig7_13", "limit_sampling"],
+    assert takes == {"period": ["fig7_12", "fig7_13", "limit_sampling"],
                      "mass_scale": ["fig7_11", "fig7_12", "fig7_13", "fig7_19"], "ki": ["fig7_14"]}
 
 
@@ -176,3 +176,33 @@ def test_mass_scale_of_fig7_11_makes_the_compensated_loop_x_dd_s_f_prime(tmp_pat
     unscaled = 1.0 - np.exp(-0.7 * 4.0 * t) * (np.cos(4.0 * math.sqrt(0.51) * t)
                                                + 0.7 / math.sqrt(0.51) * np.sin(4.0 * math.sqrt(0.51) * t))
     assert np.max(np.abs(state["x"] - unscaled)) > 1e-2
+
+
+def test_period_of_fig7_12_samples_the_tracking_servo_with_its_feedforward(tmp_path):
+    """Held every T = 0.025 s: f'_k = x''_d(t_k) - k'_v (x'_k - x'_d(t_k)) - k'_p (x_k - x_d(t_k));
+    b^ = b cancels the friction, so x'' = f'_k over each period: the exact discretization, with the
+    quintic 0 -> 1 m in 2 s written out here."""
+    T, kp, kv = 0.025, 36.0, 12.0  # omega = 6, zeta = 1
+    status, summary, folder = run_cli(tmp_path, "fig7_12", "--duration", "2.5", "--period", str(T))
+    assert status == 0 and summary["notes"]["sampling_period"] == T
+    command = log(folder, "tracking", "commanded_acceleration")
+    k = np.ceil(command.time / T - 1e-9).astype(int) - 1  # one value over (kT, (k+1)T]
+    held = [command["f_prime"][k == i] for i in range(k.max())]
+    assert max(np.ptp(v) for v in held if v.size) < 1e-9
+
+    def desired(t):
+        s = min(t / 2.0, 1.0)
+        return (10 * s**3 - 15 * s**4 + 6 * s**5, (30 * s**2 - 60 * s**3 + 30 * s**4) / 2.0,
+                (60 * s - 180 * s**2 + 120 * s**3) / 4.0 if t < 2.0 else 0.0)
+
+    phi = expm(np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]) * T)
+    x, v, samples = 0.0, 0.0, [0.0]
+    for i in range(int(round(2.5 / T))):
+        xd, vd, ad = desired(i * T)
+        x, v, _ = phi @ [x, v, ad - kv * (v - vd) - kp * (x - xd)]
+        samples.append(x)
+    state = log(folder, "tracking", "state")
+    at_samples = np.interp(np.arange(len(samples)) * T, state.time, state["x"])
+    assert np.max(np.abs(at_samples - samples)) < 1e-6
+    # Sampling leaves a tracking error the continuous law does not have (7.37: e = 0).
+    assert np.max(np.abs(state["x"] - log(folder, "tracking", "desired")["x_d"])) > 1e-4

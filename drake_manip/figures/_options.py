@@ -82,7 +82,7 @@ def held_command_motion(t, *, command, period: float, x0: float = 0.0, v0: float
                         gain: float = 1.0, steps=()):
     """Exact motion of x'' = gain u_k + a(t) under a command held between samples.
 
-    The command u_k = ``command(x_k, v_k)`` is computed from the state at the sample
+    The command u_k = ``command(x_k, v_k, t_k)`` is computed from the state at the sample
     t_k = k T and held over [t_k, t_{k+1}) (a sampled servo with a zero-order hold);
     a(t) is the sum of the steps ``(t_s, a_s)`` that have begun (a constant disturbance
     f_dist / m from t_s).  The acceleration is constant between consecutive sample and
@@ -90,7 +90,7 @@ def held_command_motion(t, *, command, period: float, x0: float = 0.0, v0: float
 
     Args:
         t: Times [s] at which to evaluate x (from 0).
-        command: ``(x_k, v_k) -> u_k``, the sampled law.
+        command: ``(x_k, v_k, t_k) -> u_k``, the sampled law.
         period: T [s].
         x0, v0: The state at t = 0.
         gain: The factor of the command (m^ / m for a model-based portion with a mass error).
@@ -110,7 +110,7 @@ def held_command_motion(t, *, command, period: float, x0: float = 0.0, v0: float
     for a, b in zip(marks[:-1], marks[1:]):
         k = int(np.floor(a / period + 1e-9))
         if abs(a - k * period) <= 1e-12:
-            u = float(command(x, v))
+            u = float(command(x, v, a))
         acc = gain * u + sum(a_s for t_s, a_s in steps if t_s <= a + 1e-12)
         starts.append(a), xs.append(x), vs.append(v), accs.append(acc)
         h = b - a

@@ -239,7 +239,7 @@ def run_fig7_13(duration=None, omega=None, zeta=None, period=None, mass_scale=No
                 unit, s.time, step_time, rest[key])
             shape = "closed form of (7.39)"
         else:
-            x = held_command_motion(s.time, command=lambda x, v: -kp1 * (x - GOAL) - kv1 * v,
+            x = held_command_motion(s.time, command=lambda x, v, t: -kp1 * (x - GOAL) - kv1 * v,
                                     period=period, gain=scale, steps=((step_time, F_DIST / MASS),))
             predicted[key] = x - GOAL
             shape = f"exact motion under the command held every T = {period:g} s"

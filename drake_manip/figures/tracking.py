@@ -16,22 +16,27 @@ of the predicted error equation, with the quintic's x''_d written out:
 - with a mass error m^ = s m (s = 1.2, the ``mass_scale`` option; 7.65 for one axis,
   x'' = (m^/m) f' + (b^ - b) x'/m with b^ = b):
   e'' = (m^/m - 1) x''_d - (m^/m) (k'_v e' + k'_p e).
+
+With the servo sampled every T (the ``period`` option) each run's command f'_k, computed from
+x, x' and x_d, x'_d, x''_d at t_k = k T, is held until the next sample; the friction estimate
+still cancels b x', so x'' = (m^/m) f'_k and each run is predicted by its exact motion
+(:func:`~drake_manip.figures._options.held_command_motion`) instead of (7.37) and (7.65).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .._checks import check_positive
+from .._checks import check_period, check_positive
 from ..robots.friction import FrictionModel
 from ..design import analyze_second_order, unit_mass_gains
 from ..loops.one_dof import build_one_dof_loop
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..loops.trajectories import quintic_segment
 from . import Comparison, Figure, FigureRun, register
-from ._options import PRECISE, design_options, duration_or_default, integrate_rk4
+from ._options import PRECISE, design_options, duration_or_default, held_command_motion, integrate_rk4
 
-__all__ = ["FIGURE", "build", "diagram", "quintic_acceleration", "run"]
+__all__ = ["FIGURE", "build", "diagram", "quintic_acceleration", "quintic_desired", "run"]
 
 MASS = 2.0  # kg
 DAMPING = 0.5  # N s/m, the joint's viscous friction
@@ -48,8 +53,25 @@ def quintic_acceleration(t, t0=SEGMENT[0], t1=SEGMENT[1], x0=SEGMENT[2], x1=SEGM
     return np.where(inside, (x1 - x0) * (60 * s - 180 * s**2 + 120 * s**3) / T**2, 0.0)
 
 
-def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bool = True):
-    """The tracking loop of Fig 7.12 (``mass_scale``: m^ = mass_scale m)."""
+def quintic_desired(t, t0=SEGMENT[0], t1=SEGMENT[1], x0=SEGMENT[2], x1=SEGMENT[3]):
+    """(x_d, x'_d, x''_d) of the rest-to-rest quintic at the times ``t`` (held at x1 after t1)."""
+    T = t1 - t0
+    s = np.clip((np.asarray(t, dtype=float) - t0) / T, 0.0, 1.0)
+    position = x0 + (x1 - x0) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    velocity = (x1 - x0) * (30 * s**2 - 60 * s**3 + 30 * s**4) / T
+    return position, velocity, quintic_acceleration(t, t0, t1, x0, x1)
+
+
+def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bool = True,
+          period: float | None = None):
+    """The tracking loop of Fig 7.12.
+
+    Args:
+        omega, zeta: The servo's design (7.27, 7.28).
+        mass_scale: s of the mass estimate m^ = s m.
+        feedforward: Feed x''_d forward (7.35).
+        period: The servo's sampling period T [s] (None: continuous).
+    """
     label = "Fig 7.12 trajectory tracking"
     if mass_scale != 1.0:
         label += f" (m^ = {mass_scale:g} m)"
@@ -57,7 +79,7 @@ def build(omega: float, zeta: float, *, mass_scale: float = 1.0, feedforward: bo
         label += " (no feed-forward)"
     return build_one_dof_loop(
         name=label, controller="servo", plant_params=dict(mass=MASS, damping=DAMPING),
-        omega=omega, zeta=zeta, mass_estimate=mass_scale * MASS,
+        omega=omega, zeta=zeta, mass_estimate=mass_scale * MASS, sampling_period=period,
         friction_estimate=FrictionModel(viscous=DAMPING), desired=quintic_segment(*SEGMENT),
         feedforward=feedforward)
 
@@ -70,16 +92,21 @@ def _mass_scale(mass_scale) -> float:
     return MASS_SCALE if mass_scale is None else check_positive("mass_scale", mass_scale)
 
 
-def diagram(omega=None, zeta=None, mass_scale=None):
+def _period(period):
+    """The servo's sampling period: the option, checked, or None (continuous)."""
+    return None if period is None else check_period("period", period, owner="fig7_12")
+
+
+def diagram(omega=None, zeta=None, mass_scale=None, period=None):
     """The Diagram of tracking with a perfect model, not simulated.
 
-    ``omega``, ``zeta``, ``mass_scale`` as in :func:`run`.
+    ``omega``, ``zeta``, ``mass_scale``, ``period`` as in :func:`run`.
     """
     _mass_scale(mass_scale)
-    return build(*_design(omega, zeta)).diagram
+    return build(*_design(omega, zeta), period=_period(period)).diagram
 
 
-def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
+def run(duration=None, omega=None, zeta=None, mass_scale=None, period=None) -> FigureRun:
     """Simulates tracking from zero and non-zero initial error, without feed-forward, with m^ = s m.
 
     Args:
@@ -87,19 +114,22 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
         omega: Designed closed-loop frequency [rad/s] (default 6).
         zeta: Designed damping ratio (default 1).
         mass_scale: s = m^ / m of the mass-error run (default 1.2): its error follows (7.65).
+        period: The servo's sampling period T [s] (default: continuous).
 
     Raises:
-        ValueError: A non-positive duration, omega or mass_scale, a negative zeta.
+        ValueError: A non-positive duration, omega or mass_scale, a negative zeta, a period
+            below the simulation's resolution.
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)
     scale = _mass_scale(mass_scale)
+    period = _period(period)
     kp1, kv1 = unit_mass_gains(omega, zeta)
     runs = {
-        "tracking": (build(omega, zeta), 0.0),
-        "initial_error": (build(omega, zeta), INITIAL_ERROR),
-        "no_feedforward": (build(omega, zeta, feedforward=False), 0.0),
-        "mass_error": (build(omega, zeta, mass_scale=scale), 0.0),
+        "tracking": (build(omega, zeta, period=period), 0.0),
+        "initial_error": (build(omega, zeta, period=period), INITIAL_ERROR),
+        "no_feedforward": (build(omega, zeta, feedforward=False, period=period), 0.0),
+        "mass_error": (build(omega, zeta, mass_scale=scale, period=period), 0.0),
     }
     results, errors = {}, {}
     for key, (loop, e0) in runs.items():
@@ -136,6 +166,25 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
                    float(np.max(np.abs(errors["mass_error"][1] - at("mass_error")))), 1e-6, "=", "7.65"),
     ]
 
+    if period is not None:  # each run against its exact motion under the held command
+        comparisons = []
+        for key, gain, feedforward in (("tracking", 1.0, 1.0), ("initial_error", 1.0, 1.0),
+                                       ("no_feedforward", 1.0, 0.0), ("mass_error", scale, 1.0)):
+            def command(x, v, t, feedforward=feedforward):
+                xd, vd, ad = quintic_desired(t)
+                return feedforward * ad - kv1 * (v - vd) - kp1 * (x - xd)
+
+            t = errors[key][0]
+            e0 = INITIAL_ERROR if key == "initial_error" else 0.0
+            x = held_command_motion(t, command=command, period=period, x0=SEGMENT[2] + e0,
+                                    gain=gain)
+            pred[key] = (t, x - quintic_desired(t)[0])
+            comparisons.append(Comparison(
+                f"max |e - exact motion, command held every T = {period:g} s|, {key} [m]", 0.0,
+                float(np.max(np.abs(errors[key][1] - pred[key][1]))), 1e-6, "=",
+                "7.35, 7.65"))
+        pred["initial_error"] = pred["initial_error"][1]
+
     def plot(fig):
         ax = fig.add_subplot(2, 1, 1)
         s, d = results["tracking"]["state"], results["tracking"]["desired"]
@@ -144,13 +193,16 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
         si = results["initial_error"]["state"]
         plot_simulated(ax, si.time, si["x"], f"x, e(0) = {INITIAL_ERROR:g} m")
         finish_axes(ax, "position x [m]", xlabel="", fontsize=7, loc="lower right",
-                    title=f"m = {MASS:g} kg, b = {DAMPING:g} N s/m, omega = {omega:g} rad/s, zeta = {zeta:g}")
+                    title=f"m = {MASS:g} kg, b = {DAMPING:g} N s/m, omega = {omega:g} rad/s, zeta = {zeta:g}"
+                    + ("" if period is None else f", servo sampled every T = {period:g} s"))
         ax = fig.add_subplot(2, 1, 2)
         labels = {"tracking": "perfect model", "initial_error": f"e(0) = {INITIAL_ERROR:g} m",
                   "no_feedforward": "no feed-forward x''_d", "mass_error": f"m^ = {scale:g} m"}
         for key, label in labels.items():
             plot_simulated(ax, errors[key][0], errors[key][1], f"e, {label}")
-        plot_prediction(ax, errors["initial_error"][0], pred["initial_error"], "predicted (7.37, 7.65)")
+        plot_prediction(ax, errors["initial_error"][0], pred["initial_error"],
+                        "predicted (7.37, 7.65)" if period is None else
+                        f"predicted: command held every {period:g} s")
         for key in ("no_feedforward", "mass_error"):
             plot_prediction(ax, *pred[key], None)
         ax.axvline(SEGMENT[1], color="gray", linewidth=0.6)
@@ -160,11 +212,14 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
     return FigureRun(diagram=loop.diagram, results=results, comparisons=comparisons, plot=plot,
                      notes=dict(mass=MASS, damping=DAMPING, segment=SEGMENT, omega=omega, zeta=zeta,
                                 kp_prime=kp1, kv_prime=kv1, initial_error=INITIAL_ERROR,
-                                mass_scale=scale, **PRECISE))
+                                mass_scale=scale, sampling_period=period, **PRECISE))
 
 
 FIGURE = register(Figure(
     name="fig7_12", number="7.12", title="Trajectory tracking with acceleration feed-forward",
     section="7.3.2", equations=("7.35", "7.36", "7.37", "7.65"),
-    run=run, options=("omega", "zeta", "mass_scale"), default_duration=4.0, min_duration=2.5, diagram=diagram,
+    run=run, options=("omega", "zeta", "mass_scale", "period"), default_duration=4.0,
+    min_duration=2.5, diagram=diagram,
+    # The held servo is stable up to omega T = 1 (zeta = 1), at the default omega T = 0.17 s.
+    ranges=(("period", 1e-4, 0.05),),
     blocks=("desired trajectory", "servo", "model-based portion", "plant")))
