@@ -100,7 +100,7 @@ def test_mass_scale_of_fig7_19_gives_the_765_motion_of_computed_torque(tmp_path)
     predicted = np.where((t <= T_MOVE)[:, None], first.sol(np.minimum(t, T_MOVE)).T,
                          second.sol(np.maximum(t, T_MOVE)).T)
     assert np.max(np.abs(state.values - predicted)) < 1e-6
-    assert figure.option_range("mass_scale") == (0.5, 2.0)
+    assert figure.option_range("mass_scale") == (0.8, 1.5)
 
 
 def test_period_of_fig7_13_samples_the_servo_and_keeps_the_rest_error(tmp_path):

@@ -60,7 +60,7 @@ CASES = [
     (["run", "fig7_13", "--mass-scale", "1e9"], ["mass_scale in [0.8, 1.25]"]),
     (["run", "fig7_12", "--mass-scale", "1e9"], ["mass_scale in [0.1, 10]"]),
     (["run", "fig7_13", "--duration", "3"], ["at least 4 s"]),
-    (["run", "fig7_19", "--mass-scale", "3"], ["mass_scale in [0.5, 2]"]),
+    (["run", "fig7_19", "--mass-scale", "3"], ["mass_scale in [0.8, 1.5]"]),
     (["run", "fig7_14", "--ki", "-1"], ["--ki", "'-1'"]),
     (["run", "fig7_14", "--ki", "1e9"], ["ki in [450, 1000]"]),
     (["run", "fig7_09", "--period", "0.01"], ["figure fig7_09 does not take period",

@@ -227,6 +227,9 @@ FIGURE = register(Figure(
     run=run, options=("omega", "zeta", "mass_scale"), default_duration=3.0, min_duration=3.0,
     diagram=diagram,
     # Within the 1000 N m effort limit: the first command M^ k'_p e(0) is about 0.38 omega^2 N m.
-    ranges=(("omega", 0.1, 40.0), ("mass_scale", 0.5, 2.0)),
+    # Computed torque tracks better than independent PD + g^ (its last comparison) for model
+    # errors from -20 % (peak error 0.114 rad against 0.115 rad) to +50 % (0.103 rad); at -50 %
+    # and +100 % it does not (0.36 and 0.16 rad).
+    ranges=(("omega", 0.1, 40.0), ("mass_scale", 0.8, 1.5)),
     blocks=("desired trajectory q_d(t)", "servo tau' = q''_d - k'_v e' - k'_p e (7.67)",
             "decoupling M^ tau' + v^ + g^ (7.64)", "plant")))
