@@ -120,6 +120,14 @@ def render_section(results: dict) -> str:
     lines += ["", "Where the time of `drake-manip run fig7_09 --duration 3` goes (one process):", "",
               "| phase | seconds |", "|---|---|"]
     lines += [f"| {k} | {v:.3f} |" for k, v in results["phases"].items()]
+    phases = results["phases"]
+    reference = phases.get("import pydrake.multibody.plant")
+    if reference:
+        big = sorted(((v / reference, k) for k, v in phases.items()
+                      if k != "import pydrake.multibody.plant" and v > reference), reverse=True)
+        if big:
+            lines += ["", "Phases longer than the reference import: " + "; ".join(
+                f"{k}, {r:.1f} times it" for r, k in big) + "."]
     lines += ["", END]
     return "\n".join(lines)
 
