@@ -100,9 +100,11 @@ def cmd_diagram(args) -> int:
         sys.stdout.buffer.write(data)
         sys.stdout.buffer.flush()
         return EXIT_OK
+    from .._files import atomic_write_bytes
+
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_bytes(data)
+        atomic_write_bytes(path, data)
     except OSError as err:
         raise CommandError(f"cannot write {str(path)!r}: {err.strerror or err}") from None
     print(f"wrote {path} ({fmt})")
