@@ -16,7 +16,7 @@ from pydrake.multibody.tree import PrismaticJoint, RevoluteJoint, SpatialInertia
 
 from drake_manip.design.limits import GainLimitWarning
 from drake_manip.figures import Comparison, Figure, FigureRun
-from drake_manip.figures.runner import run_figure
+from drake_manip.figures.runner import run_figure, saturation_note
 from drake_manip.loops import ActuatorSaturationWarning, build_one_dof_loop
 from drake_manip.loops.simulation import LoopBuilder
 from drake_manip.robots.disturbance import Constant, DisturbanceSource, Step
@@ -171,8 +171,12 @@ def test_fig7_19_with_omega_100_says_its_actuators_saturated():
     from drake_manip.figures import get_figure
     from drake_manip.robots.parameters import DEFAULT_EFFORT_LIMIT
 
-    output = run_figure(get_figure("fig7_19"), omega=100.0)
-    run = output.run
+    figure = get_figure("fig7_19")
+    with pytest.raises(ValueError, match=r"takes omega in \[0.1, 40\] rad/s"):
+        run_figure(figure, omega=100.0)  # the command line's range: refused before it runs
+    with pytest.warns(ActuatorSaturationWarning):
+        run = figure.run(omega=100.0)  # the figure's own run takes it
+    run.notes["saturation"] = saturation_note(run)
     assert not run.agrees
     tau = run.results["perfect"]["tau"]
     at_limit = np.any(np.abs(tau.values) >= DEFAULT_EFFORT_LIMIT, axis=1)
