@@ -4,8 +4,13 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
+# One fresh interpreter answers both subprocess checks in turn: what `import drake_manip` loads,
+# then which figure modules `get_figure` imports (no figure module is loaded before it, the
+# first check asserts so).
 CHECK = """
 import sys
 import drake_manip
@@ -13,13 +18,23 @@ before = sorted(m for m in sys.modules if m.startswith("drake_manip."))
 from drake_manip import PDController, build_one_dof_loop
 print(before)
 print("drake_manip.control" in sys.modules, "drake_manip.figures" in sys.modules)
+from drake_manip.figures import get_figure
+get_figure('fig7_09')
+print(sorted(m for m in sys.modules if m.startswith('drake_manip.figures.')
+             and not m.split('.')[-1].startswith('_')))
 """
 
 
-def test_importing_the_package_loads_only_what_a_name_needs():
+@pytest.fixture(scope="module")
+def fresh_interpreter():
+    """The lines CHECK prints in a new Python process that imports this checkout."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    out = subprocess.run([sys.executable, "-c", CHECK], capture_output=True, text=True, env=env,
-                         timeout=300, check=True).stdout.splitlines()
+    return subprocess.run([sys.executable, "-c", CHECK], capture_output=True, text=True, env=env,
+                          timeout=300, check=True).stdout.splitlines()
+
+
+def test_importing_the_package_loads_only_what_a_name_needs(fresh_interpreter):
+    out = fresh_interpreter
     assert out[0] == "['drake_manip._template_scope', 'drake_manip._version']"
     assert out[1] == "True False"
 
@@ -36,14 +51,9 @@ def test_every_public_name_resolves_to_its_subpackage_object():
     assert set(drake_manip._HOMES) == set(drake_manip.__all__)
 
 
-def test_a_figure_is_found_by_importing_only_its_own_module():
-    code = ("import sys\nfrom drake_manip.figures import get_figure\nget_figure('fig7_09')\n"
-            "print(sorted(m for m in sys.modules if m.startswith('drake_manip.figures.')"
-            " and not m.split('.')[-1].startswith('_')))")
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
-                         timeout=300, check=True).stdout.strip()
-    assert out == "['drake_manip.figures.pd_goal']"
+def test_a_figure_is_found_by_importing_only_its_own_module(fresh_interpreter):
+    assert fresh_interpreter[1].split()[1] == "False"  # no figure module before get_figure
+    assert fresh_interpreter[2] == "['drake_manip.figures.pd_goal']"
 
 
 def test_the_source_scan_names_the_module_of_every_registered_figure():
