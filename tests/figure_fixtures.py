@@ -85,8 +85,27 @@ def pd_goal_figure(name="test_pd_goal", number="7.9", *, title="Test: PD goal co
                   options=("omega", "zeta", "period"), default_duration=default_duration)
 
 
-__all__ = ["BLOCKS", "GOAL", "MASS", "build_pd_goal", "leaf_system_names", "pd_goal_figure", "predicted_position",
-           "subsystem_names"]
+__all__ = ["BLOCKS", "GOAL", "MASS", "build_pd_goal", "figure_svg_text", "leaf_system_names", "pd_goal_figure",
+           "predicted_position", "subsystem_names"]
+
+
+def figure_svg_text(run) -> str:
+    """The text of a figure run's ``diagram.svg`` as ``write_figure`` draws it, and its response plot
+    built on a matplotlib Figure (the run's ``plot`` is called; nothing is rendered to PNG or written).
+
+    Args:
+        run: A :class:`~drake_manip.figures.FigureRun`.
+    """
+    import html
+
+    from matplotlib.figure import Figure as PlotFigure
+
+    from drake_manip.figures.runner import DIAGRAM_DEPTH
+    from drake_manip.output.control_picture import control_diagram
+
+    run.plot(PlotFigure(figsize=(8, 5)))
+    svg = control_diagram(run.diagram, depth=DIAGRAM_DEPTH).draw(format="svg", prog="dot")
+    return html.unescape(svg.decode())
 
 
 def subsystem_names(diagram) -> list[str]:

@@ -1,6 +1,5 @@
 """Fig 7.13 and 7.14: a constant disturbance leaves f_dist / k_p under PD (7.41) and nothing under PID (7.45)."""
 
-import html
 
 import numpy as np
 import pytest
@@ -8,6 +7,7 @@ import pytest
 from drake_manip.robots.disturbance import Constant, Step
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
+from figure_fixtures import figure_svg_text
 from drake_manip.robots.friction import FrictionModel
 from drake_manip.loops.one_dof import build_one_dof_loop
 
@@ -57,9 +57,9 @@ def test_disturbance_is_its_own_signal_not_the_actuation():
 
 
 @pytest.mark.parametrize("name", ["fig7_13", "fig7_14"])
-def test_figure_runs_agree_and_name_their_blocks(tmp_path, name):
-    out = run_figure(get_figure(name), tmp_path, duration=3.0, omega=10.0)
+def test_figure_runs_agree_and_name_their_blocks(name):
+    out = run_figure(get_figure(name), None, duration=3.0, omega=10.0)  # files written: test_figure_registry.py, the demo
     assert all(c.agrees for c in out.run.comparisons), [c for c in out.run.comparisons if not c.agrees]
-    svg = html.unescape(out.files["svg"].read_text())
+    svg = figure_svg_text(out.run)
     for block in ("servo", "model-based portion", "disturbance f_dist", "plant"):
         assert block in svg

@@ -1,6 +1,5 @@
 """Fig 7.11: a mass with viscous and Coulomb friction under f = m^ f' + b^(x') behaves as the unit mass (7.33)."""
 
-import html
 import math
 
 import numpy as np
@@ -8,6 +7,7 @@ import pytest
 
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
+from figure_fixtures import figure_svg_text
 from drake_manip.robots.friction import FrictionModel
 from drake_manip.loops.one_dof import build_one_dof_loop
 
@@ -61,10 +61,10 @@ def test_without_beta_the_loop_follows_733_not_the_unit_mass():
     assert np.max(np.abs(s["x"] - _unit_mass(s.time))) > 1e-2
 
 
-def test_figure_run_agrees_and_names_its_blocks(tmp_path):
-    out = run_figure(get_figure("fig7_11"), tmp_path, duration=2.0)
+def test_figure_run_agrees_and_names_its_blocks():
+    out = run_figure(get_figure("fig7_11"), None, duration=2.0)  # files written: test_figure_registry.py, the demo
     assert all(c.agrees for c in out.run.comparisons), [c for c in out.run.comparisons if not c.agrees]
-    svg = html.unescape(out.files["svg"].read_text())
+    svg = figure_svg_text(out.run)
     for name in ("servo", "model-based portion", "friction b(x, x')", "goal x_d", "plant"):
         assert name in svg
 

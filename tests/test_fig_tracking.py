@@ -1,6 +1,5 @@
 """Fig 7.12: tracking a quintic; the error equation (7.37) and the estimation errors of (7.65)."""
 
-import html
 import math
 
 import numpy as np
@@ -8,6 +7,7 @@ import pytest
 
 from drake_manip.figures import get_figure
 from drake_manip.figures.runner import run_figure
+from figure_fixtures import figure_svg_text
 from drake_manip.robots.friction import FrictionModel
 from drake_manip.robots.models import make_control_model
 from drake_manip.loops.one_dof import build_one_dof_loop
@@ -91,10 +91,10 @@ def test_mass_error_and_missing_friction_match_765():
     assert np.max(np.abs(e - predicted)) < 1e-6
 
 
-def test_figure_run_agrees_and_names_its_blocks(tmp_path):
-    out = run_figure(get_figure("fig7_12"), tmp_path, duration=2.5, omega=8.0)
+def test_figure_run_agrees_and_names_its_blocks():
+    out = run_figure(get_figure("fig7_12"), None, duration=2.5, omega=8.0)  # files written: test_figure_registry.py, the demo
     assert all(c.agrees for c in out.run.comparisons), [c for c in out.run.comparisons if not c.agrees]
-    svg = html.unescape(out.files["svg"].read_text())
+    svg = figure_svg_text(out.run)
     for name in ("servo", "model-based portion", "desired trajectory", "plant"):
         assert name in svg
     assert math.isclose(out.run.notes["kp_prime"], 64.0)
