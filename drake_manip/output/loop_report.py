@@ -28,6 +28,10 @@ __all__ = ["ANALYSIS_FILE", "loop_report", "report_text", "write_loop_report"]
 ANALYSIS_FILE = "analysis.json"
 """The report's file name beside a figure's summary."""
 
+_PNG_DPI = 110
+"""Resolution of bode.png and poles.png; the figures are laid out at it too, so that tight_layout
+and savefig measure the text once (matplotlib caches the metrics per resolution)."""
+
 
 def _finite(x):
     x = float(x)
@@ -108,14 +112,14 @@ def write_loop_report(diagram, folder, *, at=None, name: str | None = None) -> d
     check = design_check(diagram, at)
     L = loop_transfer(diagram, at=at, channel=0)
     m0 = margins(L)
-    fig = PlotFigure(figsize=(7, 5.5))
+    fig = PlotFigure(figsize=(7, 5.5), dpi=_PNG_DPI)
     plot_bode(fig, L, m0, title=f"loop transfer at the plant's actuation: {report['name']}")
     fig.tight_layout()
-    fig.savefig(folder / "bode.png", dpi=110)
-    fig = PlotFigure(figsize=(6, 5.5))
+    fig.savefig(folder / "bode.png", dpi=_PNG_DPI)
+    fig = PlotFigure(figsize=(6, 5.5), dpi=_PNG_DPI)
     plot_poles(fig, check, title=f"closed-loop poles: {report['name']}")
     fig.tight_layout()
-    fig.savefig(folder / "poles.png", dpi=110)
+    fig.savefig(folder / "poles.png", dpi=_PNG_DPI)
     report["files"] = ["bode.png", "poles.png", ANALYSIS_FILE]
     (folder / ANALYSIS_FILE).write_text(json.dumps(report, indent=2))
     return report
