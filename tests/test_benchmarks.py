@@ -5,6 +5,7 @@ against independent answers (Drake's C++ InverseDynamicsController, numpy). No t
 asserted. The bdsim comparison needs the bench extra; its physics cross-check runs inside the
 benchmark itself, which refuses to report a ratio when bdsim and Drake disagree."""
 
+import gc
 import json
 
 import numpy as np
@@ -24,7 +25,14 @@ DEV_SECTIONS = ("controllers", "operational_space", "scaling", "levers", "profil
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("bench")
-    results = run.run(run.CONFIGS["quick"], only=DEV_SECTIONS, out_dir=out, log=lambda *a: None)
+    # The harness collects garbage before every timed repetition; the test session's own
+    # long-lived objects (every collected test, the imported packages) are frozen out of those
+    # collections, which then scan what the benchmark itself allocated.
+    gc.freeze()
+    try:
+        results = run.run(run.CONFIGS["quick"], only=DEV_SECTIONS, out_dir=out, log=lambda *a: None)
+    finally:
+        gc.unfreeze()
     return results, out
 
 
