@@ -57,13 +57,20 @@ class FrictionModel:
                        owner="FrictionModel")
 
     def coefficients(self, size: int):
-        """Returns (b_v, f_c) broadcast to ``size`` joints.
+        """Returns (b_v, f_c) broadcast to ``size`` joints (read-only arrays, made once per size).
 
         Args:
             size: The number of joints.
         """
-        return (as_gain_vector("viscous", self.viscous, size, unit=_UNITS["viscous"]),
-                as_gain_vector("coulomb", self.coulomb, size, unit=_UNITS["coulomb"]))
+        cache = self.__dict__.setdefault("_coefficients", {})
+        pair = cache.get(size)
+        if pair is None:
+            pair = (as_gain_vector("viscous", self.viscous, size, unit=_UNITS["viscous"]),
+                    as_gain_vector("coulomb", self.coulomb, size, unit=_UNITS["coulomb"]))
+            for array in pair:
+                array.flags.writeable = False
+            cache[size] = pair
+        return pair
 
     def force(self, v):
         """Evaluates b(v) for a float or AutoDiffXd vector ``v`` of joint rates."""
