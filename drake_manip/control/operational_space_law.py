@@ -8,8 +8,12 @@ is F = Lambda^ F' + mu^ + p^, tau = J^T F + N^T tau_0 (7.83) with the
 null-space torque tau_0 = M^ a_0 + h^ expanded (h = v + g), so that M^ a_0 + h^
 is one pass of the control model's inverse dynamics and M^ is used only in
 M^-1 J^T.  Lambda is regularized near singularities
-(:mod:`drake_manip.control.task_dynamics`); the torque is then saturated at the
-torque limits.
+(:mod:`drake_manip.control.task_dynamics`); singular task directions are
+blended out and their joint motion damped, with a joint-speed guard
+(:mod:`drake_manip.control.singularity`); a joint-limit avoidance joins a_0 in
+the null space and a guard outside it keeps the joints inside their limits
+(:mod:`drake_manip.control.joint_limits`); the torque is then saturated at the
+torque limits.  Away from singularities and limits the law is exactly (7.83).
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ from ..robots.control_model import check_control_model
 from .operational_task import OperationalTask, TaskFrame, as_task, task_rows
 from .servo import servo_gains
 from ._elementwise import clamp
+from .joint_limits import JointLimitHandling, JointLimitTerms, mid_range_posture
+from .singularity import SingularDirections, SingularityHandling
 from .task_dynamics import (DEFAULT_SINGULARITY_THRESHOLD, _cholesky_solve, _values, effort_limits,
                             singularity_damping)
 
@@ -61,11 +67,38 @@ def _resolve_posture(control_model, posture, posture_omega, posture_zeta, postur
             f"a posture task needs num_positions() == num_velocities(), the control model has {nq} and {nv}")
     kp, kv, _ = servo_gains(nv, omega=posture_omega, zeta=posture_zeta, kp=posture_kp, kv=posture_kv)
     if posture is None:
-        posture = control_model.GetPositions(control_model.CreateDefaultContext())
+        posture = mid_range_posture(control_model)
     posture = np.asarray(posture, dtype=float)
     if posture.shape != (nq,) or not np.all(np.isfinite(posture)):
         raise ValueError(f"posture must be {nq} finite joint positions, got {posture!r}")
     return posture, kp, kv
+
+
+_AXIS_SAMPLES = 4
+
+
+def _check_movable_axes(control_model, task):
+    """Refuses a task direction that no joint moves at any of a few configurations (the message names it)."""
+    frame = TaskFrame(control_model, task)
+    context = control_model.CreateDefaultContext()
+    lower, upper = control_model.GetPositionLowerLimits(), control_model.GetPositionUpperLimits()
+    low = np.where(np.isfinite(lower), lower, -math.pi)
+    high = np.where(np.isfinite(upper), upper, math.pi)
+    rng = np.random.default_rng(0)
+    blocks = []
+    for k in range(_AXIS_SAMPLES):
+        if k:
+            control_model.SetPositions(context, low + (high - low) * rng.uniform(0.05, 0.95, low.shape))
+        blocks.append(frame.select(frame.kinematics(context)[1]))
+    U, s, _ = np.linalg.svd(np.hstack(blocks))
+    if s.size and s[0] > 0.0 and s[-1] > 1e-9 * s[0] and s.size == task.num_axes:
+        return
+    u = U[:, -1]
+    axes = [task.labels[i] for i in range(task.num_axes) if abs(u[i]) > 0.3]
+    raise ValueError(
+        f"task axis {' + '.join(axes)} of frame {task.frame!r} cannot be moved by the control "
+        f"model's joints (its Jacobian row is zero at {_AXIS_SAMPLES} configurations across the "
+        "joint ranges); leave it out of the task's axes")
 
 
 @dataclass(frozen=True)
@@ -81,6 +114,10 @@ class OperationalSpaceOptions:
         singularity_threshold: r_0 of the Lambda regularization.
         torque_limits: Per-velocity torque limits, or None.
         sampling_period: None (continuous) or the period [s].
+        singularity_handling: The
+            :class:`~drake_manip.control.singularity.SingularityHandling`, or None.
+        joint_limits: The :class:`~drake_manip.control.joint_limits.JointLimitHandling`,
+            or None.
     """
 
     task: OperationalTask
@@ -91,18 +128,22 @@ class OperationalSpaceOptions:
     singularity_threshold: float
     torque_limits: np.ndarray | None
     sampling_period: float | None
+    singularity_handling: SingularityHandling | None = None
+    joint_limits: JointLimitHandling | None = None
 
     @classmethod
     def check(cls, control_model, task=None, *, posture=None, posture_omega=5.0, posture_zeta=1.0,
               posture_kp=None, posture_kv=None, force_axes=(),
               singularity_threshold=DEFAULT_SINGULARITY_THRESHOLD, torque_limits="model",
-              sampling_period=None) -> "OperationalSpaceOptions":
+              sampling_period=None, singularity_handling="default",
+              joint_limits="model") -> "OperationalSpaceOptions":
         """Checks the arguments of an operational-space system against its control model.
 
         Args:
             control_model: The finalized MultibodyPlant the law evaluates.
             task: The task (default: the position of ``end_effector``).
-            posture: q_0 (default: the control model's default positions).
+            posture: q_0 (default: the middle of each joint's range where both
+                limits are finite, else the default position).
             posture_omega: Posture-task frequency [rad/s]; None with
                 ``posture_kp=None``: no posture task.
             posture_zeta: Its damping ratio.
@@ -112,6 +153,10 @@ class OperationalSpaceOptions:
             singularity_threshold: r_0 in (0, 1).
             torque_limits: ``"model"``, None, or per-velocity limits.
             sampling_period: None or a period [s].
+            singularity_handling: ``"default"``, None (off) or a
+                :class:`~drake_manip.control.singularity.SingularityHandling`.
+            joint_limits: ``"model"`` (the control model's position limits), None
+                (off) or a :class:`~drake_manip.control.joint_limits.JointLimitHandling`.
 
         Raises:
             ValueError: An argument is invalid (the message names it).
@@ -119,6 +164,7 @@ class OperationalSpaceOptions:
         check_control_model(control_model)
         task = as_task(task)
         task.find_frame(control_model)
+        _check_movable_axes(control_model, task)
         nv = control_model.num_velocities()
         if task.num_axes > nv:
             raise ValueError(
@@ -132,7 +178,17 @@ class OperationalSpaceOptions:
         return cls(task=task, posture=posture, posture_kp=kp0, posture_kv=kv0,
                    force_axes=task_rows(task, force_axes), singularity_threshold=threshold,
                    torque_limits=_resolve_torque_limits(control_model, torque_limits),
-                   sampling_period=check_sampling_period(sampling_period))
+                   sampling_period=check_sampling_period(sampling_period),
+                   singularity_handling=SingularityHandling.resolve(singularity_handling),
+                   joint_limits=_resolve_joint_limits(control_model, joint_limits))
+
+
+def _resolve_joint_limits(control_model, joint_limits):
+    handling = JointLimitHandling.resolve(joint_limits)
+    if handling is None or control_model.num_positions() != control_model.num_velocities():
+        return None
+    lower, upper = control_model.GetPositionLowerLimits(), control_model.GetPositionUpperLimits()
+    return handling if np.any(np.isfinite(lower)) or np.any(np.isfinite(upper)) else None
 
 
 def _picker(indices):
@@ -178,6 +234,14 @@ class OperationalSpaceLaw:
         self.lambda_times = self._lambda_times_float if is_float else self._lambda_times_autodiff
         self.saturate = (lambda tau: clamp(tau, self.limits)) if saturate else (lambda tau: tau)
         self._init_scaling(task.selection)
+        handling = options.singularity_handling
+        self.singular = None if handling is None else SingularDirections(handling, self.mixed)
+        self.task_force = (self._exact if self.singular is None else
+                           self._handled_float if is_float else self._handled_autodiff)
+        self.joint_limits = (None if options.joint_limits is None else
+                             JointLimitTerms(plant, options.joint_limits))
+        self.has_null_space = self.nv > m
+        self.watches_state = self.singular is not None or self.joint_limits is not None
 
     def _init_scaling(self, S):
         """Weights of the block means of :func:`~drake_manip.control.task_dynamics.task_scaling`."""
@@ -216,16 +280,74 @@ class OperationalSpaceLaw:
         r = f_prime - self.frame.select(A6)                    # Omega F' - J' q'
         M = plant.CalcMassMatrix(c)                            # M^
         plant.CalcForceElementsContribution(c, self.forces)    # gravity, joint damping, springs
+        if x is None and (self.has_posture or self.watches_state):
+            x = plant.GetPositionsAndVelocities(c)
         a0 = self.zero_v
         if self.has_posture:
             a0 = self.posture_acceleration(c, q_posture, x)    # a_0 = -k'_p0 (q - q_0) - k'_v0 q'
+        outside = None
+        if self.watches_state:
+            a0, outside = self._limit_and_speed(x, a0)
+        if a0 is not self.zero_v:
             r -= J @ a0                                        # ... - J a_0
         tau = plant.CalcInverseDynamics(c, a0, self.forces)   # M^ a_0 + h^ (h = v + g + damping)
-        F = self.lambda_times(J @ self.solve(M, J.T), r)      # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
+        F = self.task_force(J @ self.solve(M, J.T), r, J, x)   # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
         if task_force is not None:
             F += task_force                                    # + Omega_bar F_d (Fig 7.28)
         tau += F @ J                                           # + J^T F (7.83)
+        if outside is not None:
+            tau += M @ outside                                 # + M^ (a_g + a_v): limit and speed guards
         return self.saturate(tau)                              # |tau_i| <= effort limit
+
+    def _limit_and_speed(self, x, a0):
+        """(a_0 + a_a, a_g + a_v or None): the null-space avoidance and the guards outside the null space."""
+        xv = _values(x)
+        q, v = xv[:self.nq], xv[self.nq:]
+        outside = None
+        if self.joint_limits is not None:
+            if self.has_null_space:
+                avoid = self.joint_limits.avoidance_acceleration(q, v)
+                if avoid is not None:
+                    a0 = a0 + avoid
+            outside = self.joint_limits.guard_acceleration(q, v)
+        if self.singular is not None:
+            speed = self.singular.speed_acceleration(x[self.nq:])
+            if speed is not None:
+                outside = speed if outside is None else outside + speed
+        return a0, outside
+
+    def _exact(self, Lambda_inv, r, J, x):
+        """Lambda r of (7.83) without the singular-direction handling."""
+        return self.lambda_times(Lambda_inv, r)
+
+    def _handled_float(self, Lambda_inv, r, J, x):
+        """Lambda r with the singular directions handled (:mod:`~drake_manip.control.singularity`), floats.
+
+        Where r_0'^2 tr(A) tr(A^-1) <= 1 with r_0' = r_high proves every ratio at least
+        r_high, this is (J M^-1 J^T)^-1 r as without the handling.
+        """
+        diag = Lambda_inv.diagonal()
+        d = self._scaling(diag)
+        d2 = d * d
+        if diag.min() > 0.0:
+            inverse = _linalg.inv(Lambda_inv)
+            inv_diag = inverse.diagonal()
+            if (inv_diag.min() > 0.0
+                    and float(d2 @ diag) * float(inv_diag @ (1.0 / d2)) * self.singular.t2 <= 1.0):
+                return inverse @ r
+        lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
+        delta2 = singularity_damping(lam, self.threshold)
+        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2)
+
+    def _handled_autodiff(self, Lambda_inv, r, J, x):
+        """As :meth:`_handled_float` on AutoDiffXd: D, U, lambda and the weights from the values."""
+        values = _values(Lambda_inv)
+        d = self._scaling(values.diagonal())
+        lam, U = np.linalg.eigh(values * np.outer(d, d))
+        if lam[0] >= self.singular.t2 * lam[-1]:
+            return self._lambda_times_autodiff(Lambda_inv, r)
+        delta2 = singularity_damping(lam, self.threshold)
+        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2)
 
     def posture_acceleration(self, c, q_posture, x=None):
         """a_0 = k'_p0 (q_0 - q) - k'_v0 q' as G [q; v] + k'_p0 q_0."""

@@ -1,0 +1,162 @@
+# Joint limits in an operational-space law: a null-space avoidance potential, a hard guard outside the null space, the mid-range posture.
+"""Joint limits in the operational-space law (7.83).
+
+For joint j with limits [l_j, u_j] and distances d_l = q_j - l_j,
+d_u = u_j - q_j, two unit-mass joint accelerations act inside zones next to
+each limit (zero elsewhere, so a task far from its limits is untouched):
+
+- **avoidance**, inside the null space: the gradient of the potential
+  U = 1/2 omega_a^2 sum_j (max(0, z_a - d_l)^2 + max(0, z_a - d_u)^2) with
+  damping weighted by how deep the joint is in the zone,
+
+  .. math::  a_{a,j} = \\omega_a^2 (\\max(0, z_a - d_l) - \\max(0, z_a - d_u))
+             - 2 \\omega_a \\rho_j \\dot q_j, \\quad \\rho_j = \\max(0, 1 - \\min(d_l, d_u) / z_a)
+
+  It joins the posture acceleration a_0, so its torque passes through the
+  dynamically consistent null space N^T and leaves the task unchanged;
+- **guard**, outside the null space: the same law with a narrower zone
+  z_g and a stiffer omega_g, added as M^ a_g to the torque, so that it holds
+  every joint inside its limits against the task on a plant that does not
+  enforce them (a continuous MultibodyPlant).
+
+Zones are capped at a quarter (avoidance) and an eighth (guard) of each
+joint's range.  The default posture of the null-space task is the middle of
+each joint's range where both limits are finite (:func:`mid_range_posture`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._checks import check_positive
+
+__all__ = ["JointLimitHandling", "JointLimitTerms", "mid_range_posture", "position_limits"]
+
+
+def position_limits(plant):
+    """(lower, upper) position limits of ``plant``, one per position (+-inf where none).
+
+    Args:
+        plant: A finalized MultibodyPlant.
+    """
+    return (np.asarray(plant.GetPositionLowerLimits(), dtype=float),
+            np.asarray(plant.GetPositionUpperLimits(), dtype=float))
+
+
+def mid_range_posture(plant) -> np.ndarray:
+    """The middle of each joint's range where both limits are finite, else the default position.
+
+    Args:
+        plant: A finalized MultibodyPlant.
+
+    Example::
+
+        mid_range_posture(make_plant("iiwa14")[0])   # zeros: the iiwa's limits are symmetric
+    """
+    q = np.asarray(plant.GetPositions(plant.CreateDefaultContext()), dtype=float).copy()
+    lower, upper = position_limits(plant)
+    finite = np.isfinite(lower) & np.isfinite(upper)
+    q[finite] = 0.5 * (lower[finite] + upper[finite])
+    return q
+
+
+@dataclass(frozen=True)
+class JointLimitHandling:
+    """The settings of the joint-limit avoidance and guard (module docstring).
+
+    Args:
+        avoidance_zone: z_a, the width of the avoidance zone next to a limit [rad or m].
+        avoidance_omega: omega_a of the null-space avoidance [rad/s].
+        guard_zone: z_g < z_a, the width of the guard zone [rad or m].
+        guard_omega: omega_g of the guard [rad/s].
+
+    Example::
+
+        OperationalSpaceController(model, task, omega=20.0,
+                                   joint_limits=JointLimitHandling(avoidance_zone=0.2))
+    """
+
+    avoidance_zone: float = 0.3
+    avoidance_omega: float = 10.0
+    guard_zone: float = 0.1
+    guard_omega: float = 40.0
+
+    def __post_init__(self):
+        owner = "JointLimitHandling"
+        for name in ("avoidance_zone", "avoidance_omega", "guard_zone", "guard_omega"):
+            check_positive(name, getattr(self, name), owner=owner)
+        if not self.guard_zone < self.avoidance_zone:
+            raise ValueError(f"{owner}: guard_zone must be smaller than avoidance_zone, got "
+                             f"{self.guard_zone!r} and {self.avoidance_zone!r}")
+
+    @classmethod
+    def resolve(cls, value):
+        """``"model"`` -> the defaults, None -> None (no handling), an instance -> itself.
+
+        Args:
+            value: ``"model"``, None or a :class:`JointLimitHandling`.
+        """
+        if value is None or isinstance(value, cls):
+            return value
+        if isinstance(value, str) and value == "model":
+            return cls()
+        raise ValueError(f"joint_limits must be 'model', None or a JointLimitHandling, got {value!r}")
+
+
+class _Zone:
+    """One zone law a = omega^2 (max(0, z - d_l) - max(0, z - d_u)) - 2 omega rho q'."""
+
+    def __init__(self, lower, upper, width, omega):
+        self.lower, self.upper, self.width, self.omega = lower, upper, width, omega
+        self.k = omega * omega
+        # q is in the zone only where q < lower + width or q > upper - width.
+        self.inner_lower, self.inner_upper = lower + width, upper - width
+
+    def acceleration(self, q, v):
+        """The zone acceleration, or None while every joint is outside its zones."""
+        if not (np.any(q < self.inner_lower) or np.any(q > self.inner_upper)):
+            return None
+        below = np.maximum(self.inner_lower - q, 0.0)
+        above = np.maximum(q - self.inner_upper, 0.0)
+        depth = np.minimum(np.maximum(below, above) / self.width, 1.0)
+        return self.k * (below - above) - (2.0 * self.omega) * depth * v
+
+
+class JointLimitTerms:
+    """The avoidance and guard accelerations of one control model's limited joints.
+
+    Args:
+        plant: The control model (its position limits; num_positions() == num_velocities()).
+        handling: The :class:`JointLimitHandling`.
+    """
+
+    def __init__(self, plant, handling):
+        lower, upper = position_limits(plant)
+        span = upper - lower
+        limited = np.isfinite(span) | np.isfinite(lower) | np.isfinite(upper)
+        self.active = bool(np.any(limited))
+        cap = np.where(np.isfinite(span), span, np.inf)
+        self.avoidance = _Zone(lower, upper, np.minimum(handling.avoidance_zone, cap / 4.0),
+                               handling.avoidance_omega)
+        self.guard = _Zone(lower, upper, np.minimum(handling.guard_zone, cap / 8.0),
+                           handling.guard_omega)
+
+    def avoidance_acceleration(self, q, v):
+        """a_a of the null-space avoidance (floats), or None outside every avoidance zone.
+
+        Args:
+            q: Joint positions (float values).
+            v: Joint velocities (float values).
+        """
+        return self.avoidance.acceleration(q, v)
+
+    def guard_acceleration(self, q, v):
+        """a_g of the guard (floats), or None outside every guard zone.
+
+        Args:
+            q: Joint positions (float values).
+            v: Joint velocities (float values).
+        """
+        return self.guard.acceleration(q, v)

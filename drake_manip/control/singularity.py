@@ -1,0 +1,206 @@
+# Task-consistent handling of singular task directions: the task force blended out, the joint motion along them damped, a joint-speed guard.
+"""Singular task directions of an operational-space law (7.79, 7.83).
+
+With A = D J M^-1 J^T D = U diag(lambda_i) U^T (D of
+:func:`~drake_manip.control.task_dynamics.task_scaling`), each eigen-direction
+u_i of A has the ratio r_i = sqrt(lambda_i / lambda_max), the inverse
+condition number of the scaled, mass-weighted Jacobian along it.  Near a
+singularity (a stretched arm at the boundary of its workspace, aligned wrist
+axes) the smallest r_i closes, Lambda = D A^-1 D grows without bound along
+u_i, and the task force there drives the joints ever faster.  The handling,
+in the spirit of Khatib's lab's singularity handler (SAI2), treats each
+direction on its own:
+
+- the task force along u_i is the exact law's times a weight
+  w_i = s((r_i - r_low) / (r_high - r_low)), s the quintic smooth step
+  6 x^5 - 15 x^4 + 10 x^3 clamped to [0, 1]: 1 for r_i >= r_high (the exact
+  law), 0 for r_i <= r_low;
+- the joint motion that moves the task along u_i is held by joint-space
+  damping -(1 - w_i) k_s M P_i q', P_i the M-orthogonal projector onto the
+  joint direction M^-1 J^T D u_i; as a task force this is
+  -(1 - w_i) k_s D u_i (u_i^T D J q') / lambda_i;
+- a speed guard adds -k_g s((|q'_j| - v_1) / (v_2 - v_1)) q'_j to each
+  joint's acceleration, zero below v_1 and at full strength from v_2.
+
+Directions with r_i >= r_high and joints slower than v_1 are left as they
+are, so away from singularities the law is exactly (7.83).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._checks import check_positive
+
+__all__ = ["SingularityHandling", "blend_weights", "smooth_step"]
+
+_SINGLE_KIND_BLEND = (0.04, 0.1)
+_MIXED_BLEND = (0.012, 0.03)
+_RATIO_FLOOR2 = 1e-12  # lambda_i / lambda_max below which u_i's joint direction is taken as lost
+
+
+def smooth_step(x):
+    """The quintic smooth step s(x) = 6 x^5 - 15 x^4 + 10 x^3 on [0, 1], 0 below, 1 above.
+
+    Args:
+        x: A number or an array.
+
+    Example::
+
+        smooth_step(0.5)   # 0.5
+    """
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
+
+
+def blend_weights(eigenvalues, r_low, r_high) -> np.ndarray:
+    """w_i = s((r_i - r_low) / (r_high - r_low)), r_i = sqrt(lambda_i / lambda_max).
+
+    Args:
+        eigenvalues: lambda_i of D J M^-1 J^T D, ascending (floats).
+        r_low: Ratio at and below which the task force along u_i is zero.
+        r_high: Ratio at and above which it is the exact law's.
+
+    Example::
+
+        blend_weights(np.array([1e-4, 1.0]), 0.04, 0.1)   # [0, 1]
+    """
+    lam = np.asarray(eigenvalues, dtype=float)
+    lam_max = lam[-1]
+    if not lam_max > 0.0:
+        return np.zeros_like(lam)
+    r = np.sqrt(np.maximum(lam, 0.0) / lam_max)
+    return smooth_step((r - r_low) / (r_high - r_low))
+
+
+@dataclass(frozen=True)
+class SingularityHandling:
+    """The settings of the singular-direction handling (module docstring).
+
+    Args:
+        blend: (r_low, r_high), 0 < r_low < r_high < 1, or None: (0.04, 0.1)
+            for a task of one kind (position or orientation axes only),
+            (0.012, 0.03) for a task mixing both (the scaled pose task's
+            ratio is about 0.3 times the position task's at the same
+            distance from the workspace boundary).
+        damping: k_s, the joint-space damping of the singular directions'
+            joint motion [1/s].
+        speed_guard: (v_1, v_2), joint speeds [rad/s or m/s] where the speed
+            guard starts and where it is at full strength.
+        speed_damping: k_g of the speed guard [1/s].
+
+    Example::
+
+        OperationalSpaceController(model, task, omega=20.0,
+                                   singularity_handling=SingularityHandling(damping=30.0))
+    """
+
+    blend: tuple | None = None
+    damping: float = 20.0
+    speed_guard: tuple = (2.0, 2.8)
+    speed_damping: float = 40.0
+
+    def __post_init__(self):
+        owner = "SingularityHandling"
+        if self.blend is not None:
+            low, high = (check_positive(f"blend[{i}]", v, owner=owner) for i, v in
+                         enumerate(_pair("blend", self.blend, owner)))
+            if not low < high < 1.0:
+                raise ValueError(f"{owner}: blend must be (r_low, r_high) with 0 < r_low < r_high < 1, "
+                                 f"got {self.blend!r}")
+            object.__setattr__(self, "blend", (low, high))
+        check_positive("damping", self.damping, owner=owner)
+        v1, v2 = (check_positive(f"speed_guard[{i}]", v, owner=owner) for i, v in
+                  enumerate(_pair("speed_guard", self.speed_guard, owner)))
+        if not v1 < v2:
+            raise ValueError(f"{owner}: speed_guard must be (v_1, v_2) with 0 < v_1 < v_2, "
+                             f"got {self.speed_guard!r}")
+        object.__setattr__(self, "speed_guard", (v1, v2))
+        check_positive("speed_damping", self.speed_damping, owner=owner)
+
+    @classmethod
+    def resolve(cls, value):
+        """``"default"`` -> the defaults, None -> None (no handling), an instance -> itself.
+
+        Args:
+            value: ``"default"``, None or a :class:`SingularityHandling`.
+        """
+        if value is None or isinstance(value, cls):
+            return value
+        if isinstance(value, str) and value == "default":
+            return cls()
+        raise ValueError(f"singularity_handling must be 'default', None or a SingularityHandling, "
+                         f"got {value!r}")
+
+    def thresholds(self, mixed: bool) -> tuple:
+        """(r_low, r_high) for a task that mixes rotational and translational axes or not.
+
+        Args:
+            mixed: True for a task with both kinds of axes.
+        """
+        if self.blend is not None:
+            return self.blend
+        return _MIXED_BLEND if mixed else _SINGLE_KIND_BLEND
+
+
+def _pair(name, value, owner):
+    try:
+        pair = tuple(value)
+    except TypeError:
+        pair = ()
+    if len(pair) != 2:
+        raise ValueError(f"{owner}: {name} must be a pair of numbers, got {value!r}")
+    return pair
+
+
+class SingularDirections:
+    """The handling's per-step arithmetic for one law (floats; AutoDiffXd right-hand sides).
+
+    Args:
+        handling: The :class:`SingularityHandling`.
+        mixed: Whether the task mixes rotational and translational axes.
+    """
+
+    def __init__(self, handling, mixed):
+        self.r_low, self.r_high = handling.thresholds(mixed)
+        self.t2 = self.r_high * self.r_high
+        self.damping = handling.damping
+        self.v1, self.v2 = handling.speed_guard
+        self.speed_damping = handling.speed_damping
+
+    def force(self, lam, U, d, r, xdot, delta2=0.0):
+        """The handled task force: D U (w / (lambda + delta^2) U^T D r - (1 - w) k_s / lambda U^T D x').
+
+        Args:
+            lam: Eigenvalues of A = D J M^-1 J^T D (floats, ascending).
+            U: Its eigenvectors (columns).
+            d: The scaling D's diagonal.
+            r: The right-hand side Omega F' - J' q' - J a_0 of the exact law.
+            xdot: J q', the task velocity.
+            delta2: The Lambda regularization's delta^2 of the exact law.
+        """
+        w = blend_weights(lam, self.r_low, self.r_high)
+        floor = _RATIO_FLOOR2 * max(float(lam[-1]), 0.0)
+        held = (1.0 - w) * self.damping / np.maximum(lam, floor if floor > 0.0 else 1.0)
+        exact = w / (lam + delta2)
+        return d * (U @ (exact * (U.T @ (d * r)) - held * (U.T @ (d * xdot))))
+
+    def speed_acceleration(self, v):
+        """-k_g s((|q'_j| - v_1) / (v_2 - v_1)) q'_j, or None while every joint is slower than v_1.
+
+        Args:
+            v: q' (floats or AutoDiffXd).
+        """
+        speed = np.abs(_float_values(v))
+        if not speed.max(initial=0.0) > self.v1:
+            return None
+        return -self.speed_damping * smooth_step((speed - self.v1) / (self.v2 - self.v1)) * v
+
+
+def _float_values(a):
+    a = np.asarray(a)
+    if a.dtype != object:
+        return a
+    return np.array([x.value() for x in a], dtype=float)
