@@ -338,7 +338,8 @@ def test_torques_stay_bounded_through_a_singularity():
         plant, _ = make_plant("two_link_arm", plane="horizontal")
         model, _ = make_plant("two_link_arm", plane="horizontal")
         osc = OperationalSpaceController(model, OperationalTask(axes=("x", "y")), omega=8.0,
-                                         singularity_threshold=r0, torque_limits=None)
+                                         singularity_threshold=r0, torque_limits=None,
+                                         singularity_handling=None)
         loop = osc_loop(plant, osc, source=TaskTrajectorySource(path))
         runs[r0] = loop.simulate(2.0, positions=q0, velocities=[0.0, 0.0], accuracy=1e-6,
                                  max_step=2e-3)
@@ -369,7 +370,8 @@ def test_regularized_law_equals_the_eigenvalue_formula_on_both_sides_of_the_thre
     # (r >= m r_0, r_0 <= r < m r_0 where the bound cannot prove it, r < r_0).
     model, _ = make_plant("two_link_arm")
     r0 = 0.05
-    dec = OperationalSpaceDecoupling(model, PLANE, torque_limits=None, singularity_threshold=r0)
+    dec = OperationalSpaceDecoupling(model, PLANE, torque_limits=None, singularity_threshold=r0,
+                                     singularity_handling=None)
     context = dec.CreateDefaultContext()
     f_prime = np.array([0.7, -1.3])
     bands = set()
@@ -388,7 +390,8 @@ def test_regularized_law_equals_the_eigenvalue_formula_on_both_sides_of_the_thre
     # The 7-DOF pose task (rotational axes scaled by L, 7.79's units) into its upright singularity.
     model, _ = make_plant("iiwa14")
     task = OperationalTask.pose()
-    dec = OperationalSpaceDecoupling(model, task, torque_limits=None, posture_omega=None)
+    dec = OperationalSpaceDecoupling(model, task, torque_limits=None, posture_omega=None,
+                                     singularity_handling=None)
     context = dec.CreateDefaultContext()
     c = model.CreateDefaultContext()
     damping = np.zeros(7)  # joint damping b^ q', part of h^

@@ -164,12 +164,12 @@ class OperationalSpaceOptions:
         check_control_model(control_model)
         task = as_task(task)
         task.find_frame(control_model)
-        _check_movable_axes(control_model, task)
         nv = control_model.num_velocities()
         if task.num_axes > nv:
             raise ValueError(
                 f"task has {task.num_axes} axes but the control model only {nv} velocities; "
                 "choose fewer axes")
+        _check_movable_axes(control_model, task)
         posture, kp0, kv0 = _resolve_posture(control_model, posture, posture_omega, posture_zeta,
                                              posture_kp, posture_kv)
         threshold = check_positive("singularity_threshold", singularity_threshold)
@@ -240,6 +240,8 @@ class OperationalSpaceLaw:
                            self._handled_float if is_float else self._handled_autodiff)
         self.joint_limits = (None if options.joint_limits is None else
                              JointLimitTerms(plant, options.joint_limits))
+        if self.singular is not None:
+            self.probe_context = plant.CreateDefaultContext()
         self.has_null_space = self.nv > m
         self.watches_state = self.singular is not None or self.joint_limits is not None
 
@@ -291,10 +293,13 @@ class OperationalSpaceLaw:
         if a0 is not self.zero_v:
             r -= J @ a0                                        # ... - J a_0
         tau = plant.CalcInverseDynamics(c, a0, self.forces)   # M^ a_0 + h^ (h = v + g + damping)
-        F = self.task_force(J @ self.solve(M, J.T), r, J, x)   # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
+        Minv_JT = self.solve(M, J.T)
+        F = self.task_force(J @ Minv_JT, r, J, x, Minv_JT)    # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
         if task_force is not None:
             F += task_force                                    # + Omega_bar F_d (Fig 7.28)
         tau += F @ J                                           # + J^T F (7.83)
+        if self.singular is not None:
+            outside = self._speed_guard(x, outside)
         if outside is not None:
             tau += M @ outside                                 # + M^ (a_g + a_v): limit and speed guards
         return self.saturate(tau)                              # |tau_i| <= effort limit
@@ -310,17 +315,28 @@ class OperationalSpaceLaw:
                 if avoid is not None:
                     a0 = a0 + avoid
             outside = self.joint_limits.guard_acceleration(q, v)
-        if self.singular is not None:
-            speed = self.singular.speed_acceleration(x[self.nq:])
-            if speed is not None:
-                outside = speed if outside is None else outside + speed
         return a0, outside
 
-    def _exact(self, Lambda_inv, r, J, x):
+    def _speed_guard(self, x, outside):
+        """``outside`` plus the speed guard, scaled by 1 - min_i w_i (zero away from singularities)."""
+        engaged = self.singular.engaged
+        if engaged > 0.0:
+            speed = self.singular.speed_acceleration(x[self.nq:])
+            if speed is not None:
+                speed = engaged * speed
+                outside = speed if outside is None else outside + speed
+        return outside
+
+    def probe_minv_jt_solve(self, J):
+        """M^-1 J^T at the probe's q (floats)."""
+        M = _values(self.plant.CalcMassMatrix(self.probe_context))
+        return np.linalg.solve(M, J.T)
+
+    def _exact(self, Lambda_inv, r, J, x, Minv_JT):
         """Lambda r of (7.83) without the singular-direction handling."""
         return self.lambda_times(Lambda_inv, r)
 
-    def _handled_float(self, Lambda_inv, r, J, x):
+    def _handled_float(self, Lambda_inv, r, J, x, Minv_JT):
         """Lambda r with the singular directions handled (:mod:`~drake_manip.control.singularity`), floats.
 
         Where r_0'^2 tr(A) tr(A^-1) <= 1 with r_0' = r_high proves every ratio at least
@@ -334,20 +350,41 @@ class OperationalSpaceLaw:
             inv_diag = inverse.diagonal()
             if (inv_diag.min() > 0.0
                     and float(d2 @ diag) * float(inv_diag @ (1.0 / d2)) * self.singular.t2 <= 1.0):
+                self.singular.engaged = 0.0
                 return inverse @ r
         lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
-        delta2 = singularity_damping(lam, self.threshold)
-        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2)
+        return self._handled(lam, U, d, r, J, x, Minv_JT)
 
-    def _handled_autodiff(self, Lambda_inv, r, J, x):
+    def _handled(self, lam, U, d, r, J, x, Minv_JT):
+        """The handled force from the eigen-decomposition of A (values), with the exit test."""
+        delta2 = singularity_damping(lam, self.threshold)
+        Ud = _values(U.T @ (d * r)) if r.dtype == object else U.T @ (d * r)
+        w = self.singular.weights(lam, Ud, d, U, _values(Minv_JT), self._probe_ratios(_values(x), d))
+        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2, w)
+
+    def _probe_ratios(self, x, d):
+        """r_i at q + step along a joint direction: a function of that direction (floats)."""
+        plant, c = self.plant, self.probe_context
+        q = x[:self.nq]
+
+        def ratios(direction):
+            plant.SetPositions(c, q + direction)
+            J = _values(self.frame.select(self.frame.kinematics(c)[1]))
+            A = J @ self.probe_minv_jt_solve(J) * np.outer(d, d)
+            lam = np.linalg.eigvalsh(0.5 * (A + A.T))
+            return np.sqrt(np.maximum(lam, 0.0) / lam[-1]) if lam[-1] > 0.0 else np.zeros_like(lam)
+
+        return ratios
+
+    def _handled_autodiff(self, Lambda_inv, r, J, x, Minv_JT):
         """As :meth:`_handled_float` on AutoDiffXd: D, U, lambda and the weights from the values."""
         values = _values(Lambda_inv)
         d = self._scaling(values.diagonal())
         lam, U = np.linalg.eigh(values * np.outer(d, d))
         if lam[0] >= self.singular.t2 * lam[-1]:
+            self.singular.engaged = 0.0
             return self._lambda_times_autodiff(Lambda_inv, r)
-        delta2 = singularity_damping(lam, self.threshold)
-        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2)
+        return self._handled(lam, U, d, r, J, x, Minv_JT)
 
     def posture_acceleration(self, c, q_posture, x=None):
         """a_0 = k'_p0 (q_0 - q) - k'_v0 q' as G [q; v] + k'_p0 q_0."""

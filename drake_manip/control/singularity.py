@@ -14,13 +14,18 @@ direction on its own:
 - the task force along u_i is the exact law's times a weight
   w_i = s((r_i - r_low) / (r_high - r_low)), s the quintic smooth step
   6 x^5 - 15 x^4 + 10 x^3 clamped to [0, 1]: 1 for r_i >= r_high (the exact
-  law), 0 for r_i <= r_low;
+  law), 0 for r_i <= r_low; a direction whose commanded motion leads out
+  of the singularity (r_i grows along the joint step M^-1 J^T D u_i sign(c_i)
+  of 1 mrad, c_i the exact law's command along u_i) keeps w_i = 1, so the
+  task can always pull the arm back, and a reachable motion that decelerates
+  into the boundary is followed exactly;
 - the joint motion that moves the task along u_i is held by joint-space
   damping -(1 - w_i) k_s M P_i q', P_i the M-orthogonal projector onto the
   joint direction M^-1 J^T D u_i; as a task force this is
   -(1 - w_i) k_s D u_i (u_i^T D J q') / lambda_i;
-- a speed guard adds -k_g s((|q'_j| - v_1) / (v_2 - v_1)) q'_j to each
-  joint's acceleration, zero below v_1 and at full strength from v_2.
+- a speed guard adds -(1 - min_i w_i) k_g s((|q'_j| - v_1) / (v_2 - v_1)) q'_j
+  to each joint's acceleration: zero below v_1 or while no direction is
+  blended, at full strength from v_2 once one is blended out entirely.
 
 Directions with r_i >= r_high and joints slower than v_1 are left as they
 are, so away from singularities the law is exactly (7.83).
@@ -38,6 +43,7 @@ __all__ = ["SingularityHandling", "blend_weights", "smooth_step"]
 
 _SINGLE_KIND_BLEND = (0.04, 0.1)
 _MIXED_BLEND = (0.012, 0.03)
+_PROBE_STEP = 1e-3  # [rad or m] largest joint step of the exit test
 _RATIO_FLOOR2 = 1e-12  # lambda_i / lambda_max below which u_i's joint direction is taken as lost
 
 
@@ -169,8 +175,31 @@ class SingularDirections:
         self.damping = handling.damping
         self.v1, self.v2 = handling.speed_guard
         self.speed_damping = handling.speed_damping
+        self.engaged = 0.0  # 1 - min_i w_i at the last evaluation: how far the handling is engaged
 
-    def force(self, lam, U, d, r, xdot, delta2=0.0):
+    def weights(self, lam, c, d, U, Minv_JT, ratios_at):
+        """w_i, set to 1 on a direction whose commanded motion leads out of the singularity.
+
+        Args:
+            lam: Eigenvalues of A (ascending).
+            c: U^T D r, the exact law's command along each u_i (floats).
+            d: The scaling D's diagonal.
+            U: The eigenvectors of A.
+            Minv_JT: M^-1 J^T (floats).
+            ratios_at: r_i at q + a joint step, a function of the step.
+        """
+        w = blend_weights(lam, self.r_low, self.r_high)
+        r_now = np.sqrt(np.maximum(lam, 0.0) / lam[-1]) if lam[-1] > 0.0 else np.zeros_like(lam)
+        for i in np.flatnonzero(w < 1.0):
+            direction = Minv_JT @ (d * U[:, i]) * np.sign(c[i])
+            size = np.max(np.abs(direction))
+            if not size > 0.0:
+                continue
+            if ratios_at(direction * (_PROBE_STEP / size))[i] > r_now[i]:
+                w[i] = 1.0  # the commanded motion along u_i opens the singular value: exact law
+        return w
+
+    def force(self, lam, U, d, r, xdot, delta2=0.0, w=None):
         """The handled task force: D U (w / (lambda + delta^2) U^T D r - (1 - w) k_s / lambda U^T D x').
 
         Args:
@@ -180,8 +209,11 @@ class SingularDirections:
             r: The right-hand side Omega F' - J' q' - J a_0 of the exact law.
             xdot: J q', the task velocity.
             delta2: The Lambda regularization's delta^2 of the exact law.
+            w: The weights (default :func:`blend_weights`).
         """
-        w = blend_weights(lam, self.r_low, self.r_high)
+        if w is None:
+            w = blend_weights(lam, self.r_low, self.r_high)
+        self.engaged = 1.0 - float(w.min())
         floor = _RATIO_FLOOR2 * max(float(lam[-1]), 0.0)
         held = (1.0 - w) * self.damping / np.maximum(lam, floor if floor > 0.0 else 1.0)
         exact = w / (lam + delta2)

@@ -156,7 +156,8 @@ def singular_pass(r0=0.01):
     source = loop.add("x_d(t)", TaskTrajectorySource(path))
     osc = loop.add("operational space controller",
                    OperationalSpaceController(model, OperationalTask(axes=("x", "y")), omega=8.0,
-                                              singularity_threshold=r0, torque_limits=None))
+                                              singularity_threshold=r0, torque_limits=None,
+                                              singularity_handling=None))
     loop.connect(plant.get_state_output_port(), osc.get_input_port_estimated_state())
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
         loop.connect(source.GetOutputPort(name), osc.GetInputPort(name))
