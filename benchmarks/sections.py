@@ -31,6 +31,7 @@ CPP_CT = "Drake primitives: MatrixGain servo + C++ InverseDynamics"
 PY_SERVO_CPP_ID = "ours: UnitMassServo + C++ InverseDynamics"
 NESTED_CT = "ours: LinearUnitMassServo + JointSpaceDecoupling (nested Diagrams)"
 OURS_OSC = "ours: OperationalSpaceController"
+OSC_UNHANDLED = "ours: OSC, pose task, circle, singularity and joint-limit handling off"
 OSC_TRACKING_LIMIT = 0.05
 """Largest final task error (m, rad) for an operational-space run to count as tracking.
 
@@ -240,6 +241,7 @@ OSC_VARIANTS = {
     "ours: OSC, pose task, circle from Drake's C++ TrajectorySource": {"source": "cpp"},
     "ours: OSC, pose task, goal held by a C++ source": {"moving": False},
     "ours: OSC, position task (3 axes), circle": {"axes": "position"},
+    OSC_UNHANDLED: {"handling": False},
 }
 """The operational-space runs: the headline task, then one of its parts changed."""
 
@@ -270,8 +272,15 @@ def operational_space_section(cfg) -> dict:
             return wall, cpu
         return run
 
+    # Drake's C++ InverseDynamicsController on the same arm and plant: the reference of the
+    # OSC's cost with and without the handling, timed in the same interleaved run.
+    drake_loop, drake_missing = _variant_table({DRAKE: (drake_inverse_dynamics, None)},
+                                               TrackingTask.for_arm(arm), 1e-3)
+    missing.update(drake_missing)
     runs = {REST: lambda: loops[REST].run(cfg.duration)[:2]}
     runs.update({name: osc_run(name) for name in loops if name != REST})
+    if DRAKE in drake_loop:
+        runs[DRAKE] = lambda: drake_loop[DRAKE].run(cfg.duration)[:2]
     samples = timing.interleaved(runs, repetitions=cfg.repetitions, warmup=cfg.warmup, seed=400)
     variants = {}
     for name in loops:
@@ -285,12 +294,20 @@ def operational_space_section(cfg) -> dict:
             "real_time_factor": rtf if tracks else None,
             "ratio_to_headline": timing.paired(samples[name], samples[OURS_OSC]),
             "overhead_over_rest": timing.paired(samples[name], samples[REST], how="overhead")}
+        if DRAKE in samples:
+            variants[name]["ratio_to_drake"] = timing.paired(samples[name], samples[DRAKE])
     head = variants[OURS_OSC]
+    handling_cost = None
+    if DRAKE in samples and OSC_UNHANDLED in variants:
+        on, off = (variants[n]["ratio_to_drake"]["wall"]["median"] for n in (OURS_OSC, OSC_UNHANDLED))
+        handling_cost = {"ratio_to_drake_handling_on": on, "ratio_to_drake_handling_off": off,
+                         "growth": on / off - 1.0, "limit": 0.10}
     return {"arm": arm.label, "plant": "discrete 1 kHz", "duration": cfg.duration,
             "task": "end-effector pose (6 axes), circle of radius "
                     f"{OSC_CIRCLE['radius']} m in {OSC_CIRCLE['period']} s, orientation held, "
                     "null-space posture",
             "open_loop_at_rest_wall": samples[REST].summary()["wall"], "variants": variants,
+            "handling_cost": handling_cost,
             "unavailable": missing, **{k: head[k] for k in ("wall", "cpu", "final_task_error",
                                                             "tracks", "real_time_factor",
                                                             "overhead_over_rest")}}

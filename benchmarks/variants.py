@@ -161,7 +161,7 @@ def _arm_instances(plant):
 
 
 def ours_operational_space(*, duration: float, sampling_period=None, axes: str = "pose",
-                           moving: bool = True, source: str = "python"):
+                           moving: bool = True, source: str = "python", handling: bool = True):
     """drake_manip's ``OperationalSpaceController`` on each arm copy, with its task source.
 
     Each copy's end effector circles (:data:`OSC_CIRCLE`) from where it starts, in the arm's
@@ -178,6 +178,7 @@ def ours_operational_space(*, duration: float, sampling_period=None, axes: str =
             (to measure what the Python trajectory source costs).
         source: ``"python"`` (drake_manip's ``TaskTrajectorySource``) or ``"cpp"``: the same
             circle and held orientation from Drake's C++ ``TrajectorySource`` and primitives.
+        handling: The singular-direction and joint-limit handling on (the default) or off.
     """
     try:
         from drake_manip.control.operational_space import OperationalSpaceController
@@ -225,7 +226,8 @@ def ours_operational_space(*, duration: float, sampling_period=None, axes: str =
             osc = builder.AddNamedSystem(f"operational space {i}", OperationalSpaceController(
                 model, op_task, omega=task.omega, zeta=task.zeta, posture=q0,
                 posture_omega=None if planar else 5.0, torque_limits=None,
-                sampling_period=sampling_period))
+                sampling_period=sampling_period,
+                **({} if handling else dict(singularity_handling=None, joint_limits=None))))
             for port in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
                 builder.Connect(source.GetOutputPort(port), osc.GetInputPort(port))
             forces.append((osc, iq.size, model))

@@ -142,19 +142,21 @@ def _posture_run(q_posture):
     loop.log("task_error", osc.get_output_port_task_error(), publish_period=0.01)
     offset = np.array([0.0, 0.02, 0.0, -0.02, 0.0, 0.0, 0.0])  # a transient the task must remove
     return loop.build(plant).simulate(2.0, positions=wb.IIWA_Q0 + offset, velocities=np.zeros(7),
-                                      integrator="runge_kutta5", accuracy=1e-10, max_step=1e-2), model
+                                      integrator="runge_kutta5", accuracy=1e-9, max_step=1e-2), model
 
 
-@pytest.mark.parametrize("joint", [0, 6])
-def test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged(joint):
+@pytest.mark.parametrize("joint, side", [(3, "lower"), (6, "upper")])
+def test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged(joint, side):
     held, model = _posture_run(wb.IIWA_Q0)
-    upper = model.GetPositionUpperLimits()[joint]
+    sign = 1.0 if side == "upper" else -1.0
+    limit = (model.GetPositionUpperLimits() if side == "upper" else model.GetPositionLowerLimits())[joint]
     asked = wb.IIWA_Q0.copy()
-    asked[joint] = upper + 0.3
+    asked[joint] = limit + sign * 0.3                        # 0.3 rad beyond the limit
     beyond, _ = _posture_run(asked)
-    q = beyond["state"].values[:, joint]
-    assert q.max() < upper                                   # stops inside the limit
-    assert q[-1] > held["state"].values[-1, joint] + 1.0     # the posture task did move it
+    q = sign * beyond["state"].values[:, joint]
+    assert q.max() < sign * limit                            # stops inside the limit
+    zone = JointLimitHandling().avoidance_zone
+    assert q[-1] > sign * limit - zone                       # the posture task took it near
     # Avoidance and posture act through N^T only: the task error is the held run's.
     np.testing.assert_allclose(beyond["task_error"].values, held["task_error"].values, atol=1e-6)
 
