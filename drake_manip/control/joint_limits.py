@@ -14,10 +14,14 @@ each limit (zero elsewhere, so a task far from its limits is untouched):
 
   It joins the posture acceleration a_0, so its torque passes through the
   dynamically consistent null space N^T and leaves the task unchanged;
-- **guard**, outside the null space: the same law with a narrower zone
-  z_g and a stiffer omega_g, added as M^ a_g to the torque, so that it holds
-  every joint inside its limits against the task on a plant that does not
-  enforce them (a continuous MultibodyPlant).
+- **guard**, outside the null space: a barrier in a narrower zone z_g,
+
+  .. math::  a_{g,j} = \pm\omega_g^2 z_g (z_g / \max(d, 0.01 z_g) - 1)
+             - 2 \omega_g \rho_j \dot q_j \quad (d = d_l \text{ or } d_u < z_g)
+
+  (pushing away from the limit, without bound as d closes), added as M^ a_g
+  to the torque, so that it holds every joint inside its limits against the
+  task on a plant that does not enforce them (a continuous MultibodyPlant).
 
 Zones are capped at a quarter (avoidance) and an eighth (guard) of each
 joint's range.  The default posture of the null-space task is the middle of
@@ -106,10 +110,11 @@ class JointLimitHandling:
 
 
 class _Zone:
-    """One zone law a = omega^2 (max(0, z - d_l) - max(0, z - d_u)) - 2 omega rho q'."""
+    """One zone law: a = omega^2 (max(0, z - d_l) - max(0, z - d_u)) - 2 omega rho q', or the barrier."""
 
-    def __init__(self, lower, upper, width, omega):
+    def __init__(self, lower, upper, width, omega, barrier=False):
         self.lower, self.upper, self.width, self.omega = lower, upper, width, omega
+        self.barrier = barrier
         self.k = omega * omega
         # q is in the zone only where q < lower + width or q > upper - width.
         self.inner_lower, self.inner_upper = lower + width, upper - width
@@ -121,6 +126,11 @@ class _Zone:
         below = np.maximum(self.inner_lower - q, 0.0)
         above = np.maximum(q - self.inner_upper, 0.0)
         depth = np.minimum(np.maximum(below, above) / self.width, 1.0)
+        if self.barrier:  # omega^2 z (z / max(d, 0.01 z) - 1) away from the limit
+            z = self.width
+            push = lambda inside: np.where(  # noqa: E731
+                inside > 0.0, z * (z / np.maximum(z - inside, 0.01 * z) - 1.0), 0.0)
+            return self.k * (push(below) - push(above)) - (2.0 * self.omega) * depth * v
         return self.k * (below - above) - (2.0 * self.omega) * depth * v
 
 
@@ -141,7 +151,7 @@ class JointLimitTerms:
         self.avoidance = _Zone(lower, upper, np.minimum(handling.avoidance_zone, cap / 4.0),
                                handling.avoidance_omega)
         self.guard = _Zone(lower, upper, np.minimum(handling.guard_zone, cap / 8.0),
-                           handling.guard_omega)
+                           handling.guard_omega, barrier=True)
 
     def avoidance_acceleration(self, q, v):
         """a_a of the null-space avoidance (floats), or None outside every avoidance zone.

@@ -85,13 +85,15 @@ def _check_movable_axes(control_model, task):
     low = np.where(np.isfinite(lower), lower, -math.pi)
     high = np.where(np.isfinite(upper), upper, math.pi)
     rng = np.random.default_rng(0)
-    blocks = []
+    blocks, scale = [], 0.0
     for k in range(_AXIS_SAMPLES):
         if k:
             control_model.SetPositions(context, low + (high - low) * rng.uniform(0.05, 0.95, low.shape))
-        blocks.append(frame.select(frame.kinematics(context)[1]))
+        J6 = frame.kinematics(context)[1]
+        scale = max(scale, float(np.max(np.abs(J6), initial=0.0)))
+        blocks.append(frame.select(J6))
     U, s, _ = np.linalg.svd(np.hstack(blocks))
-    if s.size and s[0] > 0.0 and s[-1] > 1e-9 * s[0] and s.size == task.num_axes:
+    if s.size == task.num_axes and s[-1] > 1e-9 * scale:
         return
     u = U[:, -1]
     axes = [task.labels[i] for i in range(task.num_axes) if abs(u[i]) > 0.3]
