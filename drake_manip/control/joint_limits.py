@@ -152,6 +152,16 @@ class JointLimitTerms:
                                handling.avoidance_omega)
         self.guard = _Zone(lower, upper, np.minimum(handling.guard_zone, cap / 8.0),
                            handling.guard_omega, barrier=True)
+        # Python floats: lower + z_a < q < upper - z_a is checked once a step on every joint.
+        self.inner = list(zip(self.avoidance.inner_lower.tolist(), self.avoidance.inner_upper.tolist()))
+
+    def outside_zones(self, q) -> bool:
+        """Whether every joint is outside its avoidance (hence also its guard) zones.
+
+        Args:
+            q: Joint positions (float values).
+        """
+        return all(low < value < high for value, (low, high) in zip(q.tolist(), self.inner))
 
     def avoidance_acceleration(self, q, v):
         """a_a of the null-space avoidance (floats), or None outside every avoidance zone.

@@ -311,7 +311,7 @@ class OperationalSpaceLaw:
         xv = _values(x)
         q, v = xv[:self.nq], xv[self.nq:]
         outside = None
-        if self.joint_limits is not None:
+        if self.joint_limits is not None and not self.joint_limits.outside_zones(q):
             if self.has_null_space:
                 avoid = self.joint_limits.avoidance_acceleration(q, v)
                 if avoid is not None:
@@ -341,21 +341,10 @@ class OperationalSpaceLaw:
     def _handled_float(self, Lambda_inv, r, J, x, Minv_JT):
         """Lambda r with the singular directions handled (:mod:`~drake_manip.control.singularity`), floats.
 
-        Where r_0'^2 tr(A) tr(A^-1) <= 1 with r_0' = r_high proves every ratio at least
-        r_high, this is (J M^-1 J^T)^-1 r as without the handling.
+        Where the trace bound at r_high proves every ratio at least r_high, this is
+        (J M^-1 J^T)^-1 r as without the handling.
         """
-        diag = Lambda_inv.diagonal()
-        d = self._scaling(diag)
-        d2 = d * d
-        if diag.min() > 0.0:
-            inverse = _linalg.inv(Lambda_inv)
-            inv_diag = inverse.diagonal()
-            if (inv_diag.min() > 0.0
-                    and float(d2 @ diag) * float(inv_diag @ (1.0 / d2)) * self.singular.t2 <= 1.0):
-                self.singular.engaged = 0.0
-                return inverse @ r
-        lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
-        return self._handled(lam, U, d, r, J, x, Minv_JT)
+        return self._lambda_times_float(Lambda_inv, r, self.singular.t2, (J, x, Minv_JT))
 
     def _handled(self, lam, U, d, r, J, x, Minv_JT):
         """The handled force from the eigen-decomposition of A (values), with the exit test."""
@@ -423,12 +412,15 @@ class OperationalSpaceLaw:
         delta2 = singularity_damping(np.linalg.eigvalsh(_values(scaled)), self.threshold)
         return d * _cholesky_solve(scaled + delta2 * self.eye, d * r)
 
-    def _lambda_times_float(self, Lambda_inv, r):
+    def _lambda_times_float(self, Lambda_inv, r, bound2=None, handled=None):
         """Lambda r on floats: delta^2 = 0 without an eigendecomposition where the trace bound proves it.
 
         With A = D J M^-1 J^T D, r_0^2 tr(A) tr(A^-1) <= 1 proves sigma_min /
         sigma_max >= r_0, and then Lambda r = (J M^-1 J^T)^-1 r.  Elsewhere (and
         where a diagonal entry is zero) the eigendecomposition gives delta^2.
+        With ``handled`` = (J, x, M^-1 J^T) the bound is taken at r_high
+        (``bound2`` = r_high^2) and the eigendecomposition goes to the
+        singular-direction handling.
         """
         diag = Lambda_inv.diagonal().tolist()
         L2 = d2 = None
@@ -447,7 +439,9 @@ class OperationalSpaceLaw:
                 inv_trace = float(np.array(inv_diag) @ (1.0 / d2))
             else:
                 trace, inv_trace = sum(diag), sum(inv_diag)
-            if min(inv_diag) > 0.0 and trace * inv_trace * self.t2 <= 1.0:
+            if min(inv_diag) > 0.0 and trace * inv_trace * (bound2 or self.t2) <= 1.0:
+                if handled is not None:
+                    self.singular.engaged = 0.0
                 return inverse @ r
         if L2 is not None:
             d = np.where(self.w_rot > 0.0, math.sqrt(L2), 1.0)
@@ -455,9 +449,12 @@ class OperationalSpaceLaw:
             d = np.sqrt(d2)
         else:
             lam, U = _linalg.eigh(Lambda_inv)
+            if handled is not None:
+                return self._handled(lam, U, self.ones, r, *handled)
             delta2 = singularity_damping(lam, self.threshold)
             return U @ ((U.T @ r) / (lam + delta2))
         lam, U = _linalg.eigh(Lambda_inv * (d[:, None] * d))
+        if handled is not None:
+            return self._handled(lam, U, d, r, *handled)
         delta2 = singularity_damping(lam, self.threshold)
         return d * (U @ ((U.T @ (d * r)) / (lam + delta2)))
-
