@@ -85,6 +85,10 @@ SLOW = frozenset([
     "test_readme.py::test_the_python_blocks_run",
     "test_readme.py::test_the_shell_commands_run",
     "test_task_transformation.py::test_damped_resolved_rate_stays_bounded_into_the_singularity",
+    "test_workspace_boundary.py::test_iiwa_driven_past_and_to_its_reach_stops_at_the_boundary",
+    "test_workspace_boundary.py::test_without_the_handling_the_iiwa_whips_past_its_reach",
+    "test_workspace_boundary.py::test_vendor_arm_driven_past_its_reach_stops_at_the_boundary",
+    "test_workspace_boundary.py::test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged",
 ])
 SLOW_FIXTURES = frozenset([
     "test_benchmarks.py::tiny_run",
@@ -94,6 +98,7 @@ SLOW_FIXTURES = frozenset([
     "test_gallery.py::out",
     "test_hybrid_force.py::slides",
     "test_task_transformation.py::straight_runs",
+    "test_fig_workspace_boundary.py::written",
 ])
 
 

@@ -16,8 +16,8 @@ each limit (zero elsewhere, so a task far from its limits is untouched):
   dynamically consistent null space N^T and leaves the task unchanged;
 - **guard**, outside the null space: a barrier in a narrower zone z_g,
 
-  .. math::  a_{g,j} = \pm\omega_g^2 z_g (z_g / \max(d, 0.01 z_g) - 1)
-             - 2 \omega_g \rho_j \dot q_j \quad (d = d_l \text{ or } d_u < z_g)
+  .. math::  a_{g,j} = \\pm\\omega_g^2 z_g (z_g / \\max(d, 0.01 z_g) - 1)
+             - 2 \\omega_g \\rho_j \\dot q_j \\quad (d = d_l \\text{ or } d_u < z_g)
 
   (pushing away from the limit, without bound as d closes), added as M^ a_g
   to the torque, so that it holds every joint inside its limits against the
