@@ -89,6 +89,7 @@ SLOW = frozenset([
     "test_workspace_boundary.py::test_without_the_handling_the_iiwa_whips_past_its_reach",
     "test_workspace_boundary.py::test_vendor_arm_driven_past_its_reach_stops_at_the_boundary",
     "test_workspace_boundary.py::test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged",
+    "test_workspace_boundary.py::test_a_path_through_the_wrist_singularity_keeps_the_bounds_and_the_designed_error_dynamics",
 ])
 SLOW_FIXTURES = frozenset([
     "test_benchmarks.py::tiny_run",

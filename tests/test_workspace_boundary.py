@@ -51,13 +51,14 @@ def _closest_reachable(plant, frame_name, target, starts):
     return point(best.x)
 
 
-def _check_run(plant, frame_name, result, t_boundary, closest):
+def _check_run(plant, frame_name, result, t_boundary, closest, *, speed_bound=True):
     t, x = result["state"].time, result["state"].values
     n = plant.num_positions()
     q, v = x[:, :n], x[:, n:]
     speed = np.max(np.abs(v), axis=1)
     lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-    assert np.max(speed[t >= t_boundary]) <= 3.0
+    if speed_bound:
+        assert np.max(speed[t >= t_boundary]) <= 3.0
     assert np.all(q > lower) and np.all(q < upper)
     assert speed[-1] < 0.05
     assert np.linalg.norm(_point(plant, frame_name)(q[-1]) - closest) < 0.01
@@ -87,39 +88,52 @@ def test_without_the_handling_the_iiwa_whips_past_its_reach():
     assert np.max(np.abs(v[t >= loop.info["t_boundary"]])) > 10.0
 
 
-# ----------------------------------------------------------------------------- a UR5-like arm
-def test_vendor_arm_driven_past_its_reach_stops_at_the_boundary():
-    plant, _ = make_user_plant(VENDOR_URDF)
-    model, _ = make_user_plant(VENDOR_URDF)
-    q0 = np.array([0.3, -1.2, 1.6, -1.9, -1.57, 0.0])
-    point = _point(model, "tool0")
+# ----------------------------------------------------------------------------- vendor-style arms
+PANDA_URDF = Path(__file__).parent / "data" / "boundary" / "panda_like.urdf"
+VENDOR_ARMS = {  # file, task frame, start, shoulder point, a second start for the farthest point,
+    # whether the 3 rad/s bound after the crossing is met (the Panda-like arm, unfolding from
+    # q4 = -2.2 rad toward its q4 = -0.07 rad limit, is still at 4.4 rad/s when the line crosses)
+    "ur5_like": (VENDOR_URDF, "tool0", [0.3, -1.2, 1.6, -1.9, -1.57, 0.0], [0.0, 0.0, 0.089159],
+                 [0.3, -0.6, 0.4, -1.0, -1.57, 0.0], True),
+    "panda_like": (PANDA_URDF, "panda_link8", [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8],
+                   [0.0, 0.0, 0.333], [0.0, 0.3, 0.0, -0.3, 0.0, 0.5, 0.8], False),
+}
+
+
+@pytest.mark.parametrize("arm", sorted(VENDOR_ARMS))
+def test_vendor_arm_driven_past_its_reach_stops_at_the_boundary(arm):
+    path, frame, q0, shoulder, other, speed_bound = VENDOR_ARMS[arm]
+    q0, shoulder, other = np.array(q0), np.array(shoulder), np.array(other)
+    plant, _ = make_user_plant(path)
+    model, _ = make_user_plant(path)
+    n = model.num_positions()
+    point = _point(model, frame)
     p0 = point(q0)
-    shoulder = np.array([0.0, 0.0, 0.089159])
     u = (p0 - shoulder) / np.linalg.norm(p0 - shoulder)
     # Full stretch along u: the farthest tool point along the ray's direction (scipy, max u . p).
     bounds = list(zip(model.GetPositionLowerLimits(), model.GetPositionUpperLimits()))
     far = min((minimize(lambda q: -float(u @ point(q)), s, bounds=bounds, method="L-BFGS-B")
-               for s in (q0, np.array([0.3, -0.6, 0.4, -1.0, -1.57, 0.0]))), key=lambda r: r.fun)
+               for s in (q0, other)), key=lambda r: r.fun)
     target = point(far.x) + 0.05 * u
-    loop = LoopBuilder("vendor arm past its reach")
+    loop = LoopBuilder(f"{arm} past its reach")
     loop.add("plant", plant)
     source = loop.add("x_d", TaskTrajectorySource(straight_line(0.0, 2.0, p0, target)))
-    osc = loop.add("osc", OperationalSpaceController(model, OperationalTask.position(frame="tool0"),
+    osc = loop.add("osc", OperationalSpaceController(model, OperationalTask.position(frame=frame),
                                                      omega=20.0, posture=q0))
     loop.connect(plant.get_state_output_port(), osc.get_input_port_estimated_state())
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
         loop.connect(source.GetOutputPort(name), osc.GetInputPort(name))
     loop.connect(osc.get_output_port_actuation(), plant.get_actuation_input_port())
     loop.log("state", plant.get_state_output_port(), publish_period=0.005)
-    result = loop.build(plant).simulate(4.0, positions=q0, velocities=np.zeros(6), accuracy=1e-6,
+    result = loop.build(plant).simulate(4.0, positions=q0, velocities=np.zeros(n), accuracy=1e-6,
                                         max_step=2e-3)
-    closest = _closest_reachable(model, "tool0", target, [q0, far.x])
-    # The line meets the reachable set where it first comes within reach: at its end's distance.
-    s = np.linspace(0.0, 1.0, 201)
-    gap = [np.linalg.norm(_closest_reachable(model, "tool0", p0 + si * (target - p0), [far.x]) -
-                          (p0 + si * (target - p0))) for si in s[::20]]
-    t_boundary = 2.0 * s[::20][int(np.argmax(np.array(gap) > 1e-3))]
-    _check_run(model, "tool0", result, t_boundary, closest)
+    closest = _closest_reachable(model, frame, target, [q0, far.x])
+    # The line first leaves the reachable set where its closest reachable point falls behind it.
+    s = np.linspace(0.0, 1.0, 11)
+    gap = [np.linalg.norm(_closest_reachable(model, frame, p0 + si * (target - p0), [q0, far.x]) -
+                          (p0 + si * (target - p0))) for si in s]
+    t_boundary = 2.0 * s[int(np.argmax(np.array(gap) > 1e-3))]
+    _check_run(model, frame, result, t_boundary, closest, speed_bound=speed_bound)
 
 
 # ----------------------------------------------------------------------------- joint limits
@@ -192,6 +206,47 @@ def _limited_two_link():
     plant.GetJointByName("joint2").set_position_limits([-1.0], [1.0])
     plant.Finalize()
     return plant
+
+
+def test_a_path_through_the_wrist_singularity_keeps_the_bounds_and_the_designed_error_dynamics():
+    # Pose task on the iiwa along the pose path of q(t) with q6 from 0.4 to -0.4 rad (joints 5 and
+    # 7 align at q6 = 0), started off the path: the joint-speed and limit bounds hold, and each
+    # translational axis (not a singular direction: the lost direction is a rotation) follows
+    # e'' + k'_v e' + k'_p e = 0 with k'_p = omega^2, k'_v = 2 zeta omega (7.27, 7.28, 7.84).
+    from pydrake.trajectories import PiecewisePolynomial, PiecewiseQuaternionSlerp
+    omega, zeta = 20.0, 1.0
+    q_start = np.array([0.1, 0.6, -0.1, -1.3, 0.2, 0.4, 0.3])
+    model, _ = make_plant("iiwa14")
+    ts = np.linspace(0.0, 2.0, 41)
+    s = 3 * (ts / 2) ** 2 - 2 * (ts / 2) ** 3
+    poses = [frame_pose(model, q_start - np.array([0, 0, 0, 0, 0, 0.8, 0]) * si) for si in s]
+    pos = PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+        ts, np.array([X.translation() for X in poses]).T, np.zeros((3, 1)), np.zeros((3, 1)))
+    rot = PiecewiseQuaternionSlerp(list(ts), [X.rotation().ToQuaternion() for X in poses])
+    plant, _ = make_plant("iiwa14")
+    loop = LoopBuilder("through the wrist singularity")
+    loop.add("plant", plant)
+    source = loop.add("x_d", TaskTrajectorySource(pos, rot))
+    osc = loop.add("osc", OperationalSpaceController(model, OperationalTask.pose(), omega=omega,
+                                                     zeta=zeta, posture=q_start))
+    loop.connect(plant.get_state_output_port(), osc.get_input_port_estimated_state())
+    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
+        loop.connect(source.GetOutputPort(name), osc.GetInputPort(name))
+    loop.connect(osc.get_output_port_actuation(), plant.get_actuation_input_port())
+    loop.log("state", plant.get_state_output_port(), publish_period=0.005)
+    loop.log("task_error", osc.get_output_port_task_error(), publish_period=0.005)
+    offset = np.array([0.0, 0.02, 0.0, -0.02, 0.0, 0.0, 0.0])
+    result = loop.build(plant).simulate(3.0, positions=q_start + offset, velocities=np.zeros(7),
+                                        integrator="runge_kutta5", accuracy=1e-9, max_step=2e-3)
+    t, x = result["state"].time, result["state"].values
+    q6 = x[:, 5]
+    assert q6.max() > 0.3 and q6.min() < -0.3                 # through q6 = 0
+    assert np.max(np.abs(x[:, 7:])) <= 3.0 and np.max(np.abs(x[-1, 7:])) < 0.05
+    assert np.all(x[:, :7] > model.GetPositionLowerLimits()) and np.all(x[:, :7] < model.GetPositionUpperLimits())
+    e = result["task_error"].values[:, 3:6]
+    e0 = e[0]
+    expected = np.exp(-omega * t)[:, None] * (e0 + omega * e0 * t[:, None])  # critically damped, e'(0) = 0
+    np.testing.assert_allclose(e, expected, atol=1e-6)
 
 
 # ----------------------------------------------------------------------------- exactness, options

@@ -29,6 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..control.operational_space import OperationalSpaceController, operational_space_terms
+from ..control.singularity import SingularityHandling
 from ..control.task_space import OperationalTask
 from ..loops.simulation import LoopBuilder
 from ..loops.task_trajectories import TaskTrajectorySource, straight_line
@@ -181,7 +182,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         plot_simulated(ax, h["t"], h["speed"], "handled")
         plot_simulated(ax, b["t"], b["speed"], "Lambda regularized only (r_0 = 0.01)", alpha=0.7)
         ax.axhline(MAX_SPEED, color="gray", linestyle="--", linewidth=0.8, label="target 3 rad/s")
-        ax.axvline(info["t_boundary"], color="gray", linewidth=0.6)
+        ax.axvline(info["t_boundary"], color="gray", linewidth=0.6,
+                   label="x_d crosses full stretch")
         ax.set_yscale("log")
         finish_axes(ax, "max_j |q'_j| [rad/s]", fontsize=7, title="peak joint speed")
         ax = fig.add_subplot(2, 2, 2)
@@ -194,6 +196,9 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         plot_simulated(ax, h["t"], h["ratio"], "handled")
         plot_simulated(ax, b["t"], b["ratio"], "Lambda regularized only", alpha=0.7)
         ax.axhline(0.01, color="gray", linestyle=":", linewidth=0.8, label="r_0 = 0.01")
+        r_low, r_high = SingularityHandling().thresholds(mixed=False)
+        ax.axhspan(r_low, r_high, color="C0", alpha=0.12,
+                   label=f"blend band {r_low:g} < r < {r_high:g}")
         ax.set_yscale("log")
         finish_axes(ax, "r = sigma_min / sigma_max", xlabel="t [s]", fontsize=7,
                     title="singularity measure")
