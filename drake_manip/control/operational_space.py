@@ -17,7 +17,9 @@ F' (hybrid position/force control, Fig 7.28).
 :class:`OperationalSpaceController` adds the task servo (7.85) in the same
 system.  The dynamics terms and their regularization near singularities are in
 :mod:`drake_manip.control.task_dynamics` (re-exported here), the law in
-:mod:`drake_manip.control.operational_space_law`.
+:mod:`drake_manip.control.operational_space_law`, the handling of singular
+task directions and of joint limits in :mod:`drake_manip.control.singularity`
+and :mod:`drake_manip.control.joint_limits`.
 """
 
 from __future__ import annotations
@@ -129,8 +131,9 @@ class _OperationalSpaceSystem(ControlLawSystem):
 
 _OPTION_ARGS = """
             posture: Default posture q_0 of the null-space task (default: the
-                control model's default positions); ``desired_posture``
-                overrides it when connected.
+                middle of each joint's range where both limits are finite,
+                else the default position); ``desired_posture`` overrides it
+                when connected.
             posture_omega: Closed-loop frequency of the posture task [rad/s]
                 (default 5); None together with ``posture_kp=None`` turns the
                 posture task off.
@@ -147,6 +150,16 @@ _OPTION_ARGS = """
             sampling_period: None for a continuous law, else the period [s] of
                 a sampled controller whose torque is held between samples (first
                 sample at initialization).
+            singularity_handling: ``"default"``, None (off) or a
+                :class:`~drake_manip.control.singularity.SingularityHandling`:
+                singular task directions blended out, their joint motion damped,
+                a joint-speed guard near singularities.
+            joint_limits: ``"model"`` (default: the control model's position
+                limits), None (off) or a
+                :class:`~drake_manip.control.joint_limits.JointLimitHandling`:
+                a null-space avoidance and a guard outside the null space.
+
+        Away from singularities and joint limits both leave the law exactly (7.83).
 
         Assumes a fully actuated control model for the ``actuation`` output
         (u = B^+ tau); the model's estimates M^, h^ stand for the robot's.
