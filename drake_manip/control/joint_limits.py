@@ -159,7 +159,7 @@ class JointLimitTerms:
         """Whether every joint is outside its avoidance (hence also its guard) zones.
 
         Args:
-            q: Joint positions (float values).
+            q: Joint positions (float values), or [q; v]: only the first num_positions() count.
         """
         return all(low < value < high for value, (low, high) in zip(q.tolist(), self.inner))
 

@@ -245,6 +245,7 @@ class OperationalSpaceLaw:
         if self.singular is not None:
             self.probe_context = plant.CreateDefaultContext()
         self.has_null_space = self.nv > m
+        self.is_float = is_float
         self.watches_state = self.singular is not None or self.joint_limits is not None
 
     def _init_scaling(self, S):
@@ -290,7 +291,8 @@ class OperationalSpaceLaw:
         if self.has_posture:
             a0 = self.posture_acceleration(c, q_posture, x)    # a_0 = -k'_p0 (q - q_0) - k'_v0 q'
         outside = None
-        if self.watches_state:
+        limits = self.joint_limits                             # zones checked on the positions of x
+        if limits is not None and not limits.outside_zones(x if self.is_float else _values(x)):
             a0, outside = self._limit_and_speed(x, a0)
         if a0 is not self.zero_v:
             r -= J @ a0                                        # ... - J a_0
@@ -300,7 +302,7 @@ class OperationalSpaceLaw:
         if task_force is not None:
             F += task_force                                    # + Omega_bar F_d (Fig 7.28)
         tau += F @ J                                           # + J^T F (7.83)
-        if self.singular is not None:
+        if self.singular is not None and self.singular.engaged > 0.0:
             outside = self._speed_guard(x, outside)
         if outside is not None:
             tau += M @ outside                                 # + M^ (a_g + a_v): limit and speed guards
@@ -311,7 +313,7 @@ class OperationalSpaceLaw:
         xv = _values(x)
         q, v = xv[:self.nq], xv[self.nq:]
         outside = None
-        if self.joint_limits is not None and not self.joint_limits.outside_zones(q):
+        if self.joint_limits is not None:
             if self.has_null_space:
                 avoid = self.joint_limits.avoidance_acceleration(q, v)
                 if avoid is not None:
