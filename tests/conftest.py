@@ -102,6 +102,11 @@ SLOW = frozenset([
     "test_probe_cli.py::test_a_run_beyond_its_wall_time_stops_with_one_line_and_keeps_the_earlier_output",
     "test_probe_cli.py::test_run_fig_help_lists_exactly_the_figures_own_options_with_their_ranges",
     "test_probe_cli.py::test_run_imports_only_its_figure_module_and_not_python_control",
+    "test_workspace_boundary.py::test_iiwa_driven_past_and_to_its_reach_stops_at_the_boundary",
+    "test_workspace_boundary.py::test_without_the_handling_the_iiwa_whips_past_its_reach",
+    "test_workspace_boundary.py::test_vendor_arm_driven_past_its_reach_stops_at_the_boundary",
+    "test_workspace_boundary.py::test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged",
+    "test_workspace_boundary.py::test_a_path_through_the_wrist_singularity_keeps_the_bounds_and_the_designed_error_dynamics",
 ])
 SLOW_FIXTURES = frozenset([
     "test_benchmarks.py::tiny_run",
@@ -111,6 +116,7 @@ SLOW_FIXTURES = frozenset([
     "test_gallery.py::out",
     "test_hybrid_force.py::slides",
     "test_task_transformation.py::straight_runs",
+    "test_fig_workspace_boundary.py::written",
 ])
 
 
