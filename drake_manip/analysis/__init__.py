@@ -42,16 +42,21 @@ def __dir__():
     return sorted(set(globals()) | set(_HOMES))
 
 
-class _Package(types.ModuleType):
-    """This package: ``design_check`` and ``margins`` are the functions, not their modules.
+#: The public functions named like the module that holds them.
+_SAME_NAMES = frozenset(name for name, home in _HOMES.items() if name == home)
 
-    Importing a submodule binds it as an attribute of the package; the two functions named
-    like their modules are returned in its place, as the package's public names.
+
+class _Package(types.ModuleType):
+    """This package: ``design_check``, ``margins``, ``stability_limit`` and ``step_metrics`` are
+    the functions, not their modules.
+
+    Importing a submodule binds it as an attribute of the package; the functions named like
+    their modules are returned in its place, as the package's public names.
     """
 
     def __getattribute__(self, name):
         value = super().__getattribute__(name)
-        if name in ("design_check", "margins") and isinstance(value, types.ModuleType):
+        if name in _SAME_NAMES and isinstance(value, types.ModuleType):
             return getattr(value, name)
         return value
 

@@ -10,7 +10,8 @@ A :class:`ControlLoop` simulation is watched after every integrator step by a
   or is not finite (both read every millisecond of simulated time, or every 1/1000 of a
   shorter run);
 - the integration step collapses: ``collapse_steps`` consecutive steps averaged less than
-  ``min_step`` seconds (by default 1e-6 of the duration: the run would take over a million steps);
+  ``min_step`` seconds (by default 1e-6 of the duration, at most 1 us: the run would take over a
+  million steps per simulated second, or over a million in all);
 - the run took longer than ``max_wall_time`` seconds of wall-clock time, or the
   :func:`simulation_limits` block it runs in used up its own ``max_wall_time``.
 
@@ -108,7 +109,7 @@ class SimulationLimits:
         rate_limit: Largest |v| of a generalized velocity [rad/s or m/s].
         torque_limit: Largest |u| of the plant's actuation and applied generalized force inputs
             [N m or N].
-        min_step: Floor of the average integration step [s] (None: 1e-6 of the duration).
+        min_step: Floor of the average integration step [s] (None: 1e-6 of the duration, at most 1e-6 s).
         collapse_steps: Number of consecutive steps averaged against ``min_step``.
         max_wall_time: Wall-clock budget of one run [s] (None: no budget).
         deadline: ``time.perf_counter()`` value at which every run stops (None: none), set by
@@ -283,7 +284,7 @@ class DivergenceMonitor:
         self._bounds = np.concatenate([np.full(self.nq, limits.divergence_limit),
                                        np.full(plant.num_velocities(),
                                                min(limits.divergence_limit, limits.rate_limit))])
-        floor = limits.min_step if limits.min_step is not None else 1e-6 * duration
+        floor = limits.min_step if limits.min_step is not None else 1e-6 * min(duration, 1.0)
         self.min_step = min(floor, 0.5 * max_step)
         self.failure: dict = {}
         actuators = [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices()]

@@ -204,7 +204,7 @@ class ControlLoop:
             torque_limit: An actuation or applied generalized force entry whose magnitude
                 passes this [N m or N] (default 1e9), or a non-finite one, stops the run.
             min_step: The step-collapse floor [s]: 2000 consecutive steps averaging less
-                stop the run (default: 1e-6 of ``duration``, at most half of ``max_step``).
+                stop the run (default: 1e-6 of ``duration``, at most 1e-6 s and half of ``max_step``).
             max_wall_time: Wall-clock budget [s] (default: none).
             monitor: Watch the run after every step (the limits above and the actuators'
                 saturation; a small per-step cost).
