@@ -4,7 +4,6 @@ Drake) against the registered figures; the durations and ranges a Figure declare
 all-or-nothing folder of :func:`~drake_manip.figures.runner.write_figure`."""
 
 import json
-from pathlib import Path
 
 import pytest
 

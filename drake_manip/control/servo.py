@@ -34,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.common.cpp_template import TemplateClass
-from pydrake.systems.framework import BasicVector_, DiagramBuilder_, Diagram_, LeafSystem_
+from pydrake.systems.framework import DiagramBuilder_, Diagram_, LeafSystem_
 from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
 from pydrake.systems.scalar_conversion import TemplateSystem
 

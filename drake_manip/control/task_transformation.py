@@ -43,7 +43,7 @@ from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from .._checks import (check_array, check_nonnegative, check_period, check_positive, check_result,
-                       check_sampling_period, overflow_checked)
+                       check_sampling_period)
 from ..robots.control_model import check_control_model
 from ._elementwise import singularity_window
 from .law_system import ControlLawSystem

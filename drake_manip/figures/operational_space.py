@@ -192,7 +192,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     omega, zeta = _design(omega, zeta)
     kp, kv = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
     loop = build_two_link(omega, zeta)
-    path, p0 = loop.info["path"], loop.info["p0"]
+    p0 = loop.info["p0"]
     results, comparisons = {}, []
 
     # Off the line: each axis's error against its own closed form.

@@ -141,7 +141,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     def plot(fig):
         ax = fig.add_subplot(1, 2, 1)
         plot_simulated(ax, s.time, s["x"], f"PD: k_p = {kp:.3g} N/m, k_v = {kv:.3g} N s/m")
-        plot_simulated(ax, sp.time, sp["x"], f"spring only: k_v = 0", alpha=0.7)
+        plot_simulated(ax, sp.time, sp["x"], "spring only: k_v = 0", alpha=0.7)
         plot_prediction(ax, s.time, x_pred, "closed form (7.22)")
         plot_prediction(ax, sp.time, x_spring, "closed form (7.16)", color="gray")
         ax.axhline(GOAL, color="gray", linewidth=0.6)

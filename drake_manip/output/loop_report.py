@@ -18,8 +18,6 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
-
 from ..analysis import design_check, loop_transfer, margins
 from .loop_plots import plot_bode, plot_poles
 
