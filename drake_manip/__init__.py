@@ -63,6 +63,8 @@ _HOMES = {
     "UserRobotWarning": "robots",
     "simulation_limits": "loops", "NonFiniteInput": "loops", "UnconnectedInput": "loops",
     "ActuatorSaturationWarning": "loops",
+    "OperationalSpaceOptions": "control", "SingularityHandling": "control",
+    "JointLimitHandling": "control",
 }
 
 
@@ -155,6 +157,9 @@ __all__ = [
     "NonFiniteInput",
     "UnconnectedInput",
     "ActuatorSaturationWarning",
+    "OperationalSpaceOptions",
+    "SingularityHandling",
+    "JointLimitHandling",
     "max_admissible_omega",
     "physical_gains",
     "plant_beta",
