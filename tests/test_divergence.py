@@ -267,3 +267,16 @@ def test_a_log_period_below_one_microsecond_is_refused_by_the_builder():
     with pytest.raises(ValueError, match="publish_period must be at least 1e-06 s, got 1e-300"):
         lb.log("a", src.get_output_port(), publish_period=TINY)
     lb.log("b", src.get_output_port(), publish_period=1e-6)  # the floor itself is accepted
+
+
+def test_a_control_model_of_another_robot_is_named_when_connected():
+    """A 7-DOF control model's controller on the two-link plant: 14 state entries against 4."""
+    from drake_manip import ComputedTorqueController, make_plant
+
+    iiwa, _ = make_plant("iiwa14")
+    loop = LoopBuilder("7-DOF model on a two-link arm")
+    plant = loop.add("plant", make_plant("two_link_arm")[0])
+    ct = loop.add("computed torque", ComputedTorqueController(iiwa, omega=5.0))
+    with pytest.raises(ValueError, match=r"cannot connect plant.state \(size 4\) to computed "
+                                         r"torque.estimated_state \(size 14\).*control model"):
+        loop.connect(plant.get_state_output_port(), ct.get_input_port_estimated_state())

@@ -102,7 +102,18 @@ class LoopBuilder:
         return self.builder.AddNamedSystem(name, system)
 
     def connect(self, src, dst):
-        """Connects output port ``src`` to input port ``dst``."""
+        """Connects output port ``src`` to input port ``dst``.
+
+        Raises:
+            ValueError: The ports' sizes differ (the message names both systems and ports; a
+                controller's ports take their sizes from its control model).
+        """
+        if src.get_data_type() == dst.get_data_type() and src.size() != dst.size():
+            out, into = src.get_system(), dst.get_system()
+            raise ValueError(
+                f"cannot connect {out.get_name()}.{src.get_name()} (size {src.size()}) to "
+                f"{into.get_name()}.{dst.get_name()} (size {dst.size()}): a controller's ports take "
+                f"their sizes from its control model, which must be a model of the plant it drives")
         self.builder.Connect(src, dst)
 
     def log(self, name: str, port, labels=None, *, publish_period: float | None = None):
