@@ -51,14 +51,13 @@ def _closest_reachable(plant, frame_name, target, starts):
     return point(best.x)
 
 
-def _check_run(plant, frame_name, result, t_boundary, closest, *, speed_bound=True):
+def _check_run(plant, frame_name, result, t_boundary, closest):
     t, x = result["state"].time, result["state"].values
     n = plant.num_positions()
     q, v = x[:, :n], x[:, n:]
     speed = np.max(np.abs(v), axis=1)
     lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-    if speed_bound:
-        assert np.max(speed[t >= t_boundary]) <= 3.0
+    assert np.max(speed[t >= t_boundary]) <= 3.0
     assert np.all(q > lower) and np.all(q < upper)
     assert speed[-1] < 0.05
     assert np.linalg.norm(_point(plant, frame_name)(q[-1]) - closest) < 0.01
@@ -90,19 +89,17 @@ def test_without_the_handling_the_iiwa_whips_past_its_reach():
 
 # ----------------------------------------------------------------------------- vendor-style arms
 PANDA_URDF = Path(__file__).parent / "data" / "boundary" / "panda_like.urdf"
-VENDOR_ARMS = {  # file, task frame, start, shoulder point, a second start for the farthest point,
-    # whether the 3 rad/s bound after the crossing is met (the Panda-like arm, unfolding from
-    # q4 = -2.2 rad toward its q4 = -0.07 rad limit, is still at 4.4 rad/s when the line crosses)
+VENDOR_ARMS = {  # file, task frame, start, shoulder point, a second start for the farthest point
     "ur5_like": (VENDOR_URDF, "tool0", [0.3, -1.2, 1.6, -1.9, -1.57, 0.0], [0.0, 0.0, 0.089159],
-                 [0.3, -0.6, 0.4, -1.0, -1.57, 0.0], True),
+                 [0.3, -0.6, 0.4, -1.0, -1.57, 0.0]),
     "panda_like": (PANDA_URDF, "panda_link8", [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8],
-                   [0.0, 0.0, 0.333], [0.0, 0.3, 0.0, -0.3, 0.0, 0.5, 0.8], False),
+                   [0.0, 0.0, 0.333], [0.0, 0.3, 0.0, -0.3, 0.0, 0.5, 0.8]),
 }
 
 
 @pytest.mark.parametrize("arm", sorted(VENDOR_ARMS))
 def test_vendor_arm_driven_past_its_reach_stops_at_the_boundary(arm):
-    path, frame, q0, shoulder, other, speed_bound = VENDOR_ARMS[arm]
+    path, frame, q0, shoulder, other = VENDOR_ARMS[arm]
     q0, shoulder, other = np.array(q0), np.array(shoulder), np.array(other)
     plant, _ = make_user_plant(path)
     model, _ = make_user_plant(path)
@@ -133,7 +130,7 @@ def test_vendor_arm_driven_past_its_reach_stops_at_the_boundary(arm):
     gap = [np.linalg.norm(_closest_reachable(model, frame, p0 + si * (target - p0), [q0, far.x]) -
                           (p0 + si * (target - p0))) for si in s]
     t_boundary = 2.0 * s[int(np.argmax(np.array(gap) > 1e-3))]
-    _check_run(model, frame, result, t_boundary, closest, speed_bound=speed_bound)
+    _check_run(model, frame, result, t_boundary, closest)
 
 
 # ----------------------------------------------------------------------------- joint limits

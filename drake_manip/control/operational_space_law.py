@@ -352,8 +352,10 @@ class OperationalSpaceLaw:
         """The handled force from the eigen-decomposition of A (values), with the exit test."""
         delta2 = singularity_damping(lam, self.threshold)
         Ud = _values(U.T @ (d * r)) if r.dtype == object else U.T @ (d * r)
-        w = self.singular.weights(lam, Ud, d, U, _values(Minv_JT), self._probe_ratios(_values(x), d))
-        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2, w)
+        xdot = J @ x[self.nq:]
+        w = self.singular.weights(lam, Ud, d, U, _values(Minv_JT), self._probe_ratios(_values(x), d),
+                                  _values(xdot) if xdot.dtype == object else xdot)
+        return self.singular.force(lam, U, d, r, xdot, delta2, w)
 
     def _probe_ratios(self, x, d):
         """r_i at q + step along a joint direction: a function of that direction (floats)."""

@@ -19,6 +19,15 @@ direction on its own:
   of 1 mrad, c_i the exact law's command along u_i) keeps w_i = 1, so the
   task can always pull the arm back, and a reachable motion that decelerates
   into the boundary is followed exactly;
+- on a direction with r_i below r_s = speed_zone * r_high, w_i is further
+  multiplied by s((v_2 - v_i) / (v_2 - v_1)), v_i = |M^-1 J^T D u_i|_inf
+  |u_i^T D x'| / lambda_i the largest joint speed of the arm's motion along
+  u_i: a task that drives the arm fast toward the boundary is faded before r_i
+  reaches r_high, as soon as following it would need joint speeds above v_1
+  (an arm whose smallest singular value closes steeply, as a Panda's elbow
+  unfolding to full stretch, would otherwise reach r_high with its joints
+  already at several rad/s), while a slow motion keeps the exact law down to
+  r_high;
 - the joint motion that moves the task along u_i is held by joint-space
   damping -(1 - w_i) k_s M P_i q', P_i the M-orthogonal projector onto the
   joint direction M^-1 J^T D u_i; as a task force this is
@@ -27,8 +36,9 @@ direction on its own:
   to each joint's acceleration: zero below v_1 or while no direction is
   blended, at full strength from v_2 once one is blended out entirely.
 
-Directions with r_i >= r_high and joints slower than v_1 are left as they
-are, so away from singularities the law is exactly (7.83).
+Directions with r_i >= r_s, and those with r_i >= r_high whose motion needs
+joint speeds below v_1, are left as they are, so away from singularities the
+law is exactly (7.83).
 """
 
 from __future__ import annotations
@@ -96,6 +106,9 @@ class SingularityHandling:
         speed_guard: (v_1, v_2), joint speeds [rad/s or m/s] where the speed
             guard starts and where it is at full strength.
         speed_damping: k_g of the speed guard [1/s].
+        speed_zone: A factor >= 1 of r_high: a direction with r_i below
+            speed_zone * r_high has its task force faded as the joint speed of
+            its motion rises from v_1 to v_2.
 
     Example::
 
@@ -107,6 +120,7 @@ class SingularityHandling:
     damping: float = 20.0
     speed_guard: tuple = (2.0, 2.8)
     speed_damping: float = 40.0
+    speed_zone: float = 2.5
 
     def __post_init__(self):
         owner = "SingularityHandling"
@@ -125,6 +139,9 @@ class SingularityHandling:
                              f"got {self.speed_guard!r}")
         object.__setattr__(self, "speed_guard", (v1, v2))
         check_positive("speed_damping", self.speed_damping, owner=owner)
+        if not check_positive("speed_zone", self.speed_zone, owner=owner) >= 1.0:
+            raise ValueError(f"{owner}: speed_zone must be at least 1 (a factor of r_high), "
+                             f"got {self.speed_zone!r}")
 
     @classmethod
     def resolve(cls, value):
@@ -171,14 +188,15 @@ class SingularDirections:
 
     def __init__(self, handling, mixed):
         self.r_low, self.r_high = handling.thresholds(mixed)
-        self.t2 = self.r_high * self.r_high
+        self.r_speed = handling.speed_zone * self.r_high
+        self.t2 = self.r_speed * self.r_speed
         self.damping = handling.damping
         self.v1, self.v2 = handling.speed_guard
         self.speed_damping = handling.speed_damping
         self.engaged = 0.0  # 1 - min_i w_i at the last evaluation: how far the handling is engaged
 
-    def weights(self, lam, c, d, U, Minv_JT, ratios_at):
-        """w_i, set to 1 on a direction whose commanded motion leads out of the singularity.
+    def weights(self, lam, c, d, U, Minv_JT, ratios_at, xdot=None):
+        """w_i: the ratio blend, 1 where the commanded motion leads out of the singularity, times the speed blend.
 
         Args:
             lam: Eigenvalues of A (ascending).
@@ -187,16 +205,27 @@ class SingularDirections:
             U: The eigenvectors of A.
             Minv_JT: M^-1 J^T (floats).
             ratios_at: r_i at q + a joint step, a function of the step.
+            xdot: J q', the task velocity (floats), or None: no speed blend.
         """
         w = blend_weights(lam, self.r_low, self.r_high)
         r_now = np.sqrt(np.maximum(lam, 0.0) / lam[-1]) if lam[-1] > 0.0 else np.zeros_like(lam)
+        directions = {}
+        for i in np.flatnonzero(r_now < self.r_speed):
+            directions[i] = Minv_JT @ (d * U[:, i])
         for i in np.flatnonzero(w < 1.0):
-            direction = Minv_JT @ (d * U[:, i]) * np.sign(c[i])
+            direction = directions[i] * np.sign(c[i])
             size = np.max(np.abs(direction))
             if not size > 0.0:
                 continue
             if ratios_at(direction * (_PROBE_STEP / size))[i] > r_now[i]:
                 w[i] = 1.0  # the commanded motion along u_i opens the singular value: exact law
+        if xdot is not None and directions:
+            floor = _RATIO_FLOOR2 * max(float(lam[-1]), 0.0)
+            along = U.T @ (d * xdot)
+            for i, direction in directions.items():
+                # The largest joint speed of the motion along u_i: |M^-1 J^T D u_i| |u_i^T D x'| / lambda_i.
+                speed = np.max(np.abs(direction)) * abs(along[i]) / max(lam[i], floor if floor > 0.0 else 1.0)
+                w[i] *= smooth_step((self.v2 - speed) / (self.v2 - self.v1))
         return w
 
     def force(self, lam, U, d, r, xdot, delta2=0.0, w=None):
