@@ -309,7 +309,7 @@ def test_bad_handling_arguments():
 
 
 def test_a_near_singular_direction_is_faded_by_the_joint_speed_of_its_motion():
-    # Single-kind task: r_low, r_high = 0.04, 0.1, r_s = 2.5 r_high = 0.25, v_1, v_2 = 2.0, 2.8.
+    # Single-kind task: r_low, r_high = 0.04, 0.1, r_s = 2 r_high = 0.2, v_1, v_2 = 2.0, 2.8.
     # With M^-1 J^T = I, D = 1, U = I the joint speed along u_i is |u_i^T x'| / lambda_i.
     from drake_manip.control.singularity import SingularDirections
     directions = SingularDirections(SingularityHandling(), mixed=False)

@@ -120,7 +120,7 @@ class SingularityHandling:
     damping: float = 20.0
     speed_guard: tuple = (2.0, 2.8)
     speed_damping: float = 40.0
-    speed_zone: float = 2.5
+    speed_zone: float = 2.0
 
     def __post_init__(self):
         owner = "SingularityHandling"
