@@ -308,20 +308,22 @@ def test_bad_handling_arguments():
     assert math.isfinite(SingularityHandling().thresholds(True)[1])
 
 
-def test_a_near_singular_direction_is_faded_by_the_joint_speed_of_its_motion():
+def test_near_a_singularity_a_direction_is_faded_by_the_joint_speed():
     # Single-kind task: r_low, r_high = 0.04, 0.1, r_s = 2 r_high = 0.2, v_1, v_2 = 2.0, 2.8.
-    # With M^-1 J^T = I, D = 1, U = I the joint speed along u_i is |u_i^T x'| / lambda_i.
     from drake_manip.control.singularity import SingularDirections
     directions = SingularDirections(SingularityHandling(), mixed=False)
     lam = np.array([0.15**2, 0.3**2, 1.0])           # r = 0.15 (inside r_s), 0.3 (outside), 1
     never = lambda step: pytest.fail("the exit test runs only where the ratio blend is below 1")  # noqa: E731
 
-    def weights(speeds):
-        xdot = np.asarray(speeds) * lam                 # joint speeds v_i = |x'_i| / lambda_i
-        return directions.weights(lam, np.ones(3), np.ones(3), np.eye(3), np.eye(3), never, xdot)
+    def weights(speed):
+        return directions.weights(lam, np.ones(3), np.ones(3), np.eye(3), np.eye(3), never, speed)
 
-    np.testing.assert_allclose(weights([1.0, 9.0, 9.0]), [1.0, 1.0, 1.0])   # slow: the exact law
-    np.testing.assert_allclose(weights([2.4, 0.0, 0.0]), [0.5, 1.0, 1.0])   # halfway: s(1/2)
-    np.testing.assert_allclose(weights([-3.0, 0.0, 0.0]), [0.0, 1.0, 1.0])  # past v_2: faded out
+    np.testing.assert_allclose(weights(1.0), [1.0, 1.0, 1.0])   # slower than v_1: the exact law
+    np.testing.assert_allclose(weights(2.4), [0.5, 1.0, 1.0])   # halfway from v_1 to v_2: s(1/2)
+    np.testing.assert_allclose(weights(3.0), [0.0, 1.0, 1.0])   # past v_2: faded out
+    # Directions are examined below r_high^2 = 0.01 while every joint is slower than v_1,
+    # below r_s^2 = 0.04 once one is faster.
+    assert directions.bound2(np.array([1.5, -1.9])) == pytest.approx(0.01)
+    assert directions.bound2(np.array([1.5, -2.1])) == pytest.approx(0.04)
     with pytest.raises(ValueError, match="speed_zone must be at least 1"):
         SingularityHandling(speed_zone=0.5)

@@ -343,19 +343,20 @@ class OperationalSpaceLaw:
     def _handled_float(self, Lambda_inv, r, J, x, Minv_JT):
         """Lambda r with the singular directions handled (:mod:`~drake_manip.control.singularity`), floats.
 
-        Where the trace bound at r_high proves every ratio at least r_high, this is
-        (J M^-1 J^T)^-1 r as without the handling.
+        Where the trace bound proves every ratio at least r_high (r_s while a
+        joint is faster than v_1), this is (J M^-1 J^T)^-1 r as without the
+        handling.
         """
-        return self._lambda_times_float(Lambda_inv, r, self.singular.t2, (J, x, Minv_JT))
+        return self._lambda_times_float(Lambda_inv, r, self.singular.bound2(x[self.nq:]), (J, x, Minv_JT))
 
     def _handled(self, lam, U, d, r, J, x, Minv_JT):
         """The handled force from the eigen-decomposition of A (values), with the exit test."""
         delta2 = singularity_damping(lam, self.threshold)
         Ud = _values(U.T @ (d * r)) if r.dtype == object else U.T @ (d * r)
-        xdot = J @ x[self.nq:]
-        w = self.singular.weights(lam, Ud, d, U, _values(Minv_JT), self._probe_ratios(_values(x), d),
-                                  _values(xdot) if xdot.dtype == object else xdot)
-        return self.singular.force(lam, U, d, r, xdot, delta2, w)
+        xv = _values(x)
+        w = self.singular.weights(lam, Ud, d, U, _values(Minv_JT), self._probe_ratios(xv, d),
+                                  float(np.max(np.abs(xv[self.nq:]), initial=0.0)))
+        return self.singular.force(lam, U, d, r, J @ x[self.nq:], delta2, w)
 
     def _probe_ratios(self, x, d):
         """r_i at q + step along a joint direction: a function of that direction (floats)."""
@@ -376,7 +377,7 @@ class OperationalSpaceLaw:
         values = _values(Lambda_inv)
         d = self._scaling(values.diagonal())
         lam, U = np.linalg.eigh(values * np.outer(d, d))
-        if lam[0] >= self.singular.t2 * lam[-1]:
+        if lam[0] >= self.singular.bound2(_values(x[self.nq:])) * lam[-1]:
             self.singular.engaged = 0.0
             return self._lambda_times_autodiff(Lambda_inv, r)
         return self._handled(lam, U, d, r, J, x, Minv_JT)

@@ -20,14 +20,12 @@ direction on its own:
   task can always pull the arm back, and a reachable motion that decelerates
   into the boundary is followed exactly;
 - on a direction with r_i below r_s = speed_zone * r_high, w_i is further
-  multiplied by s((v_2 - v_i) / (v_2 - v_1)), v_i = |M^-1 J^T D u_i|_inf
-  |u_i^T D x'| / lambda_i the largest joint speed of the arm's motion along
-  u_i: a task that drives the arm fast toward the boundary is faded before r_i
-  reaches r_high, as soon as following it would need joint speeds above v_1
-  (an arm whose smallest singular value closes steeply, as a Panda's elbow
-  unfolding to full stretch, would otherwise reach r_high with its joints
-  already at several rad/s), while a slow motion keeps the exact law down to
-  r_high;
+  multiplied by s((v_2 - v) / (v_2 - v_1)), v = max_j |q'_j| the largest joint
+  speed: a task that drives the arm fast toward the boundary is faded before
+  r_i reaches r_high, as soon as its joints move faster than v_1 (an arm whose
+  smallest singular value closes steeply, as a Panda's elbow unfolding to
+  full stretch, would otherwise reach r_high with its joints already at
+  several rad/s), while a slow motion keeps the exact law down to r_high;
 - the joint motion that moves the task along u_i is held by joint-space
   damping -(1 - w_i) k_s M P_i q', P_i the M-orthogonal projector onto the
   joint direction M^-1 J^T D u_i; as a task force this is
@@ -36,9 +34,9 @@ direction on its own:
   to each joint's acceleration: zero below v_1 or while no direction is
   blended, at full strength from v_2 once one is blended out entirely.
 
-Directions with r_i >= r_s, and those with r_i >= r_high whose motion needs
-joint speeds below v_1, are left as they are, so away from singularities the
-law is exactly (7.83).
+Directions with r_i >= r_s, and with r_i >= r_high while every joint is
+slower than v_1, are left as they are, so away from singularities the law is
+exactly (7.83).
 """
 
 from __future__ import annotations
@@ -107,8 +105,8 @@ class SingularityHandling:
             guard starts and where it is at full strength.
         speed_damping: k_g of the speed guard [1/s].
         speed_zone: A factor >= 1 of r_high: a direction with r_i below
-            speed_zone * r_high has its task force faded as the joint speed of
-            its motion rises from v_1 to v_2.
+            speed_zone * r_high has its task force faded as the largest joint
+            speed rises from v_1 to v_2.
 
     Example::
 
@@ -189,13 +187,14 @@ class SingularDirections:
     def __init__(self, handling, mixed):
         self.r_low, self.r_high = handling.thresholds(mixed)
         self.r_speed = handling.speed_zone * self.r_high
-        self.t2 = self.r_speed * self.r_speed
+        self.t2 = self.r_high * self.r_high
+        self.speed_t2 = self.r_speed * self.r_speed
         self.damping = handling.damping
         self.v1, self.v2 = handling.speed_guard
         self.speed_damping = handling.speed_damping
         self.engaged = 0.0  # 1 - min_i w_i at the last evaluation: how far the handling is engaged
 
-    def weights(self, lam, c, d, U, Minv_JT, ratios_at, xdot=None):
+    def weights(self, lam, c, d, U, Minv_JT, ratios_at, speed=None):
         """w_i: the ratio blend, 1 where the commanded motion leads out of the singularity, times the speed blend.
 
         Args:
@@ -205,28 +204,28 @@ class SingularDirections:
             U: The eigenvectors of A.
             Minv_JT: M^-1 J^T (floats).
             ratios_at: r_i at q + a joint step, a function of the step.
-            xdot: J q', the task velocity (floats), or None: no speed blend.
+            speed: max_j |q'_j|, the largest joint speed, or None: no speed blend.
         """
         w = blend_weights(lam, self.r_low, self.r_high)
         r_now = np.sqrt(np.maximum(lam, 0.0) / lam[-1]) if lam[-1] > 0.0 else np.zeros_like(lam)
-        directions = {}
-        for i in np.flatnonzero(r_now < self.r_speed):
-            directions[i] = Minv_JT @ (d * U[:, i])
         for i in np.flatnonzero(w < 1.0):
-            direction = directions[i] * np.sign(c[i])
+            direction = Minv_JT @ (d * U[:, i]) * np.sign(c[i])
             size = np.max(np.abs(direction))
             if not size > 0.0:
                 continue
             if ratios_at(direction * (_PROBE_STEP / size))[i] > r_now[i]:
                 w[i] = 1.0  # the commanded motion along u_i opens the singular value: exact law
-        if xdot is not None and directions:
-            floor = _RATIO_FLOOR2 * max(float(lam[-1]), 0.0)
-            along = U.T @ (d * xdot)
-            for i, direction in directions.items():
-                # The largest joint speed of the motion along u_i: |M^-1 J^T D u_i| |u_i^T D x'| / lambda_i.
-                speed = np.max(np.abs(direction)) * abs(along[i]) / max(lam[i], floor if floor > 0.0 else 1.0)
-                w[i] *= smooth_step((self.v2 - speed) / (self.v2 - self.v1))
+        if speed is not None and speed > self.v1:
+            w[r_now < self.r_speed] *= smooth_step((self.v2 - speed) / (self.v2 - self.v1))
         return w
+
+    def bound2(self, v):
+        """The squared ratio below which a direction is handled: r_s^2 while a joint is faster than v_1, else r_high^2.
+
+        Args:
+            v: q' (floats).
+        """
+        return self.speed_t2 if max(map(abs, v.tolist()), default=0.0) > self.v1 else self.t2
 
     def force(self, lam, U, d, r, xdot, delta2=0.0, w=None):
         """The handled task force: D U (w / (lambda + delta^2) U^T D r - (1 - w) k_s / lambda U^T D x').
