@@ -25,6 +25,7 @@ import control
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Diagram
+from pydrake.systems.primitives import MatrixGain
 
 from .._checks import ArgumentTypeError, check_nonnegative
 from ..loops import ControlLoop
@@ -115,15 +116,48 @@ def _from_unit_mass(kp, kv, ki, source):
                   tuple(float(k) for k in ki), source)
 
 
+#: Names of the ``MatrixGain`` laws of :func:`~drake_manip.loops.one_dof.build_one_dof_loop`
+#: (``primitives=True``) and whether their gains are physical (PD) or unit-mass (servo).
+_GAIN_BLOCKS = {"PD controller": True, "servo": False}
+
+
+def _matrix_gain_law(system):
+    """(physical, k_p, k_v) of a 1-DOF law ``MatrixGain`` [-k_p, -k_v, k_p, k_v(, 1 or 0)], else None.
+
+    The row reads [x; x'; x_d; x'_d(; x''_d)] (7.20, 7.35); a gain of another name or shape is not
+    a law of the chapter and gives None.
+    """
+    physical = _GAIN_BLOCKS.get(system.get_name())
+    if physical is None or not isinstance(system, MatrixGain):
+        return None
+    D = system.D()
+    if D.shape[0] != 1 or D.shape[1] not in (4, 5):
+        return None
+    kp, kv = -float(D[0, 0]), -float(D[0, 1])
+    if D[0, 2] != kp or D[0, 3] != kv:
+        return None
+    return physical, kp, kv
+
+
 def _controllers(diagram):
-    """Subsystems that carry gains, depth first; a Diagram with gains hides its parts."""
+    """Subsystems that carry gains (or are a 1-DOF law's ``MatrixGain``), depth first; a Diagram
+    with gains hides its parts."""
     for system in diagram.GetSystems():
         if isinstance(system, MultibodyPlant):
             continue
-        if hasattr(type(system), "gains"):
+        if hasattr(type(system), "gains") or _matrix_gain_law(system) is not None:
             yield system
         elif isinstance(system, Diagram):
             yield from _controllers(system)
+
+
+def _physical_design(loop, at, kp, kv, name):
+    """The unit-mass design of physical PD gains on the diagonal m of the plant's mass matrix (7.25, 7.26)."""
+    plant = find_plant(loop)
+    context = operating_context(loop, at)
+    m = np.diag(plant.CalcMassMatrix(plant.GetMyContextFromRoot(context)))
+    kp, kv = (np.atleast_1d(np.asarray(g, float)) for g in (kp, kv))
+    return _from_unit_mass(kp / m, kv / m, None, name)
 
 
 def design_of(loop, at=None) -> Design | None:
@@ -132,7 +166,10 @@ def design_of(loop, at=None) -> Design | None:
     A unit-mass servo (any controller whose ``gains`` are k'_p, k'_v[, k'_i])
     gives omega = sqrt(k'_p), zeta = k'_v / (2 omega); a PD controller in
     physical units (``PDController``) is read against the diagonal of the
-    plant's mass matrix at the operating point ``at``.
+    plant's mass matrix at the operating point ``at``.  The 1-DOF loop built
+    from Drake's blocks (``build_one_dof_loop(primitives=True)``) is read from
+    its ``MatrixGain`` law: ``PD controller`` [-k_p, -k_v, k_p, k_v] (physical)
+    or ``servo`` [-k'_p, -k'_v, k'_p, k'_v, 1] (unit-mass).
 
     Args:
         loop: A :class:`~drake_manip.loops.ControlLoop` or Diagram.
@@ -143,15 +180,16 @@ def design_of(loop, at=None) -> Design | None:
     """
     diagram = _diagram_of(loop)
     for system in _controllers(diagram):
-        gains = system.gains
         name = system.get_name()
+        law = _matrix_gain_law(system)
+        if law is not None:
+            physical, kp, kv = law
+            if physical:
+                return _physical_design(loop, at, kp, kv, name)
+            return _from_unit_mass(kp, kv, None, name)
+        gains = system.gains
         if type(system).__name__.startswith("PDController"):
-            plant = find_plant(loop)
-            context = operating_context(loop, at)
-            M = plant.CalcMassMatrix(plant.GetMyContextFromRoot(context))
-            m = np.diag(M)
-            kp, kv = (np.atleast_1d(np.asarray(g, float)) for g in gains)
-            return _from_unit_mass(kp / m, kv / m, None, name)
+            return _physical_design(loop, at, gains[0], gains[1], name)
         if len(gains) >= 2:
             return _from_unit_mass(gains[0], gains[1], gains[2] if len(gains) > 2 else None, name)
     return None

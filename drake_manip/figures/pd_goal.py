@@ -42,9 +42,9 @@ X0 = 0.0  # m
 def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, spring_only=False):
     """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16).
 
-    The spring-only loop is built from Drake's C++ blocks (``primitives=True``: a simulation
-    step costs no Python call); the figure's loop keeps the ``PDController`` whose gains the
-    loop analysis reads as the design.
+    Both loops are built from Drake's C++ blocks (``primitives=True``: a simulation step costs
+    no Python call); the loop analysis reads the design from the ``PD controller`` gain
+    [-k_p, -k_v, k_p, k_v] (:func:`~drake_manip.analysis.design_check.design_of`).
 
     Args:
         omega: Designed closed-loop frequency [rad/s].
@@ -59,7 +59,8 @@ def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, 
                                   plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal,
                                   primitives=True)
     return build_one_dof_loop(name="Fig 7.9 simple goal control", controller="pd",
-                              plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal)
+                              plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal,
+                              primitives=True)
 
 
 def closed_loop_poles(loop, goal: float = GOAL) -> np.ndarray:
