@@ -5,11 +5,45 @@ LoopBuilder and SimulationResult, the 1-DOF and joint-space loop builders, joint
 trajectories, and the wiring of controllers to a plant.
 """
 
-from .joint_loops import (build_computed_torque_loop, build_independent_pd_loop)
-from .one_dof import (CONTROLLERS, ONE_DOF_MODELS, build_one_dof_loop, controlled_inertia)
-from .simulation import (ActuatorSaturationWarning, ControlLoop, LoopBuilder, NonFiniteInput, Signal, SimulationDiverged, SimulationResult, UnconnectedInput, simulation_limits)
-from .task_trajectories import (TaskTrajectorySource, TaskTrajectorySource_, circle, straight_line)
-from .trajectories import (DesiredTrajectorySource, DesiredTrajectorySource_, cubic_segment, quintic_segment, set_point, via_points)
-from .wiring import (connect_actuation, connect_applied_forces, connect_task_space_servo)
+# Each public name and the module it is imported from on first use (module __getattr__), so that
+# building a 1-DOF loop does not import the joint-space and task-space loops.
+_HOMES = {
+    "build_computed_torque_loop": "joint_loops", "build_independent_pd_loop": "joint_loops",
+    "CONTROLLERS": "one_dof", "ONE_DOF_MODELS": "one_dof", "build_one_dof_loop": "one_dof",
+    "controlled_inertia": "one_dof", "ActuatorSaturationWarning": "simulation",
+    "ControlLoop": "simulation", "LoopBuilder": "simulation", "NonFiniteInput": "simulation",
+    "Signal": "simulation", "SimulationDiverged": "simulation", "SimulationResult": "simulation",
+    "UnconnectedInput": "simulation", "simulation_limits": "simulation",
+    "TaskTrajectorySource": "task_trajectories", "TaskTrajectorySource_": "task_trajectories",
+    "circle": "task_trajectories", "straight_line": "task_trajectories",
+    "DesiredTrajectorySource": "trajectories", "DesiredTrajectorySource_": "trajectories",
+    "cubic_segment": "trajectories", "quintic_segment": "trajectories", "set_point": "trajectories",
+    "via_points": "trajectories", "connect_actuation": "wiring", "connect_applied_forces": "wiring",
+    "connect_task_space_servo": "wiring",
+}
 
-__all__ = ['ActuatorSaturationWarning', 'CONTROLLERS', 'ControlLoop', 'DesiredTrajectorySource', 'DesiredTrajectorySource_', 'LoopBuilder', 'NonFiniteInput', 'ONE_DOF_MODELS', 'Signal', 'SimulationDiverged', 'SimulationResult', 'TaskTrajectorySource', 'TaskTrajectorySource_', 'UnconnectedInput', 'build_computed_torque_loop', 'build_independent_pd_loop', 'build_one_dof_loop', 'circle', 'connect_actuation', 'connect_applied_forces', 'connect_task_space_servo', 'controlled_inertia', 'cubic_segment', 'quintic_segment', 'set_point', 'simulation_limits', 'straight_line', 'via_points']
+
+def __getattr__(name):
+    """Imports a public name's module on first use."""
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_HOMES))
+
+
+__all__ = ['ActuatorSaturationWarning', 'CONTROLLERS', 'ControlLoop', 'DesiredTrajectorySource',
+           'DesiredTrajectorySource_', 'LoopBuilder', 'NonFiniteInput', 'ONE_DOF_MODELS',
+           'Signal', 'SimulationDiverged', 'SimulationResult', 'TaskTrajectorySource',
+           'TaskTrajectorySource_', 'UnconnectedInput', 'build_computed_torque_loop',
+           'build_independent_pd_loop', 'build_one_dof_loop', 'circle', 'connect_actuation',
+           'connect_applied_forces', 'connect_task_space_servo', 'controlled_inertia',
+           'cubic_segment', 'quintic_segment', 'set_point', 'simulation_limits',
+           'straight_line', 'via_points']

@@ -2,11 +2,37 @@
 """What a user looks at: diagram pictures, plots, replays and the gallery.
 """
 
-from .export import (PREVIEW_DURATION, export_figure_diagram, figure_diagram, figure_picture)
-from .gallery import (GALLERY_FILE, gallery_html, load_summaries, write_gallery)
-from .control_picture import (control_diagram, mermaid)
-from .graphviz import (diagram_dot, diagram_picture, render_dot, save_diagram)
-from .plotting import (PREDICTED_STYLE, finish_axes, plot_prediction, plot_simulated)
-from .replay import (REPLAY_FILE, Replay, shared_meshcat)
+# Each public name and the module it is imported from on first use (module __getattr__), so that
+# drawing a control picture does not import the gallery, the exports or the replays.
+_HOMES = {
+    "PREVIEW_DURATION": "export", "export_figure_diagram": "export", "figure_diagram": "export",
+    "figure_picture": "export", "GALLERY_FILE": "gallery", "gallery_html": "gallery",
+    "load_summaries": "gallery", "write_gallery": "gallery", "control_diagram": "control_picture",
+    "mermaid": "control_picture", "diagram_dot": "graphviz", "diagram_picture": "graphviz",
+    "render_dot": "graphviz", "save_diagram": "graphviz", "PREDICTED_STYLE": "plotting",
+    "finish_axes": "plotting", "plot_prediction": "plotting", "plot_simulated": "plotting",
+    "REPLAY_FILE": "replay", "Replay": "replay", "shared_meshcat": "replay",
+}
 
-__all__ = ['GALLERY_FILE', 'PREDICTED_STYLE', 'PREVIEW_DURATION', 'REPLAY_FILE', 'Replay', 'control_diagram', 'diagram_dot', 'diagram_picture', 'export_figure_diagram', 'figure_diagram', 'figure_picture', 'finish_axes', 'gallery_html', 'load_summaries', 'mermaid', 'plot_prediction', 'plot_simulated', 'render_dot', 'save_diagram', 'shared_meshcat', 'write_gallery']
+
+def __getattr__(name):
+    """Imports a public name's module on first use."""
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_HOMES))
+
+
+__all__ = ['GALLERY_FILE', 'PREDICTED_STYLE', 'PREVIEW_DURATION', 'REPLAY_FILE', 'Replay',
+           'control_diagram', 'diagram_dot', 'diagram_picture', 'export_figure_diagram',
+           'figure_diagram', 'figure_picture', 'finish_axes', 'gallery_html', 'load_summaries',
+           'mermaid', 'plot_prediction', 'plot_simulated', 'render_dot', 'save_diagram',
+           'shared_meshcat', 'write_gallery']

@@ -20,8 +20,7 @@ Example:
 from __future__ import annotations
 
 import re
-
-from ..control.hybrid_force import SELECTION_SIGNALS
+import sys
 
 __all__ = ["LAWS", "NAMED_BLOCK_SIGNALS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
 
@@ -110,8 +109,28 @@ SIGNALS = {
     "delayed_u": "u(t - T)",
 }
 
-#: Block name -> the signal that block makes (the selections S, S-bar of Fig 7.28).
-NAMED_BLOCK_SIGNALS = dict(SELECTION_SIGNALS)
+_HYBRID_FORCE = "drake_manip.control.hybrid_force"
+
+
+def _named_block_signals() -> dict:
+    """Block name -> the signal that block makes: the selections S, S-bar of Fig 7.28.
+
+    Those blocks are made by :mod:`drake_manip.control.hybrid_force`, so a diagram holds them
+    only once that module is imported; drawing any other diagram does not import it.
+    """
+    module = sys.modules.get(_HYBRID_FORCE)
+    return {} if module is None else dict(module.SELECTION_SIGNALS)
+
+
+def __getattr__(name):
+    """``NAMED_BLOCK_SIGNALS``: block name -> the signal that block makes (Fig 7.28's S, S-bar)."""
+    if name == "NAMED_BLOCK_SIGNALS":
+        import importlib
+
+        importlib.import_module(_HYBRID_FORCE)
+        return _named_block_signals()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: Class name -> the signal its systems make whatever their port's name (a disturbance is f_dist).
 _CLASS_SIGNALS = {"DisturbanceSource": "f_dist"}
@@ -131,8 +150,9 @@ def _symbol_of(system) -> str | None:
     before its comment; a bundle (Multiplexer) and a long name give None.
     """
     title = system.get_name()
-    if title in NAMED_BLOCK_SIGNALS:
-        return NAMED_BLOCK_SIGNALS[title]
+    named = _named_block_signals()
+    if title in named:
+        return named[title]
     if " = " in title:
         return title.split(" = ", 1)[0].split()[-1]
     if class_name(system) in ("Multiplexer", "Demultiplexer"):
