@@ -22,7 +22,7 @@ from __future__ import annotations
 import re
 import sys
 
-__all__ = ["LAWS", "NAMED_BLOCK_SIGNALS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
+__all__ = ["GAIN_LAWS", "LAWS", "NAMED_BLOCK_SIGNALS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
 
 _TEMPLATE = re.compile(r"_\W*float\W*$|_\[.*\]$|_𝓣.*𝓤$")
 
@@ -85,6 +85,14 @@ LAWS = {
     "ForceServo": "F_force = F_d - k_f (F_m - F_d) - k_vf x'",
     "HybridForceMotionController": "F = Lambda^ Omega F' + Omega_bar F_force + mu^ + p^",
     "CooperativeController": "F_+ = Lambda_+ F' + mu_+ + p_+  (7.85)",
+}
+
+#: Name of a Drake ``MatrixGain`` -> the law it computes: the 1-DOF laws of
+#: ``build_one_dof_loop(primitives=True)`` (``[-k_p, -k_v, k_p, k_v]`` and the like).
+GAIN_LAWS = {
+    "PD controller": "f = -k_p (x - x_d) - k_v x'  (7.20)",
+    "servo": "f' = x''_d - k'_v e' - k'_p e  (7.35)",
+    "model-based portion": "f = m^ f' + b^(x, x')  (7.30)",
 }
 
 #: Output port name -> the chapter's symbol of the signal it carries.
@@ -172,7 +180,15 @@ def type_path(system) -> str:
 
 
 def law_of(system) -> str | None:
-    """The law of one of the library's systems with its equation number, else None."""
+    """The law of one of the library's systems with its equation number, else None.
+
+    A Drake ``MatrixGain`` named in :data:`GAIN_LAWS` is the law of that name.
+
+    Args:
+        system: A Drake System.
+    """
+    if class_name(system) == "MatrixGain" and system.get_name() in GAIN_LAWS:
+        return GAIN_LAWS[system.get_name()]
     law = LAWS.get(class_name(system))
     if law is None or not type(system).__module__.startswith("drake_manip"):
         return None
