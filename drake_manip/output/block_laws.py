@@ -155,12 +155,15 @@ def _symbol_of(system) -> str | None:
 
     ``"motor command tau_m = tau_L / eta"`` makes ``tau_m``, a short name such
     as ``"F_d"`` is its own signal, and so is the part of ``"x_d (object pose)"``
-    before its comment; a bundle (Multiplexer) and a long name give None.
+    before its comment; a bundle (Multiplexer) and a long name give None.  A law's
+    ``MatrixGain`` (:data:`GAIN_LAWS`) makes the left side of its law (``f``, ``f'``).
     """
     title = system.get_name()
     named = _named_block_signals()
     if title in named:
         return named[title]
+    if class_name(system) == "MatrixGain" and title in GAIN_LAWS:
+        return GAIN_LAWS[title].split(" = ", 1)[0]
     if " = " in title:
         return title.split(" = ", 1)[0].split()[-1]
     if class_name(system) in ("Multiplexer", "Demultiplexer"):
