@@ -20,10 +20,9 @@ Example:
 from __future__ import annotations
 
 import re
+import sys
 
-from ..control.hybrid_force import SELECTION_SIGNALS
-
-__all__ = ["LAWS", "NAMED_BLOCK_SIGNALS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
+__all__ = ["GAIN_LAWS", "LAWS", "NAMED_BLOCK_SIGNALS", "SIGNALS", "class_name", "law_of", "signal_name", "type_path"]
 
 _TEMPLATE = re.compile(r"_\W*float\W*$|_\[.*\]$|_𝓣.*𝓤$")
 
@@ -88,6 +87,14 @@ LAWS = {
     "CooperativeController": "F_+ = Lambda_+ F' + mu_+ + p_+  (7.85)",
 }
 
+#: Name of a Drake ``MatrixGain`` -> the law it computes: the 1-DOF laws of
+#: ``build_one_dof_loop(primitives=True)`` (``[-k_p, -k_v, k_p, k_v]`` and the like).
+GAIN_LAWS = {
+    "PD controller": "f = -k_p (x - x_d) - k_v x'  (7.20)",
+    "servo": "f' = x''_d - k'_v e' - k'_p e  (7.35)",
+    "model-based portion": "f = m^ f' + b^(x, x')  (7.30)",
+}
+
 #: Output port name -> the chapter's symbol of the signal it carries.
 SIGNALS = {
     "state": "x",
@@ -110,8 +117,28 @@ SIGNALS = {
     "delayed_u": "u(t - T)",
 }
 
-#: Block name -> the signal that block makes (the selections S, S-bar of Fig 7.28).
-NAMED_BLOCK_SIGNALS = dict(SELECTION_SIGNALS)
+_HYBRID_FORCE = "drake_manip.control.hybrid_force"
+
+
+def _named_block_signals() -> dict:
+    """Block name -> the signal that block makes: the selections S, S-bar of Fig 7.28.
+
+    Those blocks are made by :mod:`drake_manip.control.hybrid_force`, so a diagram holds them
+    only once that module is imported; drawing any other diagram does not import it.
+    """
+    module = sys.modules.get(_HYBRID_FORCE)
+    return {} if module is None else dict(module.SELECTION_SIGNALS)
+
+
+def __getattr__(name):
+    """``NAMED_BLOCK_SIGNALS``: block name -> the signal that block makes (Fig 7.28's S, S-bar)."""
+    if name == "NAMED_BLOCK_SIGNALS":
+        import importlib
+
+        importlib.import_module(_HYBRID_FORCE)
+        return _named_block_signals()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: Class name -> the signal its systems make whatever their port's name (a disturbance is f_dist).
 _CLASS_SIGNALS = {"DisturbanceSource": "f_dist"}
@@ -128,11 +155,15 @@ def _symbol_of(system) -> str | None:
 
     ``"motor command tau_m = tau_L / eta"`` makes ``tau_m``, a short name such
     as ``"F_d"`` is its own signal, and so is the part of ``"x_d (object pose)"``
-    before its comment; a bundle (Multiplexer) and a long name give None.
+    before its comment; a bundle (Multiplexer) and a long name give None.  A law's
+    ``MatrixGain`` (:data:`GAIN_LAWS`) makes the left side of its law (``f``, ``f'``).
     """
     title = system.get_name()
-    if title in NAMED_BLOCK_SIGNALS:
-        return NAMED_BLOCK_SIGNALS[title]
+    named = _named_block_signals()
+    if title in named:
+        return named[title]
+    if class_name(system) == "MatrixGain" and title in GAIN_LAWS:
+        return GAIN_LAWS[title].split(" = ", 1)[0]
     if " = " in title:
         return title.split(" = ", 1)[0].split()[-1]
     if class_name(system) in ("Multiplexer", "Demultiplexer"):
@@ -152,7 +183,15 @@ def type_path(system) -> str:
 
 
 def law_of(system) -> str | None:
-    """The law of one of the library's systems with its equation number, else None."""
+    """The law of one of the library's systems with its equation number, else None.
+
+    A Drake ``MatrixGain`` named in :data:`GAIN_LAWS` is the law of that name.
+
+    Args:
+        system: A Drake System.
+    """
+    if class_name(system) == "MatrixGain" and system.get_name() in GAIN_LAWS:
+        return GAIN_LAWS[system.get_name()]
     law = LAWS.get(class_name(system))
     if law is None or not type(system).__module__.startswith("drake_manip"):
         return None
