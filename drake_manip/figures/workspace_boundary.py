@@ -26,6 +26,8 @@ The handled run is written as a Meshcat replay (``replay.html``).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..control.operational_space import OperationalSpaceController, operational_space_terms
@@ -120,7 +122,8 @@ def boundary_measures(model, result, t_boundary):
         ratio.append(np.sqrt(max(lam[0], 0.0) / lam[-1]))
     speed = np.max(np.abs(v), axis=1)
     return dict(t=t, q=q, speed=speed, ee=np.array(ee), ratio=np.array(ratio),
-                peak_after=float(np.max(speed[t >= t_boundary])), final_speed=float(speed[-1]))
+                peak_after=float(np.max(after)) if (after := speed[t >= t_boundary]).size else math.nan,
+                final_speed=float(speed[-1]))  # peak_after is NaN for a run that ends before the crossing
 
 
 def diagram(omega=None, zeta=None):
@@ -156,7 +159,6 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                 results["handled"] = simulate()
             html = replay.html
             info = loop.info
-            diagram_ = loop.diagram
         else:
             results["regularized_only"] = simulate()
     for key, result in results.items():
@@ -185,13 +187,13 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         ax.axvline(info["t_boundary"], color="gray", linewidth=0.6,
                    label="x_d crosses full stretch")
         ax.set_yscale("log")
-        finish_axes(ax, "max_j |q'_j| [rad/s]", fontsize=7, title="peak joint speed")
+        finish_axes(ax, "max_j |q'_j| [rad/s]", title="peak joint speed")
         ax = fig.add_subplot(2, 2, 2)
         for m, name in ((h, "handled"), (b, "Lambda regularized only")):
             plot_simulated(ax, m["t"], np.linalg.norm(m["ee"] - info["target"], axis=1), name)
         plot_prediction(ax, [h["t"][0], h["t"][-1]], [BEYOND, BEYOND],
                         "closest reachable: 5 cm from the target")
-        finish_axes(ax, "|p - target| [m]", fontsize=7, title="distance to the target")
+        finish_axes(ax, "|p - target| [m]", title="distance to the target")
         ax = fig.add_subplot(2, 2, 3)
         plot_simulated(ax, h["t"], h["ratio"], "handled")
         plot_simulated(ax, b["t"], b["ratio"], "Lambda regularized only", alpha=0.7)
@@ -200,23 +202,24 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         ax.axhspan(r_low, r_high, color="C0", alpha=0.12,
                    label=f"blend band {r_low:g} < r < {r_high:g}")
         ax.set_yscale("log")
-        finish_axes(ax, "r = sigma_min / sigma_max", xlabel="t [s]", fontsize=7,
+        finish_axes(ax, "r = sigma_min / sigma_max", xlabel="t [s]",
                     title="singularity measure")
         ax = fig.add_subplot(2, 2, 4)
         for j in range(7):
             ax.plot(h["t"], h["q"][:, j], linewidth=1.2, label=f"q{j + 1}")
-        finish_axes(ax, "q (handled) [rad]", xlabel="t [s]", fontsize=6, ncol=2,
+        finish_axes(ax, "q (handled) [rad]", xlabel="t [s]", ncol=4,
                     title="joints, handled run")
 
     notes = dict(omega=omega, zeta=zeta, q0=IIWA_Q0.tolist(), target=info["target"].tolist(),
                  closest=info["closest"].tolist(), t_boundary=info["t_boundary"],
                  peak_speed_after_handled=h["peak_after"], peak_speed_after_regularized=b["peak_after"])
-    return FigureRun(diagram=diagram_, results=results, comparisons=comparisons, plot=plot,
+    # The picture is the handled loop without the replay's SceneGraph and Meshcat, as diagram() builds it.
+    return FigureRun(diagram=diagram(omega, zeta), results=results, comparisons=comparisons, plot=plot,
                      notes=notes, attachments={REPLAY_FILE: html})
 
 
 FIGURE = register(Figure(
     name="workspace_boundary", number="7.21b", title="Operational space control at the workspace boundary",
     section="7.7", equations=("7.79", "7.83", "7.85"), run=run, options=("omega", "zeta"),
-    default_duration=4.0, diagram=diagram,
+    default_duration=4.0, min_duration=4.0, diagram=diagram,
     blocks=(SOURCE, CONTROLLER, "plant")))
