@@ -32,6 +32,7 @@ from pydrake.multibody.inverse_kinematics import (
 from pydrake.systems.primitives import Demultiplexer, StateInterpolatorWithDiscreteDerivative
 from pydrake.trajectories import PiecewisePolynomial
 
+from .._checks import check_period
 from ..control.computed_torque import ComputedTorqueController
 from ..robots.models import END_EFFECTOR_FRAME, make_plant
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
@@ -197,13 +198,19 @@ def _line():
     return params, p0, p1, straight_line(0.0, T_MOVE, _world(p0), _world(p1))
 
 
-def diagram_7_3(omega=None, zeta=None):
+def _period(period):
+    """The inverse kinematics' sampling period [s]: the option, checked, or :data:`PERIOD`."""
+    return PERIOD if period is None else check_period("period", period, owner="fig7_03")
+
+
+def diagram_7_3(omega=None, zeta=None, period=None):
     """The Diagram of control with inverse kinematics along the straight line, not simulated.
 
-    ``omega``, ``zeta`` as in :func:`run_7_3`.
+    ``omega``, ``zeta``, ``period`` as in :func:`run_7_3`.
     """
     omega, zeta = _design(omega, zeta)
-    return build_task_loop("inverse_kinematics", _line()[3], omega=omega, zeta=zeta).diagram
+    return build_task_loop("inverse_kinematics", _line()[3], omega=omega, zeta=zeta,
+                           sampling_period=_period(period)).diagram
 
 
 def diagram_7_4(omega=None, zeta=None):
@@ -215,26 +222,49 @@ def diagram_7_4(omega=None, zeta=None):
     return build_task_loop("resolved_rate", _line()[3], omega=omega, zeta=zeta).diagram
 
 
-def run_7_3(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Control with inverse kinematics (Fig 7.3): a straight end-effector line."""
+def run_7_3(duration=None, omega=None, zeta=None, period=None) -> FigureRun:
+    """Control with inverse kinematics (Fig 7.3): a straight end-effector line.
+
+    Args:
+        duration: Simulated time [s] (default 3).
+        omega: The joint servo's natural frequency [rad/s] (default 20).
+        zeta: The joint servo's damping ratio (default 1).
+        period: The sampling period T of the inverse-kinematics solves [s] (default 0.01):
+            q_d is held between samples, so f(q_d) = x_d holds at each sample instant.  The
+            option's range, 0.04 to 0.2 s, is where the path stays within 2 mm of the line and
+            every solve succeeds (some shorter periods count failed solves once the goal stops).
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta, a period below
+            :data:`~drake_manip._checks.MIN_PERIOD`.
+
+    Example:
+        >>> run_7_3(period=0.02).notes["sampling_period"]  # doctest: +SKIP
+        0.02
+    """
     duration = duration_or_default(duration, FIGURE_7_3.default_duration)
     omega, zeta = _design(omega, zeta)
+    period = _period(period)
     params, p0, p1, path = _line()
-    loop = build_task_loop("inverse_kinematics", path, omega=omega, zeta=zeta)
+    loop = build_task_loop("inverse_kinematics", path, omega=omega, zeta=zeta,
+                           sampling_period=period)
     result, context = simulate_task_loop(loop, duration)
     commanded = _plane(result, params, "desired")
     actual = _plane(result, params)
     t = result["state"].time
     # The inverse kinematics holds q_d from each sample to the next: compare with x_d there.
-    # A log at a sample instant is taken before that sample's update (Drake publishes at the
-    # end of the step that reaches t, updates at the start of the next).
-    held = np.maximum(np.ceil(t / PERIOD - 1e-6) - 1.0, 0.0) * PERIOD
+    # A log instant within rounding of a sample instant may show either side of that sample's
+    # update: those are left out, every other one holds the last sample's q_d.
+    phase = t / period - np.round(t / period)
+    clear = np.abs(phase) > 1e-6
+    held = np.floor(t[clear] / period) * period
     x_held = np.array([path.value(min(tk, T_MOVE)).ravel()[list(AXES)] for tk in held])
     ik = loop.info["transform"]
     failures = ik.failures(ik.GetMyContextFromRoot(context))
     comparisons = [
         Comparison("commanded: max |f(q_d) - x_d| at the samples [m]", 0.0,
-                   float(np.max(np.linalg.norm(commanded - x_held, axis=1))), 1e-6, "=", "Fig 7.3"),
+                   float(np.max(np.linalg.norm(commanded[clear] - x_held, axis=1))), 1e-6, "=",
+                   "Fig 7.3"),
         Comparison("end effector: max distance from the straight line (within 2 mm) [m]", 0.0,
                    float(np.max(path_error(actual, p0, p1))), PATH_TOLERANCE, "=", "Fig 7.3"),
         Comparison("end effector at the end: |f(q(T)) - x_goal| [m]", 0.0,
@@ -259,7 +289,7 @@ def run_7_3(duration=None, omega=None, zeta=None) -> FigureRun:
     return FigureRun(diagram=loop.diagram, results=dict(inverse_kinematics=result),
                      comparisons=comparisons, plot=plot,
                      notes=dict(omega=omega, zeta=zeta, q_start=Q_START, p_start=p0, p_end=p1,
-                                t_move=T_MOVE, sampling_period=PERIOD, **PRECISE))
+                                t_move=T_MOVE, sampling_period=period, **PRECISE))
 
 
 def _rate_bound_ratio(result, params):
@@ -395,8 +425,8 @@ def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
 
 FIGURE_7_3 = register(Figure(
     name="fig7_03", number="7.3", title="Control with inverse kinematics",
-    section="7.1", equations=(), run=run_7_3, options=("omega", "zeta"),
-    default_duration=3.0, min_duration=3.0, diagram=diagram_7_3,
+    section="7.1", equations=(), run=run_7_3, options=("omega", "zeta", "period"),
+    default_duration=3.0, min_duration=3.0, diagram=diagram_7_3, ranges=(("period", 0.04, 0.2),),
     blocks=("x_d(t) straight line", "inverse kinematics f(q_d) = x_d",
             "servo tau' = q''_d - k'_v e' - k'_p e (7.67)", "decoupling M^ tau' + v^ + g^ (7.64)",
             "plant")))
