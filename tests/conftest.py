@@ -96,6 +96,8 @@ SLOW = frozenset([
     "test_cli_options.py::test_ki_of_fig7_14_is_the_integral_gain_of_744",
     "test_cli_options.py::test_period_of_fig7_12_samples_the_tracking_servo_with_its_feedforward",
     "test_cli_options.py::test_mass_scale_of_fig7_11_makes_the_compensated_loop_x_dd_s_f_prime",
+    "test_cli_options_more.py::test_period_of_fig7_03_holds_each_inverse_kinematics_solution_for_one_period",
+    "test_cli_options_more.py::test_mass_scale_of_fig7_21_gives_the_765_motion_in_the_task",
     "test_probe_cli.py::test_a_bad_command_line_is_refused_with_one_line_and_writes_nothing",
     "test_probe_cli.py::test_an_output_folder_under_a_file_is_refused_before_running",
     "test_probe_cli.py::test_a_refused_option_leaves_an_earlier_output_untouched",

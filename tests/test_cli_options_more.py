@@ -74,3 +74,48 @@ def test_period_of_fig7_03_holds_each_inverse_kinematics_solution_for_one_period
     # A 50 ms staircase: far from the line's point at the log instants between samples.
     s_now = quintic(t, t_move)[0]
     assert np.max(np.linalg.norm(tip(qd) - (p0 + s_now[:, None] * (p1 - p0)), axis=1)) > 1e-2
+
+
+def test_mass_scale_of_fig7_21_gives_the_765_motion_in_the_task(tmp_path):
+    """M^ = 1.4 M, so Lambda^ = 1.4 Lambda, mu^ = 1.4 mu, p^ = 1.4 p (7.83): Lambda x'' + mu + p =
+    s (Lambda F' + mu + p), i.e. x'' = s F' + (s - 1) Lambda^-1 (mu + p) with
+    Lambda^-1 (mu + p) = J M^-1 (v + g) - J' q' (7.65 in the task), solved here in x and mapped to
+    q'' = J^-1 (x'' - J' q'); F' = x''_d - k'_v e' - k'_p e with k'_p = omega^2, k'_v = omega
+    (zeta = 0.5) at omega = 8 (x) and 12 (z) rad/s."""
+    from drake_manip.design.two_link import two_link_terms
+    from drake_manip.figures.operational_space import INITIAL_ERROR_Q, P_END, Q_START, T_MOVE
+
+    s, duration = 1.4, 1.2
+    status, summary, folder = run_cli(tmp_path, "fig7_21", "--duration", str(duration),
+                                      "--mass-scale", str(s))
+    assert status == 0 and summary["notes"]["mass_scale"] == s
+    omega = np.array([8.0, 12.0])
+    kp, kv = omega**2, 2 * 0.5 * omega
+    p0 = tip(Q_START)[0]
+
+    def rate(t, y):
+        q, w = y[:2], y[2:]
+        J = jacobian(q)
+        q1, q12, w1, w12 = q[0], q[0] + q[1], w[0], w[0] + w[1]
+        bias = -np.array([ARM.l1 * math.cos(q1) * w1**2 + ARM.l2 * math.cos(q12) * w12**2,
+                          ARM.l1 * math.sin(q1) * w1**2 + ARM.l2 * math.sin(q12) * w12**2])
+        r, dr, ddr = (float(v) for v in quintic(np.array(t), T_MOVE))
+        e, de = tip(q)[0] - (p0 + r * (P_END - p0)), J @ w - dr * (P_END - p0)
+        f_prime = ddr * (P_END - p0) - kv * de - kp * e
+        m = two_link_terms(q, w)  # M, v, g of the arm (7.53)
+        x_dd = s * f_prime + (s - 1) * (J @ np.linalg.solve(m.M, m.v + m.g) - bias)
+        return np.concatenate([w, np.linalg.solve(J, x_dd - bias)])
+
+    for run, q0 in (("initial_error", Q_START + INITIAL_ERROR_Q), ("straight_line", Q_START)):
+        state = log(folder, run, "state")
+        y0 = np.concatenate([q0, [0.0, 0.0]])
+        # The move lasts 1.5 s > duration: one smooth segment.
+        solution = solve_ivp(rate, (0.0, duration), y0, dense_output=True, **TIGHT)
+        assert np.max(np.abs(state.values - solution.sol(state.time).T)) < 1e-6
+    # The exact model keeps the tip on the line (7.84); this one leaves it.
+    x = tip(log(folder, "straight_line", "state").values[:, :2])
+    u = (P_END - p0) / np.linalg.norm(P_END - p0)
+    assert np.max(np.abs((x - p0) @ np.array([-u[1], u[0]]))) > 1e-3
+    assert all(c["agrees"] for c in summary["comparisons"])
+    assert not any(c["quantity"].startswith("max relative difference, det(sI - A)")
+                   for c in summary["comparisons"])

@@ -83,5 +83,5 @@ def test_registry_entries():
     fig2, fig21 = get_figure("fig7_02"), get_figure("fig7_21")
     assert (fig2.number, fig2.section) == ("7.2", "7.7")
     assert (fig21.number, fig21.section) == ("7.21", "7.7")
-    assert fig21.options == ("omega", "zeta")
+    assert fig21.options == ("omega", "zeta", "mass_scale")
     assert "7.83" in fig21.equations and "7.74" in fig2.equations
