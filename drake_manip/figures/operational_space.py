@@ -426,7 +426,8 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
 
 FIGURE = register(Figure(
     name="fig7_21", number="7.21", title="Operational space dynamic control",
-    section="7.7", equations=("7.75", "7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
+    section="7.7",
+    equations=("7.65", "7.75", "7.76", "7.79", "7.81", "7.82", "7.83", "7.84", "7.85"),
     run=run, options=("omega", "zeta", "mass_scale"), default_duration=2.0, min_duration=1.2,
     diagram=diagram, ranges=(("mass_scale", 0.5, 2.0),),
     blocks=("x_d, x'_d, x''_d (straight line)", "servo F' = x''_d - k'_v e' - k'_p e (7.85)",
