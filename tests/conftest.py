@@ -98,6 +98,7 @@ SLOW = frozenset([
     "test_cli_options.py::test_mass_scale_of_fig7_11_makes_the_compensated_loop_x_dd_s_f_prime",
     "test_cli_options_more.py::test_period_of_fig7_03_holds_each_inverse_kinematics_solution_for_one_period",
     "test_cli_options_more.py::test_mass_scale_of_fig7_21_gives_the_765_motion_in_the_task",
+    "test_cli_options_more.py::test_period_of_fig7_04_samples_drakes_differential_ik_and_differences_it",
     "test_probe_cli.py::test_a_bad_command_line_is_refused_with_one_line_and_writes_nothing",
     "test_probe_cli.py::test_an_output_folder_under_a_file_is_refused_before_running",
     "test_probe_cli.py::test_a_refused_option_leaves_an_earlier_output_untouched",

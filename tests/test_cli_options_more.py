@@ -1,7 +1,7 @@
 # The per-figure options of the command line on the task-space and operational-space figures.
-"""``--period`` of Fig 7.3 and ``--mass-scale`` of Fig 7.21, each through ``drake-manip run`` (in
-process) and against the chapter's equations solved here independently (closed forms, scipy),
-never against a previous run of the code."""
+"""``--period`` of Fig 7.3 and 7.4 and ``--mass-scale`` of Fig 7.21, each through ``drake-manip
+run`` (in process) and against the chapter's equations solved here independently (closed forms,
+scipy), never against a previous run of the code."""
 
 import json
 import math
@@ -119,3 +119,33 @@ def test_mass_scale_of_fig7_21_gives_the_765_motion_in_the_task(tmp_path):
     assert all(c["agrees"] for c in summary["comparisons"])
     assert not any(c["quantity"].startswith("max relative difference, det(sI - A)")
                    for c in summary["comparisons"])
+
+
+def test_period_of_fig7_04_samples_drakes_differential_ik_and_differences_it(tmp_path):
+    """Drake's DifferentialInverseKinematicsIntegrator every T = 0.02 s: q_d = q_k is held over
+    each (kT, (k+1)T] and q'_d is the backward difference of the samples the
+    StateInterpolatorWithDiscreteDerivative took at kT, (q_k-1 - q_k-2) / T (at kT it samples the
+    integrator's output before that instant's update); resolved rate (7.2) stays continuous."""
+    T = 0.02
+    status, summary, folder = run_cli(tmp_path, "fig7_04", "--period", str(T))
+    assert status == 0 and summary["notes"]["sampling_period"] == T
+    assert all(c["agrees"] for c in summary["comparisons"])  # path errors within 2 mm at T
+    desired = log(folder, "drake_diff_ik", "desired")
+    t, qd, vd = desired.time, desired.values[:, :2], desired.values[:, 2:]
+    k = np.ceil(t / T - 1e-9).astype(int) - 1
+    clear = np.abs(t / T - np.round(t / T)) > 1e-6  # log instants not on a sample
+    samples = [i for i in range(1, k.max()) if np.any(clear & (k == i))]
+    assert len(samples) > 0.9 * 3.0 / T
+    held_q = {i: qd[clear & (k == i)] for i in samples}
+    held_v = {i: vd[clear & (k == i)] for i in samples}
+    assert max(np.ptp(v, axis=0).max() for v in held_q.values()) < 1e-12
+    assert max(np.ptp(v, axis=0).max() for v in held_v.values()) < 1e-12
+    steps = [i for i in samples if i - 1 in held_q and i - 2 in held_q]
+    difference = np.array([(held_q[i - 1][0] - held_q[i - 2][0]) / T for i in steps])
+    assert np.max(np.abs(np.array([held_v[i][0] for i in steps]) - difference)) < 1e-9
+    assert np.count_nonzero(np.abs(difference).max(axis=1) > 1e-3) > 0.5 * T_MOVE_7_3 / T
+    rate = log(folder, "resolved_rate", "desired").values[:, :2]
+    assert np.count_nonzero(np.abs(np.diff(rate, axis=0)).max(axis=1) > 0) > 0.9 * len(rate)
+
+
+T_MOVE_7_3 = 2.0  # the line's duration in Fig 7.3 and 7.4 [s]

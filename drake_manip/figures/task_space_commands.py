@@ -198,9 +198,9 @@ def _line():
     return params, p0, p1, straight_line(0.0, T_MOVE, _world(p0), _world(p1))
 
 
-def _period(period):
-    """The inverse kinematics' sampling period [s]: the option, checked, or :data:`PERIOD`."""
-    return PERIOD if period is None else check_period("period", period, owner="fig7_03")
+def _period(period, owner="fig7_03"):
+    """The transformations' sampling period [s]: the option, checked, or :data:`PERIOD`."""
+    return PERIOD if period is None else check_period("period", period, owner=owner)
 
 
 def diagram_7_3(omega=None, zeta=None, period=None):
@@ -213,12 +213,13 @@ def diagram_7_3(omega=None, zeta=None, period=None):
                            sampling_period=_period(period)).diagram
 
 
-def diagram_7_4(omega=None, zeta=None):
+def diagram_7_4(omega=None, zeta=None, period=None):
     """The Diagram of resolved motion rate control along the straight line, not simulated.
 
-    ``omega``, ``zeta`` as in :func:`run_7_4`.
+    ``omega``, ``zeta``, ``period`` as in :func:`run_7_4` (resolved rate itself is continuous).
     """
     omega, zeta = _design(omega, zeta)
+    _period(period, "fig7_04")
     return build_task_loop("resolved_rate", _line()[3], omega=omega, zeta=zeta).diagram
 
 
@@ -360,15 +361,36 @@ def singular_commands(result, params, *, damping, threshold):
                 final_q2=float(abs(q[-1, 1])))
 
 
-def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Resolved motion rate control (Fig 7.4) against inverse kinematics and Drake's differential IK."""
+def run_7_4(duration=None, omega=None, zeta=None, period=None) -> FigureRun:
+    """Resolved motion rate control (Fig 7.4) against inverse kinematics and Drake's differential IK.
+
+    Args:
+        duration: Simulated time [s] (default 3).
+        omega: The joint servo's natural frequency [rad/s] (default 20).
+        zeta: The joint servo's damping ratio (default 1).
+        period: The sampling period T [s] of the two sampled transformations compared with
+            resolved rate (which runs continuously): the inverse-kinematics solves and Drake's
+            ``DifferentialInverseKinematicsIntegrator``, whose q_d is differentiated over T
+            (default 0.01).  The option's range, 0.002 to 0.02 s, is where Drake's integrator,
+            whose path error grows with T, stays within 2 mm of the line.
+
+    Raises:
+        ValueError: A non-positive duration or omega, a negative zeta, a period below
+            :data:`~drake_manip._checks.MIN_PERIOD`.
+
+    Example:
+        >>> run_7_4(period=0.02).notes["sampling_period"]  # doctest: +SKIP
+        0.02
+    """
     duration = duration_or_default(duration, FIGURE_7_4.default_duration)
     omega, zeta = _design(omega, zeta)
+    period = _period(period, "fig7_04")
     params, p0, p1, path = _line()
     results, errors = {}, {}
     loops = {}
     for method in METHODS:
-        loops[method] = build_task_loop(method, path, omega=omega, zeta=zeta)
+        loops[method] = build_task_loop(method, path, omega=omega, zeta=zeta,
+                                        sampling_period=period)
         results[method] = simulate_task_loop(loops[method], duration)[0]
         errors[method] = path_error(_plane(results[method], params), p0, p1)
 
@@ -417,7 +439,7 @@ def run_7_4(duration=None, omega=None, zeta=None) -> FigureRun:
         finish_axes(ax, "z [m]", xlabel="x [m]", fontsize=7, title="into the singularity")
 
     notes = dict(omega=omega, zeta=zeta, q_start=Q_START, p_start=p0, p_end=p1, t_move=T_MOVE,
-                 sampling_period=PERIOD, damping=0.1, singularity_threshold=0.1,
+                 sampling_period=period, damping=0.1, singularity_threshold=0.1,
                  singular_start=q_s, **PRECISE)
     return FigureRun(diagram=loops["resolved_rate"].diagram, results=results,
                      comparisons=comparisons, plot=plot, notes=notes)
@@ -433,8 +455,8 @@ FIGURE_7_3 = register(Figure(
 
 FIGURE_7_4 = register(Figure(
     name="fig7_04", number="7.4", title="Resolved motion rate control (linearized kinematics)",
-    section="7.1", equations=("7.1", "7.2"), run=run_7_4, options=("omega", "zeta"),
-    default_duration=3.0, min_duration=3.0, diagram=diagram_7_4,
+    section="7.1", equations=("7.1", "7.2"), run=run_7_4, options=("omega", "zeta", "period"),
+    default_duration=3.0, min_duration=3.0, diagram=diagram_7_4, ranges=(("period", 0.002, 0.02),),
     blocks=("x_d(t) straight line", "q_d = q + J^-1 (x_d - f(q)) (7.1, 7.2)",
             "servo tau' = q''_d - k'_v e' - k'_p e (7.67)", "decoupling M^ tau' + v^ + g^ (7.64)",
             "plant")))
