@@ -391,7 +391,8 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
             plot_simulated(ax, t, x[:, i] - xd[:, i],
                            f"e_{axis}: k'_p = {kp[i]:.3g}, k'_v = {kv[i]:.3g}")
             plot_prediction(ax, t, predicted[:, i], f"{law} ({equations})" if i == 0 else "_")
-        finish_axes(ax, "task error e [m]", fontsize=7, title="decoupled unit-mass axes")
+        finish_axes(ax, "task error e [m]", fontsize=7,
+                    title="decoupled unit-mass axes" if exact else f"model M^ = {scale:g} M")
         ax = fig.add_subplot(2, 2, 2)
         plot_simulated(ax, x_on[:, 0], x_on[:, 1], "end effector, started on the line")
         plot_simulated(ax, x[:, 0], x[:, 1], "end effector, started off the line", alpha=0.7)
@@ -413,7 +414,8 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
                     label="Linearize(closed loop)")
         ax.axvline(0.0, color="gray", linewidth=0.6)
         finish_axes(ax, "Im s [rad/s]", xlabel="Re s [rad/s]", fontsize=7, loc="center left",
-                    title="closed-loop poles (two-link)")
+                    title="closed-loop poles (two-link)" if exact
+                    else "designed poles (a mass error: not linearized)")
 
     notes = dict(omega=omega.tolist(), zeta=zeta.tolist(), kp=kp.tolist(), kv=kv.tolist(),
                  q_start=Q_START.tolist(), p_end=P_END.tolist(), t_move=T_MOVE,
