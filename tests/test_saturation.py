@@ -186,3 +186,20 @@ def test_fig7_19_with_omega_100_says_its_actuators_saturated():
     assert recorded == pytest.approx(logged_fraction, abs=3e-3)
     assert run.notes["saturation"].startswith("actuators saturated ")
     assert run.notes["saturation"].endswith(" % of the run: the prediction assumes unsaturated torques")
+
+
+def test_a_period_that_is_not_the_servos_is_not_checked_against_its_gains():
+    """The figure states its servo's limits (none: continuous) although the user gives a period."""
+    def run(duration=None, omega=None, zeta=None, period=None):
+        return FigureRun(diagram=None, results={}, comparisons=[], plot=lambda fig: None,
+                         notes=dict(omega=omega, loop_limits={}))
+
+    figure = _figure(run)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainLimitWarning)
+        assert "gain_limits" not in run_figure(figure, omega=50.0, period=0.01).run.notes
+    stated = _figure(lambda duration=None, omega=None, zeta=None, period=None: FigureRun(
+        diagram=None, results={}, comparisons=[], plot=lambda fig: None,
+        notes=dict(omega=omega, loop_limits=dict(delay=0.02))))
+    with pytest.warns(GainLimitWarning, match="omega_delay"):
+        run_figure(stated, omega=50.0, period=0.01)  # 1 / (3 delay) = 16.7 rad/s < 50

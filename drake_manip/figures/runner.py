@@ -52,7 +52,9 @@ def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> Fig
     given) the closed-loop frequency is checked against the gain limits of section 7.4.1 that
     the figure's loop has (its sampling period, delay or resonance): a violated limit is a
     :class:`~drake_manip.design.limits.GainLimitWarning` naming it, also kept in
-    ``run.notes["gain_limits"]``.
+    ``run.notes["gain_limits"]``.  A figure whose ``period`` is not its servo's (an outer
+    inverse-kinematics loop) states its servo loop's limits in ``run.notes["loop_limits"]``
+    (``{}``: a continuous servo without delay).
 
     Args:
         figure: The :class:`~drake_manip.figures.Figure`.
@@ -70,14 +72,19 @@ def run_figure(figure: Figure, out_dir=None, *, duration=None, **options) -> Fig
         output.run.notes.get("saturation")  # "actuators saturated 62 % of the run: ..."
     """
     given = figure.given_options(options)
-    warned = _check_gain_limits(given.get("omega"), dict(sampling_period=given.get("period")))
     start = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ActuatorSaturationWarning)  # gathered below instead
         run = figure.run(duration=duration, **given)
     seconds = time.perf_counter() - start
-    if given and warned is None:
-        warned = _check_gain_limits(run.notes.get("omega"), _loop_limits(run))
+    warned = None
+    if given:
+        if "loop_limits" in run.notes:  # the figure says which limits its servo loop has
+            warned = _check_gain_limits(run.notes.get("omega"), dict(run.notes["loop_limits"]))
+        else:
+            warned = _check_gain_limits(given.get("omega"), dict(sampling_period=given.get("period")))
+            if warned is None:
+                warned = _check_gain_limits(run.notes.get("omega"), _loop_limits(run))
     if warned is not None:
         run.notes["gain_limits"] = warned
     note = saturation_note(run)

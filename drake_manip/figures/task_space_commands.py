@@ -290,7 +290,8 @@ def run_7_3(duration=None, omega=None, zeta=None, period=None) -> FigureRun:
     return FigureRun(diagram=loop.diagram, results=dict(inverse_kinematics=result),
                      comparisons=comparisons, plot=plot,
                      notes=dict(omega=omega, zeta=zeta, q_start=Q_START, p_start=p0, p_end=p1,
-                                t_move=T_MOVE, sampling_period=period, **PRECISE))
+                                t_move=T_MOVE, sampling_period=period, **PRECISE,
+                                loop_limits={}))  # the period is the outer IK's; the servo is continuous
 
 
 def _rate_bound_ratio(result, params):
@@ -440,7 +441,8 @@ def run_7_4(duration=None, omega=None, zeta=None, period=None) -> FigureRun:
 
     notes = dict(omega=omega, zeta=zeta, q_start=Q_START, p_start=p0, p_end=p1, t_move=T_MOVE,
                  sampling_period=period, damping=0.1, singularity_threshold=0.1,
-                 singular_start=q_s, **PRECISE)
+                 singular_start=q_s, **PRECISE,
+                 loop_limits={})  # the period is the outer IK's; the servo is continuous
     return FigureRun(diagram=loops["resolved_rate"].diagram, results=results,
                      comparisons=comparisons, plot=plot, notes=notes)
 
