@@ -33,6 +33,16 @@ OTHER_OPTIONS = dict(omega=5.0, zeta=0.8, period=0.01)
 """Option values other than every figure's default, so that names carrying them differ."""
 
 
+def _other_options(figure, options=OTHER_OPTIONS):
+    """``options`` that ``figure`` takes, each moved into the figure's own range."""
+    given = {}
+    for name, value in options.items():
+        if name in figure.options:
+            low, high = figure.option_range(name)
+            given[name] = min(max(value, low), high)
+    return given
+
+
 def _module(figure) -> str:
     return figure.run.__module__.rsplit(".", 1)[-1]
 
@@ -75,14 +85,14 @@ def test_the_diagram_is_built_without_simulating(figure, monkeypatch):
     diagram = figure_diagram(unrun)
     assert isinstance(diagram, Diagram)
     assert leaf_system_names(diagram), f"{figure.name}: an empty Diagram"
-    options = {k: v for k, v in OTHER_OPTIONS.items() if k in figure.options}
+    options = _other_options(figure)
     assert isinstance(figure_diagram(unrun, **options), Diagram)
 
 
 @pytest.mark.parametrize("options", [{}, OTHER_OPTIONS], ids=["defaults", "other_options"])
 @pytest.mark.parametrize("figure", COMPARED, ids=[f.name for f in COMPARED])
 def test_the_diagram_names_the_systems_of_the_run_diagram(figure, options):
-    given = {k: v for k, v in options.items() if k in figure.options}
+    given = _other_options(figure, options)
     built = figure.diagram(**given)
     ran = figure.run(duration=min(SHORT, figure.default_duration), **given).diagram
     assert _names(built) == _names(ran)
