@@ -118,20 +118,42 @@ class _Zone:
         self.k = omega * omega
         # q is in the zone only where q < lower + width or q > upper - width.
         self.inner_lower, self.inner_upper = lower + width, upper - width
+        # Per joint as Python floats: a step tests 7 numbers, not 7-vectors (numpy's per-call cost).
+        n = np.broadcast(lower, upper, width).shape[0] if np.ndim(lower) else 1
+        as_list = lambda a: np.broadcast_to(np.asarray(a, dtype=float), (n,)).tolist()  # noqa: E731
+        self._rows = list(zip(as_list(self.inner_lower), as_list(self.inner_upper), as_list(width),
+                              as_list(self.k), as_list(2.0 * np.asarray(omega))))
+        self._n = n
 
     def acceleration(self, q, v):
-        """The zone acceleration, or None while every joint is outside its zones."""
-        if not (np.any(q < self.inner_lower) or np.any(q > self.inner_upper)):
+        """The zone acceleration, or None while every joint is outside its zones.
+
+        Args:
+            q: Joint positions (floats).
+            v: Joint velocities (floats).
+        """
+        q = q.tolist()
+        hits = [i for i, (x, (low, high, _, _, _)) in enumerate(zip(q, self._rows))
+                if x < low or x > high]
+        if not hits:
             return None
-        below = np.maximum(self.inner_lower - q, 0.0)
-        above = np.maximum(q - self.inner_upper, 0.0)
-        depth = np.minimum(np.maximum(below, above) / self.width, 1.0)
-        if self.barrier:  # omega^2 z (z / max(d, 0.01 z) - 1) away from the limit
-            z = self.width
-            push = lambda inside: np.where(  # noqa: E731
-                inside > 0.0, z * (z / np.maximum(z - inside, 0.01 * z) - 1.0), 0.0)
-            return self.k * (push(below) - push(above)) - (2.0 * self.omega) * depth * v
-        return self.k * (below - above) - (2.0 * self.omega) * depth * v
+        v = v.tolist()
+        a = [0.0] * self._n
+        for i in hits:
+            low, high, z, k, two_omega = self._rows[i]
+            below, above = max(low - q[i], 0.0), max(q[i] - high, 0.0)
+            depth = min(max(below, above) / z, 1.0)
+            if self.barrier:  # omega^2 z (z / max(d, 0.01 z) - 1) away from the limit
+                push = k * (_push(below, z) - _push(above, z))
+            else:
+                push = k * (below - above)
+            a[i] = push - two_omega * depth * v[i]
+        return np.array(a)
+
+
+def _push(inside, z):
+    """z (z / max(z - inside, 0.01 z) - 1) inside the barrier zone, 0 outside it."""
+    return z * (z / max(z - inside, 0.01 * z) - 1.0) if inside > 0.0 else 0.0
 
 
 class JointLimitTerms:
