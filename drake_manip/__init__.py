@@ -27,6 +27,7 @@ Example::
 """
 
 from . import _template_scope  # noqa: F401  (first: before any template system is defined)
+from ._lazy import lazy_exports
 from ._version import __version__
 # Each public name and the subpackage it is imported from on first use (module __getattr__).
 _HOMES = {
@@ -68,20 +69,8 @@ _HOMES = {
 }
 
 
-def __getattr__(name):
-    """Imports a public name's subpackage on first use, so that a command imports only what it needs."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_HOMES))
+# Each name is imported from its module on first use.
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
 __all__ = [

@@ -3,7 +3,7 @@
 those inside functions included (``if TYPE_CHECKING:`` blocks left out), goes to the same or a
 lower layer:
 
-    base (_checks, _files, _template_scope, _version) < design < robots < control < loops < analysis < studies < output
+    base (_checks, _files, _lazy, _template_scope, _version) < design < robots < control < loops < analysis < studies < output
     < figures < the top level (cli, __main__, __init__)
 
 A subpackage's ``__init__`` belongs to its subpackage; a module may import its own subpackage.
@@ -18,7 +18,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent.parent / "drake_manip"
 PACKAGE = "drake_manip"
 LAYERS = ("base", "design", "robots", "control", "loops", "analysis", "studies", "output", "figures",
           "top")
-BASE_MODULES = ("_checks", "_files", "_template_scope", "_version")
+BASE_MODULES = ("_checks", "_files", "_lazy", "_template_scope", "_version")
 
 
 def _module_name(path: Path) -> str:

@@ -35,7 +35,7 @@ def fresh_interpreter():
 
 def test_importing_the_package_loads_only_what_a_name_needs(fresh_interpreter):
     out = fresh_interpreter
-    assert out[0] == "['drake_manip._template_scope', 'drake_manip._version']"
+    assert out[0] == "['drake_manip._lazy', 'drake_manip._template_scope', 'drake_manip._version']"
     assert out[1] == "True False"
 
 

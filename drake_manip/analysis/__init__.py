@@ -10,6 +10,8 @@ design, and the exact gain limit of a loop family.
 import sys
 import types
 
+from .._lazy import lazy_exports
+
 # Each public name and the module it is imported from on first use (module __getattr__), so that
 # importing the logged-response measurements does not import python-control.
 _HOMES = {
@@ -26,20 +28,8 @@ _HOMES = {
 }
 
 
-def __getattr__(name):
-    """Imports a public name's module on first use."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_HOMES))
+# Each name is imported from its module on first use.
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
 #: The public functions named like the module that holds them.

@@ -8,6 +8,8 @@ hybrid position/force control (Fig 7.28), cooperating arms (Fig 7.20), inverse k
 resolved-rate task transformation (Fig 7.3, 7.4), and energy monitoring.
 """
 
+from .._lazy import lazy_exports
+
 # Each public name and the module it is imported from on first use (module __getattr__), so that
 # importing one law does not import every other law.
 _HOMES = {
@@ -55,20 +57,8 @@ _HOMES = {
 }
 
 
-def __getattr__(name):
-    """Imports a public name's module on first use."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_HOMES))
+# Each name is imported from its module on first use.
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
 __all__ = ['ANTI_WINDUP', 'AXIS_NAMES', 'AugmentedObjectTerms', 'COUPLING_TERMS',

@@ -5,6 +5,8 @@ LoopBuilder and SimulationResult, the 1-DOF and joint-space loop builders, joint
 trajectories, and the wiring of controllers to a plant.
 """
 
+from .._lazy import lazy_exports
+
 # Each public name and the module it is imported from on first use (module __getattr__), so that
 # building a 1-DOF loop does not import the joint-space and task-space loops.
 _HOMES = {
@@ -23,20 +25,8 @@ _HOMES = {
 }
 
 
-def __getattr__(name):
-    """Imports a public name's module on first use."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_HOMES))
+# Each name is imported from its module on first use.
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
 __all__ = ['ActuatorSaturationWarning', 'CONTROLLERS', 'ControlLoop', 'DesiredTrajectorySource',

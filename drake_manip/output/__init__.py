@@ -2,6 +2,8 @@
 """What a user looks at: diagram pictures, plots, replays and the gallery.
 """
 
+from .._lazy import lazy_exports
+
 # Each public name and the module it is imported from on first use (module __getattr__), so that
 # drawing a control picture does not import the gallery, the exports or the replays.
 _HOMES = {
@@ -15,20 +17,8 @@ _HOMES = {
 }
 
 
-def __getattr__(name):
-    """Imports a public name's module on first use."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_HOMES))
+# Each name is imported from its module on first use.
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
 __all__ = ['GALLERY_FILE', 'PREDICTED_STYLE', 'PREVIEW_DURATION', 'REPLAY_FILE', 'Replay',
