@@ -19,7 +19,6 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
-from ._elementwise import clamp
 from .._checks import as_gain_vector, check_sampling_period, check_size
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
 from .law_system import ControlLawSystem
@@ -199,17 +198,13 @@ def PDController_(T):
         _integral_rate = _ServoIntegral._integral_rate
         _integrate = _ServoIntegral._integrate
         DoCalcTimeDerivatives = _ServoIntegral.DoCalcTimeDerivatives
+        _held_integral = _ServoIntegral._held_integral
 
         def _law(self, context):
             e, edot = self._errors(context)
             tau = -self._kp * e - self._kv * edot
             if self._has_integral:
-                integral = (context.get_continuous_state_vector().CopyToVector()
-                            if self._period is None
-                            else context.get_discrete_state(self._integral).CopyToVector())
-                if self._integral_limit is not None:
-                    integral = clamp(integral, self._integral_limit)
-                tau = tau - self._ki * integral
+                tau = tau - self._ki * self._held_integral(context)
             if self._gravity:
                 model_context = self._control_context(context)
                 tau = tau - self._control_model.CalcGravityGeneralizedForces(model_context)

@@ -276,13 +276,17 @@ def UnitMassServo_(T):
             e, edot = self._errors(context)
             f = self._feedforward(context) - self._kv * edot - self._kp * e
             if self._has_integral:
-                integral = (context.get_continuous_state_vector().CopyToVector()
-                            if self._period is None
-                            else context.get_discrete_state(self._integral).CopyToVector())
-                if self._integral_limit is not None:
-                    integral = clamp(integral, self._integral_limit)
-                f = f - self._ki * integral
+                f = f - self._ki * self._held_integral(context)
             return f
+
+        def _held_integral(self, context):
+            """The integral of the error (continuous or discrete state), clamped at its limit."""
+            integral = (context.get_continuous_state_vector().CopyToVector()
+                        if self._period is None
+                        else context.get_discrete_state(self._integral).CopyToVector())
+            if self._integral_limit is not None:
+                integral = clamp(integral, self._integral_limit)
+            return integral
 
         def _integral_rate(self, context, integral, e):
             rate = np.array(e, copy=True)
