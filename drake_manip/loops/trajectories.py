@@ -173,15 +173,21 @@ def cubic_segment(t0, t1, x0, x1, v0=0.0, v1=0.0) -> PiecewisePolynomial:
             ``MIN_SEGMENT_DURATION``, or a cubic whose values or derivatives overflow.
     """
     given = {"t0": t0, "t1": t1, "x0": x0, "x1": x1, "v0": v0, "v1": v1}
-    t0, t1 = _check_times(t0, t1)
-    x0, x1 = _column("x0", x0), _column("x1", x1)
-    n = x0.shape[0]
-    if x1.shape[0] != n:
-        raise ValueError(f"x1 must have the size of x0 ({n}), got {x1.shape[0]}")
-    v0, v1 = (_broadcast(k, v, n) for k, v in (("v0", v0), ("v1", v1)))
+    t0, t1, x0, x1, (v0, v1) = _segment_ends(given)
     with np.errstate(over="ignore", invalid="ignore"):
         return check_trajectory("cubic_segment", PiecewisePolynomial.CubicHermite(
             [t0, t1], np.hstack([x0, x1]), np.hstack([v0, v1])), given=given)
+
+
+def _segment_ends(given):
+    """The checked t0, t1, x0, x1 (columns) and the other ends (v0, v1, ...) broadcast to x0's size."""
+    t0, t1 = _check_times(given["t0"], given["t1"])
+    x0, x1 = _column("x0", given["x0"]), _column("x1", given["x1"])
+    n = x0.shape[0]
+    if x1.shape[0] != n:
+        raise ValueError(f"x1 must have the size of x0 ({n}), got {x1.shape[0]}")
+    others = [_broadcast(k, v, n) for k, v in given.items() if k not in ("t0", "t1", "x0", "x1")]
+    return t0, t1, x0, x1, others
 
 
 def _broadcast(name, value, n):
@@ -215,13 +221,9 @@ def quintic_segment(t0, t1, x0, x1, v0=0.0, v1=0.0, a0=0.0, a1=0.0) -> Piecewise
             ``MIN_SEGMENT_DURATION``, or a quintic whose values or derivatives overflow.
     """
     given = {"t0": t0, "t1": t1, "x0": x0, "x1": x1, "v0": v0, "v1": v1, "a0": a0, "a1": a1}
-    t0, t1 = _check_times(t0, t1)
-    x0, x1 = _column("x0", x0), _column("x1", x1)
+    t0, t1, x0, x1, ends = _segment_ends(given)
     n = x0.shape[0]
-    if x1.shape[0] != n:
-        raise ValueError(f"x1 must have the size of x0 ({n}), got {x1.shape[0]}")
-    v0, v1, a0, a1 = (_broadcast(k, v, n).ravel()
-                      for k, v in (("v0", v0), ("v1", v1), ("a0", a0), ("a1", a1)))
+    v0, v1, a0, a1 = (e.ravel() for e in ends)
     T = float(t1) - float(t0)
     # Coefficients d of d0 + d1 tau + ... + d5 tau^5; derivatives in tau are T times those in t.
     A = np.array([
