@@ -281,9 +281,10 @@ class DivergenceMonitor:
         self.diagram_name, self.plant, self.limits = diagram.get_name(), plant, limits
         self.names = plant.GetStateNames(add_model_instance_prefix=False)
         self.nq, self.duration = plant.num_positions(), duration
-        self._bounds = np.concatenate([np.full(self.nq, limits.divergence_limit),
-                                       np.full(plant.num_velocities(),
-                                               min(limits.divergence_limit, limits.rate_limit))])
+        # Bounds, efforts and the per-step tests on Python floats: numpy's per-call cost on
+        # vectors this short is most of the watch's cost per step.
+        self._bounds = ([float(limits.divergence_limit)] * self.nq
+                        + [float(min(limits.divergence_limit, limits.rate_limit))] * plant.num_velocities())
         floor = limits.min_step if limits.min_step is not None else 1e-6 * min(duration, 1.0)
         self.min_step = min(floor, 0.5 * max_step)
         self.failure: dict = {}
@@ -293,6 +294,8 @@ class DivergenceMonitor:
         for a in actuators:
             self.effort[a.input_start():a.input_start() + a.num_inputs()] = a.effort_limit()
         self.saturated_time = np.zeros(len(self.effort))
+        self._efforts = [float(e) for e in self.effort]
+        self._saturated = [0.0] * len(self._efforts)
         self._actuator_of = [next(k for k, a in enumerate(actuators)
                                   if a.input_start() <= j < a.input_start() + a.num_inputs())
                              for j in range(len(self.effort))]
@@ -322,11 +325,13 @@ class DivergenceMonitor:
             ([] if deadline is None else [deadline])
         self._wall_end = min(ends, default=None)
         self.saturated_time[:] = 0.0
+        self._saturated = [0.0] * len(self._efforts)
         self.failure.clear()
 
     def saturation(self) -> dict:
         """``{actuator name: fraction of the run its command was at or beyond its effort limit}``."""
         span = self.t_last - self.t_start
+        self.saturated_time[:] = self._saturated
         out = {}
         for j, name in enumerate(self._actuator_of):
             actuator = self.actuator_names[name]
@@ -344,23 +349,28 @@ class DivergenceMonitor:
         t = root_context.get_time()
         self.t_last = t
         plant_context = self.plant.GetMyContextFromRoot(root_context)
-        x = self.plant.GetPositionsAndVelocities(plant_context)
-        if not (np.abs(x) <= self._bounds).all():  # one test for the state and rate limits (and NaN)
-            return self._state_failure(t, x)
+        x = self.plant.GetPositionsAndVelocities(plant_context).tolist()
+        # float.__ge__(bound, |x|) is False for a NaN: one test for the state and rate limits.
+        if not all(map(float.__ge__, self._bounds, map(abs, x))):
+            return self._state_failure(t, np.array(x))
         if t - self._t_u >= self._u_interval:
+            torque_limit = float(limits.torque_limit)
             if self._watch_forces:
-                f = self._forces.Eval(plant_context)
-                if not (np.abs(f) <= limits.torque_limit).all():
-                    j = int(np.flatnonzero(~(np.abs(f) <= limits.torque_limit))[0])
+                f = self._forces.Eval(plant_context).tolist()
+                if not all(map(torque_limit.__ge__, map(abs, f))):
+                    j = next(j for j, fj in enumerate(f) if not abs(fj) <= torque_limit)
                     return self._torque_failure(t, f"{self._forces.get_name()}[{j}]",
                                                 "applied generalized force", f[j])
             if self._watch_actuation:
-                u = self._port.Eval(plant_context)
-                if not (np.abs(u) <= limits.torque_limit).all():
-                    j = int(np.flatnonzero(~(np.abs(u) <= limits.torque_limit))[0])
+                u = self._port.Eval(plant_context).tolist()
+                if not all(map(torque_limit.__ge__, map(abs, u))):
+                    j = next(j for j, uj in enumerate(u) if not abs(uj) <= torque_limit)
                     return self._torque_failure(
                         t, f"{self.actuator_names[self._actuator_of[j]]}[{j}]", "actuation", u[j])
-                self.saturated_time += (t - self._t_u) * (np.abs(u) >= self.effort)
+                dt, saturated = t - self._t_u, self._saturated
+                for j, (uj, effort) in enumerate(zip(u, self._efforts)):
+                    if abs(uj) >= effort:
+                        saturated[j] += dt
             self._t_u = t
         self._steps += 1
         if self._steps >= limits.collapse_steps:
