@@ -7,20 +7,65 @@ reduction, friction, disturbances, force sensing, and control models (the plant 
 controller uses).
 """
 
-from .actuation import (GearReduction, GearReduction_, actuator_gear_ratios, actuator_rotor_inertias, reflected_inertias)
-from .control_model import (IMPLICIT_DAMPING_APPROXIMATIONS, actuation_pseudoinverse, add_implicit_damping, check_control_model, implicit_damping_step, match_discrete_plant)
-from .disturbance import (Constant, DisturbanceSource, DisturbanceSource_, Noise, Sinusoid, Step)
-from .force_sensing import (ContactForceSensor, ContactForceSensor_, WristForceSensor, WristForceSensor_)
-from .friction import (FrictionModel, JointFriction, JointFriction_)
-from .models import (LoadedModel, add_model, add_model_to_builder, default_params, frame_pose, make_control_model, make_plant, model_names, model_path, model_urdf)
-from .parameters import (DEFAULT_EFFORT_LIMIT, FlexibleJointParams, IIWA14_JOINTS, Iiwa14Params, ModelParams, PLANES, PrismaticParams, RPParams, TwoLinkParams, flexible_joint_resonance)
-from .urdf import (END_EFFECTOR_FRAME, MODELS_DIR, PACKAGE_NAME, scale_inertias_in_urdf)
-from .scenes import (ContactParams, CooperativeScene, WallScene, add_arm, add_tool, add_wall, make_arm_control_model, make_cooperative_scene, make_wall_scene)
-from .user_robot import (COLLISION_MESH_EXTENSIONS, GEOMETRY_MODES, UserRobot, VISUAL_MESH_EXTENSIONS, add_user_robot, add_user_robot_to_builder, make_user_plant)
+from .._lazy import lazy_exports
 
-__all__ = ['COLLISION_MESH_EXTENSIONS', 'Constant', 'ContactForceSensor', 'ContactForceSensor_', 'ContactParams', 'CooperativeScene', 'DEFAULT_EFFORT_LIMIT', 'DisturbanceSource', 'DisturbanceSource_', 'END_EFFECTOR_FRAME', 'FlexibleJointParams', 'FrictionModel', 'GEOMETRY_MODES', 'GearReduction', 'GearReduction_', 'IIWA14_JOINTS', 'IMPLICIT_DAMPING_APPROXIMATIONS', 'Iiwa14Params', 'JointFriction', 'JointFriction_', 'LoadedModel', 'MODELS_DIR', 'ModelParams', 'Noise', 'PACKAGE_NAME', 'PLANES', 'PrismaticParams', 'RPParams', 'Sinusoid', 'Step', 'TwoLinkParams', 'UserRobot', 'VISUAL_MESH_EXTENSIONS', 'WallScene', 'WristForceSensor', 'WristForceSensor_', 'actuation_pseudoinverse', 'actuator_gear_ratios', 'actuator_rotor_inertias', 'add_arm', 'add_implicit_damping', 'add_model', 'add_model_to_builder', 'add_tool', 'add_user_robot', 'add_user_robot_to_builder', 'add_wall', 'check_control_model', 'default_params', 'flexible_joint_resonance', 'frame_pose', 'implicit_damping_step', 'make_arm_control_model', 'make_control_model', 'make_cooperative_scene', 'make_plant', 'make_user_plant', 'make_wall_scene', 'match_discrete_plant', 'model_names', 'model_path', 'model_urdf', 'reflected_inertias', 'scale_inertias_in_urdf']
+# Each public name and the module it is imported from on first use (module __getattr__), so that
+# building a 1-DOF plant does not import user robots, contact scenes or force sensing.
+_HOMES = {
+    "GearReduction": "actuation", "GearReduction_": "actuation",
+    "actuator_gear_ratios": "actuation", "actuator_rotor_inertias": "actuation",
+    "reflected_inertias": "actuation",
+    "IMPLICIT_DAMPING_APPROXIMATIONS": "control_model", "actuation_pseudoinverse": "control_model",
+    "add_implicit_damping": "control_model", "check_control_model": "control_model",
+    "implicit_damping_step": "control_model", "match_discrete_plant": "control_model",
+    "Constant": "disturbance", "DisturbanceSource": "disturbance",
+    "DisturbanceSource_": "disturbance", "Noise": "disturbance", "Sinusoid": "disturbance",
+    "Step": "disturbance",
+    "ContactForceSensor": "force_sensing", "ContactForceSensor_": "force_sensing",
+    "WristForceSensor": "force_sensing", "WristForceSensor_": "force_sensing",
+    "find_frame": "frame_names", "frame_names": "frame_names",
+    "frame_not_found_message": "frame_names",
+    "FrictionModel": "friction", "JointFriction": "friction", "JointFriction_": "friction",
+    "LoadedModel": "models", "add_model": "models", "add_model_to_builder": "models",
+    "default_params": "models", "frame_pose": "models", "make_control_model": "models",
+    "make_plant": "models", "model_names": "models", "model_path": "models",
+    "model_urdf": "models",
+    "DEFAULT_EFFORT_LIMIT": "parameters", "FlexibleJointParams": "parameters",
+    "IIWA14_JOINTS": "parameters", "Iiwa14Params": "parameters", "ModelParams": "parameters",
+    "PLANES": "parameters", "PrismaticParams": "parameters", "RPParams": "parameters",
+    "TwoLinkParams": "parameters", "flexible_joint_resonance": "parameters",
+    "ContactParams": "scenes", "CooperativeScene": "scenes", "WallScene": "scenes",
+    "add_arm": "scenes", "add_tool": "scenes", "add_wall": "scenes",
+    "make_arm_control_model": "scenes", "make_cooperative_scene": "scenes",
+    "make_wall_scene": "scenes",
+    "END_EFFECTOR_FRAME": "urdf", "MODELS_DIR": "urdf", "PACKAGE_NAME": "urdf",
+    "scale_inertias_in_urdf": "urdf",
+    "PackageResolver": "urdf_sources", "UserRobotWarning": "urdf_sources",
+    "COLLISION_MESH_EXTENSIONS": "user_robot", "GEOMETRY_MODES": "user_robot",
+    "UserRobot": "user_robot", "VISUAL_MESH_EXTENSIONS": "user_robot",
+    "add_user_robot": "user_robot", "add_user_robot_to_builder": "user_robot",
+    "make_user_plant": "user_robot",
+}
 
-from .frame_names import (find_frame, frame_names, frame_not_found_message)
-from .urdf_sources import (PackageResolver, UserRobotWarning)
 
-__all__ += ['PackageResolver', 'UserRobotWarning', 'find_frame', 'frame_names', 'frame_not_found_message']
+# Each name is imported from its module on first use.
+__getattr__, __dir__ = lazy_exports(__name__, _HOMES)
+
+
+__all__ = ['COLLISION_MESH_EXTENSIONS', 'Constant', 'ContactForceSensor', 'ContactForceSensor_',
+           'ContactParams', 'CooperativeScene', 'DEFAULT_EFFORT_LIMIT', 'DisturbanceSource',
+           'DisturbanceSource_', 'END_EFFECTOR_FRAME', 'FlexibleJointParams', 'FrictionModel',
+           'GEOMETRY_MODES', 'GearReduction', 'GearReduction_', 'IIWA14_JOINTS',
+           'IMPLICIT_DAMPING_APPROXIMATIONS', 'Iiwa14Params', 'JointFriction', 'JointFriction_',
+           'LoadedModel', 'MODELS_DIR', 'ModelParams', 'Noise', 'PACKAGE_NAME', 'PLANES',
+           'PackageResolver', 'PrismaticParams', 'RPParams', 'Sinusoid', 'Step', 'TwoLinkParams',
+           'UserRobot', 'UserRobotWarning', 'VISUAL_MESH_EXTENSIONS', 'WallScene',
+           'WristForceSensor', 'WristForceSensor_', 'actuation_pseudoinverse',
+           'actuator_gear_ratios', 'actuator_rotor_inertias', 'add_arm', 'add_implicit_damping',
+           'add_model', 'add_model_to_builder', 'add_tool', 'add_user_robot',
+           'add_user_robot_to_builder', 'add_wall', 'check_control_model', 'default_params',
+           'find_frame', 'flexible_joint_resonance', 'frame_names', 'frame_not_found_message',
+           'frame_pose', 'implicit_damping_step', 'make_arm_control_model', 'make_control_model',
+           'make_cooperative_scene', 'make_plant', 'make_user_plant', 'make_wall_scene',
+           'match_discrete_plant', 'model_names', 'model_path', 'model_urdf', 'reflected_inertias',
+           'scale_inertias_in_urdf']
