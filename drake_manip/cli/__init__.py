@@ -96,7 +96,11 @@ def _named_figure(argv):
     if len(argv) < 2 or argv[0] not in ("run", "diagram", "analyze"):
         return None
     from .. import figures
+    from ..figures._catalogue import find_entry
 
+    word = next((w for w in argv[1:] if not w.startswith("-")), None)
+    if word is not None and (entry := find_entry(word)) is not None:  # one module's source
+        return entry
     entries = {e.name: e for e in figures.catalogue()}
     return next((entries[word] for word in argv[1:] if word in entries), None)
 

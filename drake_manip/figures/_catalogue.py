@@ -21,7 +21,7 @@ import functools
 import operator
 from pathlib import Path
 
-__all__ = ["IDENTITY_FIELDS", "read_entries"]
+__all__ = ["IDENTITY_FIELDS", "find_entry", "read_entries"]
 
 IDENTITY_FIELDS = ("name", "number", "title", "section", "equations", "options",
                    "default_duration", "min_duration", "max_duration", "ranges")
@@ -110,3 +110,25 @@ def _read(path: str, module: str, mtime_ns: int):
             return None
         entries.append(FigureEntry(module=module, **fields))
     return tuple(entries)
+
+
+def find_entry(name: str):
+    """The :class:`~drake_manip.figures.FigureEntry` called ``name``, or None.
+
+    Only the figure modules whose source holds the literal ``"name"`` are read (a figure
+    named through a constant, or registered from elsewhere, gives None: the caller reads the
+    whole :func:`~drake_manip.figures.catalogue`).
+
+    Args:
+        name: The figure's name, e.g. ``"fig7_09"``.
+    """
+    from . import __path__ as folders, _figure_modules
+
+    for module in _figure_modules():
+        path = Path(folders[0], f"{module}.py")
+        if not path.is_file() or f'"{name}"' not in path.read_text(encoding="utf-8"):
+            continue
+        for entry in read_entries(path, module) or ():
+            if entry.name == name:
+                return entry
+    return None
