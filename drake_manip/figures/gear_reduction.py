@@ -19,6 +19,16 @@ Three runs from rest to a 1 cm step:
   as (7.23, 7.24) predict with the effective inertia;
 - the 7.51 design with motor damping b_m: the response of (7.50) with the
   effective damping b_L + eta^2 b_m.
+
+Two options change every run the way the chapter predicts:
+
+- ``mass_scale`` s: the design's inertias are s times the true ones (I^_L = s I_L,
+  I^_m = s I_m), so every gain is s times its design; the true loop
+  I_eff x'' + (k_v + b_eff) x' + k_p x = k_p x_d (7.50) then runs at omega sqrt(s) with
+  damping ratio zeta sqrt(s) for the 7.51 gains (7.23, 7.24);
+- ``period`` T: the PD is sampled every T and its force held between samples (a
+  zero-order hold from t = 0): over each period I_eff x'' + b_eff x' = tau_k, whose exact
+  solution (the matrix exponential of [x, x', tau]) is the prediction of every run.
 """
 
 from __future__ import annotations
@@ -26,7 +36,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.systems.primitives import ConstantVectorSource, Gain
+from pydrake.systems.primitives import ConstantVectorSource, Gain, ZeroOrderHold
+from scipy.linalg import expm
+
+from .._checks import check_period, check_positive
 
 from ..robots.actuation import GearReduction, reflected_inertias
 from ..design import analyze_second_order, effective_inertia, geared_gains, physical_gains, unit_mass_gains
@@ -38,7 +51,7 @@ from ..loops.simulation import LoopBuilder
 from . import Comparison, Figure, FigureRun, register
 from ._options import PRECISE, design_options, duration_or_default
 
-__all__ = ["FIGURE", "GEAR_RATIO", "build", "diagram", "run"]
+__all__ = ["FIGURE", "GEAR_RATIO", "build", "diagram", "held_motion", "run"]
 
 LINK_INERTIA = 1.0  # I_L: the carriage's mass [kg]
 ROTOR_INERTIA = 2e-6  # I_m [kg m^2]
@@ -47,8 +60,17 @@ MOTOR_DAMPING = 2e-6  # b_m [N m s/rad]
 STEP = 0.01  # [m]
 
 
-def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 7.15 gear reduction"):
-    """The geared 1-DOF loop: goal -> PD (link side) -> 1/eta -> gear reduction -> carriage.
+def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 7.15 gear reduction",
+          period: float | None = None):
+    """The geared 1-DOF loop: goal -> PD (link side) [-> hold] -> 1/eta -> gear reduction -> carriage.
+
+    Args:
+        kp: The PD's stiffness k_p [N/m].
+        kv: Its damping k_v [N s/m].
+        motor_damping: The motor's viscous damping b_m [N m s/rad].
+        name: The Diagram's name.
+        period: The PD's sampling period T [s]: its force is held between samples
+            (None: continuous).
 
     Returns:
         The :class:`~drake_manip.loops.simulation.ControlLoop`; ``info`` holds the
@@ -64,7 +86,12 @@ def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 
     gear = loop.add("gear reduction tau_L = eta tau_m", GearReduction(plant, motor_damping=motor_damping))
     loop.connect(plant.get_state_output_port(), pd.get_input_port_estimated_state())
     loop.connect(goal.get_output_port(), pd.get_input_port_desired_state())
-    loop.connect(pd.get_output_port_generalized_force(), command.get_input_port())
+    force = pd.get_output_port_generalized_force()
+    if period is not None:
+        hold = loop.add("PD sample and hold", ZeroOrderHold(period, 1))
+        loop.connect(force, hold.get_input_port())
+        force = hold.get_output_port()
+    loop.connect(force, command.get_input_port())
     loop.connect(command.get_output_port(), gear.get_input_port_motor_torque())
     loop.connect(plant.get_state_output_port(), gear.get_input_port_estimated_state())
     loop.connect(gear.get_output_port_actuation(), plant.get_actuation_input_port())
@@ -72,28 +99,68 @@ def build(kp: float, kv: float, *, motor_damping: float = 0.0, name: str = "Fig 
     loop.log("motor_torque", command.get_output_port(), ("tau_m",), publish_period=1e-3)
     i_eff = LINK_INERTIA + float(reflected_inertias(plant)[0])
     b_eff = loaded.params.damping + float(gear.reflected_damping[0])
-    return loop.build(plant, kp=kp, kv=kv, effective_inertia=i_eff, effective_damping=b_eff)
+    return loop.build(plant, kp=kp, kv=kv, effective_inertia=i_eff, effective_damping=b_eff,
+                      period=period)
 
 
 _design = design_options(8.0, 0.5)  # omega [rad/s], zeta
 
 
-def _geared_gains(omega: float, zeta: float):
-    """(k_p, k_v) from the effective inertia I_L + eta^2 I_m (7.51, 7.52)."""
-    return geared_gains(LINK_INERTIA, ROTOR_INERTIA, GEAR_RATIO, omega, zeta)
+def _options(period, mass_scale):
+    """Fig 7.15's ``period`` (None: continuous) and ``mass_scale`` (default 1), checked."""
+    period = None if period is None else check_period("period", period, owner="fig7_15")
+    return period, 1.0 if mass_scale is None else check_positive("mass_scale", mass_scale,
+                                                                  owner="fig7_15")
 
 
-def _effective_design(omega: float, zeta: float):
+def _geared_gains(omega: float, zeta: float, scale: float = 1.0):
+    """(k_p, k_v) from the design's effective inertia s (I_L + eta^2 I_m) (7.51, 7.52)."""
+    return geared_gains(scale * LINK_INERTIA, scale * ROTOR_INERTIA, GEAR_RATIO, omega, zeta)
+
+
+def _effective_design(omega: float, zeta: float, scale: float = 1.0, period=None):
     """The loop with gains from the effective inertia (7.51, 7.52)."""
-    return build(*_geared_gains(omega, zeta), name="Fig 7.15 gains from I_L + eta^2 I_m")
+    return build(*_geared_gains(omega, zeta, scale), name="Fig 7.15 gains from I_L + eta^2 I_m",
+                 period=period)
 
 
-def diagram(omega=None, zeta=None):
+def diagram(omega=None, zeta=None, period=None, mass_scale=None):
     """The Diagram of the loop with gains from I_L + eta^2 I_m (7.51, 7.52), not simulated.
 
-    ``omega``, ``zeta`` as in :func:`run`.
+    ``omega``, ``zeta``, ``period``, ``mass_scale`` as in :func:`run`.
     """
-    return _effective_design(*_design(omega, zeta)).diagram
+    period, scale = _options(period, mass_scale)
+    return _effective_design(*_design(omega, zeta), scale, period).diagram
+
+
+def held_motion(t, *, kp: float, kv: float, inertia: float, damping: float, period: float,
+                goal: float = STEP) -> np.ndarray:
+    """Exact x(t) of I x'' + b x' = tau_k from rest at 0, tau_k = -k_p (x_k - x_d) - k_v x'_k held.
+
+    Over each period [kT, (k+1)T) the force is constant, so [x, x', tau] follows the matrix
+    exponential of the augmented system; between samples it is evaluated the same way.
+
+    Args:
+        t: Times [s] (from 0).
+        kp: The PD's stiffness [N/m].
+        kv: Its damping [N s/m].
+        inertia: The effective inertia I_eff (7.50) [kg].
+        damping: The effective damping b_eff (7.50) [N s/m].
+        period: The sampling period T [s].
+        goal: The goal x_d [m].
+    """
+    t = np.asarray(t, dtype=float)
+    a = np.array([[0.0, 1.0, 0.0], [0.0, -damping / inertia, 1.0 / inertia], [0.0, 0.0, 0.0]])
+    k = np.floor(t / period + 1e-9).astype(int)
+    phi = expm(a * period)
+    samples, x, v = [], 0.0, 0.0
+    for _ in range(int(k.max()) + 1):
+        state = np.array([x, v, -kp * (x - goal) - kv * v])
+        samples.append(state)
+        x, v, _ = phi @ state
+    offsets, where = np.unique(np.round(t - k * period, 12), return_inverse=True)
+    first_rows = expm(a[None] * offsets[:, None, None])[:, 0, :]  # one exponential per offset
+    return np.einsum("ij,ij->i", first_rows[where.ravel()], np.asarray(samples)[k])
 
 
 def _measured_omega_zeta(t, x, xdot, rest):
@@ -117,17 +184,30 @@ def _designed_overshoot(zeta: float) -> float:
     return math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta)) if zeta < 1.0 else 0.0
 
 
-def run(duration=None, omega=None, zeta=None) -> FigureRun:
-    """Runs the three designs of Fig 7.15 and compares them with (7.50-7.52)."""
+def run(duration=None, omega=None, zeta=None, period=None, mass_scale=None) -> FigureRun:
+    """Runs the three designs of Fig 7.15 and compares them with (7.50-7.52).
+
+    Args:
+        duration: Simulated time [s] (default 5).
+        omega: Designed closed-loop frequency [rad/s] (default 8).
+        zeta: Designed damping ratio (default 0.5).
+        period: The PD's sampling period T [s] (default: continuous).
+        mass_scale: The design's inertias over the true ones, s (default 1).
+
+    Raises:
+        ValueError: A non-positive duration, omega or mass_scale, a negative zeta, a period
+            below the shortest accepted one.
+    """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega, zeta = _design(omega, zeta)
+    period, scale = _options(period, mass_scale)
     i_eff = effective_inertia(LINK_INERTIA, ROTOR_INERTIA, GEAR_RATIO)  # (7.50)
     designs = {
-        "effective": _effective_design(omega, zeta),  # (7.51, 7.52)
-        "link_only": build(*physical_gains(LINK_INERTIA, omega, zeta),  # (7.25, 7.26) with I_L
-                           name="Fig 7.15 gains from I_L alone"),
-        "motor_damping": build(*_geared_gains(omega, zeta), motor_damping=MOTOR_DAMPING,
-                               name="Fig 7.15 gains from I_eff, motor damping"),
+        "effective": _effective_design(omega, zeta, scale, period),  # (7.51, 7.52)
+        "link_only": build(*physical_gains(scale * LINK_INERTIA, omega, zeta),  # (7.25, 7.26), I_L
+                           name="Fig 7.15 gains from I_L alone", period=period),
+        "motor_damping": build(*_geared_gains(omega, zeta, scale), motor_damping=MOTOR_DAMPING,
+                               name="Fig 7.15 gains from I_eff, motor damping", period=period),
     }
     results, predicted = {}, {}
     for key, loop in designs.items():
@@ -137,11 +217,19 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         closed = analyze_second_order(loop.info["effective_inertia"],
                                       loop.info["kv"] + loop.info["effective_damping"],
                                       loop.info["kp"])
-        predicted[key] = (closed, closed.response(s.time, 0.0, 0.0, x_eq=STEP))
-    kp_unit, kv_unit = unit_mass_gains(omega, zeta)  # (7.27, 7.28)
+        if period is None:
+            predicted[key] = (closed, closed.response(s.time, 0.0, 0.0, x_eq=STEP))
+        else:  # the force held over each period
+            predicted[key] = (closed, held_motion(
+                s.time, kp=loop.info["kp"], kv=loop.info["kv"], inertia=loop.info["effective_inertia"],
+                damping=loop.info["effective_damping"], period=period))
+    # The design's unit-mass loop (7.27, 7.28) on the true inertia: omega sqrt(s), zeta sqrt(s).
+    omega_true, zeta_true = omega * math.sqrt(scale), zeta * math.sqrt(scale)
+    kp_unit, kv_unit = unit_mass_gains(omega_true, zeta_true)
     designed = analyze_second_order(1.0, kv_unit, kp_unit)
     s_eff, s_link, s_damp = (results[k]["state"] for k in designs)
-    x_designed = designed.response(s_eff.time, 0.0, 0.0, x_eq=STEP)
+    x_designed = (designed.response(s_eff.time, 0.0, 0.0, x_eq=STEP) if period is None
+                  else predicted["effective"][1])
     plant = designs["effective"].plant
     M = float(plant.CalcMassMatrix(plant.CreateDefaultContext())[0, 0])
     w_link, z_link = _measured_omega_zeta(s_link.time, s_link["x"], s_link["xdot"], STEP)
@@ -152,16 +240,18 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 
     comparisons = [
         Comparison("effective inertia M = I_L + eta^2 I_m [kg]", i_eff, M, 1e-9, "=", "7.50"),
-        Comparison("gains from I_eff: max |x - designed response| [m]", 0.0,
+        Comparison("gains from I_eff: max |x - " + ("designed response" if period is None
+                   else "exact motion under the held force") + "| [m]", 0.0,
                    float(np.max(np.abs(s_eff["x"] - x_designed))), 1e-8, "=", "7.51, 7.52"),
     ]
-    if zeta < 1.0:
-        comparisons.append(Comparison("gains from I_eff: overshoot [%]", pct(_designed_overshoot(zeta)),
+    if zeta_true < 1.0 and period is None:
+        comparisons.append(Comparison("gains from I_eff: overshoot [%]",
+                                      pct(_designed_overshoot(zeta_true)),
                                       pct(_peak_overshoot(s_eff)), 1e-4, "=", "7.51, 7.52"))
     comparisons.append(Comparison("gains from I_L alone: max |x - (7.50) with I_eff| [m]", 0.0,
                                   float(np.max(np.abs(s_link["x"] - predicted["link_only"][1]))),
                                   1e-8, "=", "7.50"))
-    if closed_link.zeta < 1.0:
+    if closed_link.zeta < 1.0 and period is None:  # omega, zeta of the continuous loop
         comparisons += [
             Comparison(f"gains from I_L alone: omega [rad/s] (designed {omega:g})",
                        closed_link.omega_n, w_link, 1e-4, "=", "7.23, 7.50"),
@@ -175,6 +265,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                                   float(np.max(np.abs(s_damp["x"] - predicted["motor_damping"][1]))),
                                   1e-8, "=", "7.50"))
 
+    held = "" if period is None else f", force held every T = {period:g} s"
+
     def plot(fig):
         ax = fig.add_subplot(1, 1, 1)
         mm = 1e3
@@ -182,11 +274,13 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         plot_simulated(ax, s_link.time, mm * s_link["x"], "gains from I_L alone")
         plot_simulated(ax, s_damp.time, mm * s_damp["x"], "I_eff gains, motor damping b_m",
                        alpha=0.8)
-        plot_prediction(ax, s_eff.time, mm * x_designed, f"design omega = {omega:g}, zeta = {zeta:g}")
+        plot_prediction(ax, s_eff.time, mm * x_designed,
+                        f"design omega = {omega:g}, zeta = {zeta:g}" if scale == 1.0 and period is None
+                        else f"(7.50) with the I_eff gains{held}")
         plot_prediction(ax, s_link.time, mm * predicted["link_only"][1],
-                        "(7.50): I_eff with the I_L gains", color="gray")
+                        f"(7.50): I_eff with the I_L gains{held}", color="gray")
         plot_prediction(ax, s_damp.time, mm * predicted["motor_damping"][1],
-                        "(7.50): effective damping b_L + eta^2 b_m", color="C2")
+                        f"(7.50): effective damping b_L + eta^2 b_m{held}", color="C2")
         ax.axhline(mm * STEP, color="gray", linewidth=0.6)
         finish_axes(ax, "carriage position x [mm]", fontsize=7, loc="lower right",
                     title=f"I_L = {LINK_INERTIA:g} kg, eta^2 I_m = {i_eff - LINK_INERTIA:.3g} kg "
@@ -196,6 +290,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         diagram=designs["effective"].diagram, results=results, comparisons=comparisons, plot=plot,
         notes=dict(link_inertia=LINK_INERTIA, rotor_inertia=ROTOR_INERTIA, gear_ratio=GEAR_RATIO,
                    motor_damping=MOTOR_DAMPING, effective_inertia=i_eff, omega=omega, zeta=zeta,
+                   mass_scale=scale, sampling_period=period,
                    gains={k: dict(kp=v.info["kp"], kv=v.info["kv"]) for k, v in designs.items()},
                    **PRECISE))
 
@@ -203,6 +298,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
 FIGURE = register(Figure(
     name="fig7_15", number="7.15", title="Gear reduction: gains with the reflected motor inertia",
     section="7.5", equations=("7.46", "7.47", "7.48", "7.49", "7.50", "7.51", "7.52"),
-    run=run, options=("omega", "zeta"), default_duration=5.0, min_duration=5.0, diagram=diagram,
+    run=run, options=("omega", "zeta", "period", "mass_scale"), default_duration=5.0,
+    min_duration=5.0, diagram=diagram, ranges=(("period", 1e-4, 0.05), ("mass_scale", 0.5, 2.0)),
     blocks=("goal x_d", "PD tau_L = -k_p e - k_v e'", "motor command tau_m = tau_L / eta",
             "gear reduction tau_L = eta tau_m", "carriage (I_L, eta^2 I_m in M)")))
