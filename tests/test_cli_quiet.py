@@ -67,7 +67,7 @@ def test_options_are_offered_and_taken_exactly_where_a_figure_takes_them(tmp_pat
         assert set(figure.options) <= offered
     assert {o for f in figures.all_figures() for o in f.options} == offered  # each works somewhere
     takes_period = [f.name for f in figures.all_figures() if "period" in f.options]
-    assert takes_period == ["fig7_03", "fig7_04", "fig7_12", "fig7_13", "limit_sampling"]
+    assert takes_period == ["fig7_03", "fig7_04", "fig7_12", "fig7_13", "limit_sampling", "fig7_15"]
     refused = drake_manip("run", "fig7_09", "--period", "0.01", "--out", str(tmp_path), cwd=tmp_path)
     assert refused.returncode == 2
     assert refused.stderr.strip().splitlines() == [
