@@ -284,7 +284,8 @@ def run(duration=None, omega=None, zeta=None, period=None, mass_scale=None) -> F
         ax.axhline(mm * STEP, color="gray", linewidth=0.6)
         finish_axes(ax, "carriage position x [mm]", fontsize=7, loc="lower right",
                     title=f"I_L = {LINK_INERTIA:g} kg, eta^2 I_m = {i_eff - LINK_INERTIA:.3g} kg "
-                          f"(eta = {GEAR_RATIO:.4g} rad/m)")
+                          f"(eta = {GEAR_RATIO:.4g} rad/m)"
+                          + ("" if scale == 1.0 else f"; designed with {scale:g} x both inertias"))
 
     return FigureRun(
         diagram=designs["effective"].diagram, results=results, comparisons=comparisons, plot=plot,
