@@ -170,7 +170,11 @@ def find_entry(name: str):
         name: The figure's name as typed, e.g. ``fig7_09``.
     """
     from .. import figures
+    from ..figures._catalogue import find_entry as entry_in_source
 
+    found = entry_in_source(name)  # only the module whose source names it
+    if found is not None:
+        return found
     entries = figures.catalogue()
     for entry in entries:
         if entry.name == name:
