@@ -17,9 +17,11 @@ TARGETS = (
     ("computed torque / Drake, 7-DOF arm, discrete 1 kHz", "<=", 1.1),
     ("computed torque / Drake, 7-DOF arm, continuous", "<=", 1.1),
     ("operational space control, 7-DOF arm at 1 kHz: real-time factor", ">=", 10.0),
+    ("operational space control, 7-DOF arm at 1 kHz: growth of the ratio to Drake with the "
+     "singularity and joint-limit handling on", "<=", 0.10),
     ("bdsim / ours, two-link computed torque at equal accuracy", ">=", 20.0),
 )
-"""Issue 6's targets: (what, comparison, bound)."""
+"""The speed targets (issue 6; the handling's cost, issue 13): (what, comparison, bound)."""
 
 
 def other_load(machine: dict) -> bool:
@@ -62,15 +64,20 @@ def evaluate_targets(results: dict) -> list[dict]:
         measured[TARGETS[4][0]] = (osc["real_time_factor"]["median"], None)
     elif osc:
         measured[TARGETS[4][0]] = (None, osc.get("not_measured") or "the controller did not track")
+    cost = osc.get("handling_cost")
+    if cost:
+        measured[TARGETS[5][0]] = (cost["growth"], None)
+    elif osc:
+        measured[TARGETS[5][0]] = (None, osc.get("not_measured") or "no unhandled or no Drake run")
     bd = sections.get("bdsim", {})
     if bd:
         speed = (bd.get("speedups") or {}).get(OURS_CT)
         if speed:
-            measured[TARGETS[5][0]] = (speed["bdsim_over_ours"]["wall"]["median"], None)
+            measured[TARGETS[6][0]] = (speed["bdsim_over_ours"]["wall"]["median"], None)
         else:
             why = bd.get("not_measured") or bd.get("refused") or (
                 (bd.get("unavailable") or {}).get(OURS_CT)) or "no setting met the accuracy limit"
-            measured[TARGETS[5][0]] = (None, why)
+            measured[TARGETS[6][0]] = (None, why)
     out = []
     for what, op, bound in TARGETS:
         value, why = measured.get(what, (None, "not measured in this run"))
@@ -277,6 +284,13 @@ def _osc_lines(osc):
         lines.append(f"| {name} | {_ms(v['wall'])} | {v['wall']['spread']:.1%} | "
                      + ("-" if r is None else f"{r['median']:.1f} [{r['q1']:.1f}, {r['q3']:.1f}]")
                      + f" | {_ratio_text(v['overhead_over_rest'])} |")
+    cost = osc.get("handling_cost")
+    if cost:
+        lines += ["", f"The singularity and joint-limit handling's cost: ratio to Drake's C++ "
+                  f"InverseDynamicsController {cost['ratio_to_drake_handling_on']:.2f} with it, "
+                  f"{cost['ratio_to_drake_handling_off']:.2f} without; growth (paired per "
+                  f"repetition) {cost['growth']:+.1%} [{cost['growth_q1']:+.1%}, "
+                  f"{cost['growth_q3']:+.1%}] against the limit {cost['limit']:.0%}."]
     return lines + [""]
 
 

@@ -299,9 +299,13 @@ def operational_space_section(cfg) -> dict:
     head = variants[OURS_OSC]
     handling_cost = None
     if DRAKE in samples and OSC_UNHANDLED in variants:
+        # The growth of the ratio to Drake, (on / Drake) / (off / Drake) - 1 = on / off - 1,
+        # paired per repetition (Drake's run cancels), then its median and quartiles.
         on, off = (variants[n]["ratio_to_drake"]["wall"]["median"] for n in (OURS_OSC, OSC_UNHANDLED))
+        growth = timing.paired(samples[OURS_OSC], samples[OSC_UNHANDLED], how="overhead")["wall"]
         handling_cost = {"ratio_to_drake_handling_on": on, "ratio_to_drake_handling_off": off,
-                         "growth": on / off - 1.0, "limit": 0.10}
+                         "growth": growth["median"], "growth_q1": growth["q1"],
+                         "growth_q3": growth["q3"], "limit": 0.10}
     return {"arm": arm.label, "plant": "discrete 1 kHz", "duration": cfg.duration,
             "task": "end-effector pose (6 axes), circle of radius "
                     f"{OSC_CIRCLE['radius']} m in {OSC_CIRCLE['period']} s, orientation held, "

@@ -31,6 +31,7 @@ each joint's range where both limits are finite (:func:`mid_range_posture`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import le as _le
 
 import numpy as np
 
@@ -113,35 +114,42 @@ class _Zone:
     """One zone law: a = omega^2 (max(0, z - d_l) - max(0, z - d_u)) - 2 omega rho q', or the barrier."""
 
     def __init__(self, lower, upper, width, omega, barrier=False):
-        self.lower, self.upper, self.width, self.omega = lower, upper, width, omega
         self.barrier = barrier
-        self.k = omega * omega
-        # q is in the zone only where q < lower + width or q > upper - width.
+        # q_j is in the zone only where q_j < lower_j + width_j or q_j > upper_j - width_j.
         self.inner_lower, self.inner_upper = lower + width, upper - width
         # Per joint as Python floats: a step tests 7 numbers, not 7-vectors (numpy's per-call cost).
         n = np.broadcast(lower, upper, width).shape[0] if np.ndim(lower) else 1
         as_list = lambda a: np.broadcast_to(np.asarray(a, dtype=float), (n,)).tolist()  # noqa: E731
-        self._rows = list(zip(as_list(self.inner_lower), as_list(self.inner_upper), as_list(width),
-                              as_list(self.k), as_list(2.0 * np.asarray(omega))))
+        self.low, self.high = as_list(self.inner_lower), as_list(self.inner_upper)
+        self._rows = list(zip(as_list(width), as_list(np.square(omega)), as_list(2.0 * np.asarray(omega))))
         self._n = n
 
-    def acceleration(self, q, v):
+    def hits(self, q, joints=None):
+        """Indices of the joints inside their zone (of ``joints``, default all).
+
+        Args:
+            q: Joint positions (a list of floats; entries past the joints are ignored).
+            joints: Indices of the joints to test (default: all).
+        """
+        low, high = self.low, self.high
+        return [i for i in (range(self._n) if joints is None else joints) if not low[i] <= q[i] <= high[i]]
+
+    def acceleration(self, q, v, joints=None):
         """The zone acceleration, or None while every joint is outside its zones.
 
         Args:
-            q: Joint positions (floats).
-            v: Joint velocities (floats).
+            q: Joint positions (a list of floats; entries past the joints are ignored).
+            v: Joint velocities (a list of floats).
+            joints: Indices of the joints to test (default: all).
         """
-        q = q.tolist()
-        hits = [i for i, (x, (low, high, _, _, _)) in enumerate(zip(q, self._rows))
-                if x < low or x > high]
+        hits = self.hits(q, joints)
         if not hits:
             return None
-        v = v.tolist()
+        low, high = self.low, self.high
         a = [0.0] * self._n
         for i in hits:
-            low, high, z, k, two_omega = self._rows[i]
-            below, above = max(low - q[i], 0.0), max(q[i] - high, 0.0)
+            z, k, two_omega = self._rows[i]
+            below, above = max(low[i] - q[i], 0.0), max(q[i] - high[i], 0.0)
             depth = min(max(below, above) / z, 1.0)
             if self.barrier:  # omega^2 z (z / max(d, 0.01 z) - 1) away from the limit
                 push = k * (_push(below, z) - _push(above, z))
@@ -169,36 +177,27 @@ class JointLimitTerms:
         span = upper - lower
         limited = np.isfinite(span) | np.isfinite(lower) | np.isfinite(upper)
         self.active = bool(np.any(limited))
+        self.nq = plant.num_positions()
         cap = np.where(np.isfinite(span), span, np.inf)
         self.avoidance = _Zone(lower, upper, np.minimum(handling.avoidance_zone, cap / 4.0),
                                handling.avoidance_omega)
+        # The guard zone lies inside the avoidance zone (z_g < z_a, and its cap is half as wide).
         self.guard = _Zone(lower, upper, np.minimum(handling.guard_zone, cap / 8.0),
                            handling.guard_omega, barrier=True)
-        # Python floats: lower + z_a < q < upper - z_a is checked once a step on every joint.
-        self.inner = list(zip(self.avoidance.inner_lower.tolist(), self.avoidance.inner_upper.tolist()))
+        self._low, self._high = self.avoidance.low, self.avoidance.high
 
-    def outside_zones(self, q) -> bool:
-        """Whether every joint is outside its avoidance (hence also its guard) zones.
+    def accelerations(self, x):
+        """(a_a, a_g) at [q; v], each None outside its zones; None while every joint is outside every zone.
 
-        Args:
-            q: Joint positions (float values), or [q; v]: only the first num_positions() count.
-        """
-        return all(low < value < high for value, (low, high) in zip(q.tolist(), self.inner))
-
-    def avoidance_acceleration(self, q, v):
-        """a_a of the null-space avoidance (floats), or None outside every avoidance zone.
+        a_a joins a_0 in the null space, a_g is added outside it (module docstring).
 
         Args:
-            q: Joint positions (float values).
-            v: Joint velocities (float values).
+            x: [q; v] as a list of floats.
         """
-        return self.avoidance.acceleration(q, v)
-
-    def guard_acceleration(self, q, v):
-        """a_g of the guard (floats), or None outside every guard zone.
-
-        Args:
-            q: Joint positions (float values).
-            v: Joint velocities (float values).
-        """
-        return self.guard.acceleration(q, v)
+        if all(map(_le, self._low, x)) and all(map(_le, x, self._high)):
+            return None
+        hits = self.avoidance.hits(x)
+        if not hits:
+            return None
+        v = x[self.nq:]
+        return self.avoidance.acceleration(x, v, hits), self.guard.acceleration(x, v, hits)

@@ -287,18 +287,24 @@ class OperationalSpaceLaw:
         plant.CalcForceElementsContribution(c, self.forces)    # gravity, joint damping, springs
         if x is None and (self.has_posture or self.watches_state):
             x = plant.GetPositionsAndVelocities(c)
+        xl = None
+        if self.watches_state:                                 # [q; v] as floats, for the per-step tests
+            xl = x.tolist() if self.is_float else _values(x).tolist()
         a0 = self.zero_v
         if self.has_posture:
             a0 = self.posture_acceleration(c, q_posture, x)    # a_0 = -k'_p0 (q - q_0) - k'_v0 q'
         outside = None
-        limits = self.joint_limits                             # zones checked on the positions of x
-        if limits is not None and not limits.outside_zones(x if self.is_float else _values(x)):
-            a0, outside = self._limit_and_speed(x, a0)
+        if self.joint_limits is not None:
+            zones = self.joint_limits.accelerations(xl)        # None outside every zone
+            if zones is not None:
+                avoid, outside = zones                         # a_a in the null space, a_g outside it
+                if avoid is not None and self.has_null_space:
+                    a0 = a0 + avoid
         if a0 is not self.zero_v:
             r -= J @ a0                                        # ... - J a_0
         tau = plant.CalcInverseDynamics(c, a0, self.forces)   # M^ a_0 + h^ (h = v + g + damping)
         Minv_JT = self.solve(M, J.T)
-        F = self.task_force(J @ Minv_JT, r, J, x, Minv_JT)    # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
+        F = self.task_force(J @ Minv_JT, r, J, x, Minv_JT, xl)  # Lambda^ (...), Lambda^-1 = J M^-1 J^T (7.79)
         if task_force is not None:
             F += task_force                                    # + Omega_bar F_d (Fig 7.28)
         tau += F @ J                                           # + J^T F (7.83)
@@ -307,19 +313,6 @@ class OperationalSpaceLaw:
         if outside is not None:
             tau += M @ outside                                 # + M^ (a_g + a_v): limit and speed guards
         return self.saturate(tau)                              # |tau_i| <= effort limit
-
-    def _limit_and_speed(self, x, a0):
-        """(a_0 + a_a, a_g + a_v or None): the null-space avoidance and the guards outside the null space."""
-        xv = _values(x)
-        q, v = xv[:self.nq], xv[self.nq:]
-        outside = None
-        if self.joint_limits is not None:
-            if self.has_null_space:
-                avoid = self.joint_limits.avoidance_acceleration(q, v)
-                if avoid is not None:
-                    a0 = a0 + avoid
-            outside = self.joint_limits.guard_acceleration(q, v)
-        return a0, outside
 
     def _speed_guard(self, x, outside):
         """``outside`` plus the speed guard, scaled by 1 - min_i w_i (zero away from singularities)."""
@@ -336,18 +329,18 @@ class OperationalSpaceLaw:
         M = _values(self.plant.CalcMassMatrix(self.probe_context))
         return np.linalg.solve(M, J.T)
 
-    def _exact(self, Lambda_inv, r, J, x, Minv_JT):
+    def _exact(self, Lambda_inv, r, J, x, Minv_JT, xl=None):
         """Lambda r of (7.83) without the singular-direction handling."""
         return self.lambda_times(Lambda_inv, r)
 
-    def _handled_float(self, Lambda_inv, r, J, x, Minv_JT):
+    def _handled_float(self, Lambda_inv, r, J, x, Minv_JT, xl):
         """Lambda r with the singular directions handled (:mod:`~drake_manip.control.singularity`), floats.
 
         Where the trace bound proves every ratio at least r_high (r_s while a
         joint is faster than v_1), this is (J M^-1 J^T)^-1 r as without the
         handling.
         """
-        return self._lambda_times_float(Lambda_inv, r, self.singular.bound2(x[self.nq:]), (J, x, Minv_JT))
+        return self._lambda_times_float(Lambda_inv, r, self.singular.bound2(xl[self.nq:]), (J, x, Minv_JT))
 
     def _handled(self, lam, U, d, r, J, x, Minv_JT):
         """The handled force from the eigen-decomposition of A (values), with the exit test."""
@@ -372,12 +365,12 @@ class OperationalSpaceLaw:
 
         return ratios
 
-    def _handled_autodiff(self, Lambda_inv, r, J, x, Minv_JT):
+    def _handled_autodiff(self, Lambda_inv, r, J, x, Minv_JT, xl):
         """As :meth:`_handled_float` on AutoDiffXd: D, U, lambda and the weights from the values."""
         values = _values(Lambda_inv)
         d = self._scaling(values.diagonal())
         lam, U = np.linalg.eigh(values * np.outer(d, d))
-        if lam[0] >= self.singular.bound2(_values(x[self.nq:])) * lam[-1]:
+        if lam[0] >= self.singular.bound2(xl[self.nq:]) * lam[-1]:
             self.singular.engaged = 0.0
             return self._lambda_times_autodiff(Lambda_inv, r)
         return self._handled(lam, U, d, r, J, x, Minv_JT)

@@ -223,9 +223,10 @@ class SingularDirections:
         """The squared ratio below which a direction is handled: r_s^2 while a joint is faster than v_1, else r_high^2.
 
         Args:
-            v: q' (floats).
+            v: q' (a list of floats or an array).
         """
-        return self.speed_t2 if max(map(abs, v.tolist()), default=0.0) > self.v1 else self.t2
+        v = v.tolist() if isinstance(v, np.ndarray) else v
+        return self.speed_t2 if max(map(abs, v), default=0.0) > self.v1 else self.t2
 
     def force(self, lam, U, d, r, xdot, delta2=0.0, w=None):
         """The handled task force: D U (w / (lambda + delta^2) U^T D r - (1 - w) k_s / lambda U^T D x').
