@@ -29,6 +29,19 @@ the friction force (7.40, 7.41), e_t = Lambda_tt^-1 F_c,t / k'_p
 over the slide is the bound the figure states.  The wrist sensor is checked
 against the plant's contact results (the massless tool passes the contact
 wrench to the wrist unchanged).
+
+With the ``mass_scale`` option s the operational-space portion runs on a two-link
+model s times the arm (Lambda^ = s Lambda, mu^ = s mu, p^ = s p): the force
+rows' Omega_bar F_force is not scaled, so the task dynamics
+Lambda x'' + mu + p = F + F_c on a rigid wall (x''_n = 0) give, in steady sliding,
+
+    F_m = [(1 + k_f) F_d + (s - 1) d] / (k_f + Lambda_nt Lambda_tt^-1 g_t - g_n),
+    d = (mu + p)_n - Lambda_nt Lambda_tt^-1 (mu + p)_t,
+    e_t = Lambda_tt^-1 [(s - 1)(mu + p)_t + F_m g_t] / (s k'_p)
+
+for the proportional force loop (F_m = F_d with the integral term, which also
+absorbs the model's gravity and bias error on the normal row), with g the
+contact's force on the robot per newton of normal force (:func:`predictions`).
 """
 
 from __future__ import annotations
@@ -41,13 +54,14 @@ from ..robots.force_sensing import ContactForceSensor, WristForceSensor
 from ..design import unit_mass_gains
 from ..control.hybrid_force import (PORTION_NAME, ForceServo, HybridTask, contact_task_force,
                                     selection_blocks, steady_normal_force, steady_tangential_error)
-from ..robots.models import make_plant
+from ..robots.models import make_control_model, make_plant
 from ..control.operational_space import OperationalSpaceDecoupling, operational_space_terms
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from ..robots.scenes import ContactParams, make_wall_scene
 from ..loops.simulation import LoopBuilder
 from ..control.task_space import TaskKinematics, TaskSpaceServo
 from ..loops.task_trajectories import TaskTrajectorySource
+from .._checks import check_positive
 from . import Comparison, Figure, FigureRun, register
 from ._options import duration_or_default, omega_option, zeta_option
 
@@ -96,8 +110,22 @@ def start_configuration(z=Z_START, gap=GAP):
 
 
 def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRED_FORCE,
-          contact=CONTACT, integral_limit=INTEGRAL_LIMIT):
-    """The loop of Fig 7.28, box by box (a ControlLoop)."""
+          contact=CONTACT, integral_limit=INTEGRAL_LIMIT, mass_scale=1.0):
+    """The loop of Fig 7.28, box by box (a ControlLoop).
+
+    Args:
+        ki, kf, kvf: The force servo's k_i [1/s], k_f and k_vf [N s/m].
+        omega, zeta: The motion servo's frequency [rad/s] and damping ratio (7.27, 7.28).
+        desired_force: F_d [N].
+        contact: The :class:`~drake_manip.robots.scenes.ContactParams` of tool and wall.
+        integral_limit: The anti-windup bound of the force integral [N s].
+        mass_scale: s, the operational-space portion's masses over the arm's
+            (Lambda^ = s Lambda, mu^ = s mu, p^ = s p; 1: the exact model).
+
+    Returns:
+        The ControlLoop; ``info`` holds the true ``model``, the ``control_model``, ``kp``,
+        ``kf``, ``ki`` and ``mass_scale``.
+    """
     title = "Fig 7.28 hybrid position/force control" + ("" if ki > 0 else " (proportional force loop)")
     loop = LoopBuilder(title)
     scene = make_wall_scene(loop.builder, wall_point=[WALL_X, 0.0, 0.0], wall_normal=[-1.0, 0.0, 0.0],
@@ -105,6 +133,8 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     plant = scene.plant
     plant.set_name("two-link arm, tool and wall (contact)")
     model, _ = make_plant("two_link_arm")
+    control_model = (model if mass_scale == 1.0
+                     else make_control_model("two_link_arm", mass_scale=mass_scale)[0])
     task = HYBRID_TASK.task
     path, _ = slide()
     source = loop.add("x_d(t): slide along the wall", TaskTrajectorySource(path))
@@ -117,7 +147,8 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
                                                integral_limit=integral_limit if ki > 0 else None))
     S, S_bar = (loop.builder.AddSystem(block) for block in selection_blocks(HYBRID_TASK))
     decoupling = loop.add(PORTION_NAME,
-                          OperationalSpaceDecoupling(model, task, force_axes=HYBRID_TASK.force_rows,
+                          OperationalSpaceDecoupling(control_model, task,
+                                                     force_axes=HYBRID_TASK.force_rows,
                                                      torque_limits=None))
     wrist = loop.add("wrist force sensor F_m", WristForceSensor(plant, scene.wrist))
     contact_sum = loop.add("contact results", ContactForceSensor(plant, scene.tool))
@@ -147,59 +178,98 @@ def build(*, ki=KI, kf=KF, kvf=KVF, omega=OMEGA, zeta=ZETA, desired_force=DESIRE
     loop.log("pose", kinematics.get_output_port_X_WE(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
     loop.log("desired", source.get_output_port_X_WE_desired(), ["qw", "qx", "qy", "qz", "x", "y", "z"])
     kp, _ = unit_mass_gains(omega, zeta)  # (7.27)
-    return loop.build(plant, model=model, scene=scene, kp=kp, kf=kf, ki=ki)
+    return loop.build(plant, model=model, control_model=control_model, scene=scene, kp=kp, kf=kf,
+                      ki=ki, mass_scale=mass_scale)
 
 
-def predictions(model, q, *, desired_force=DESIRED_FORCE, kf=KF, kp=OMEGA**2, friction=FRICTION,
-                integral=True, sliding_direction=(0.0, 0.0, -1.0)):
-    """Steady normal force and tangential error at configurations ``q`` (one row each).
+def predictions(model, q, *, v=None, desired_force=DESIRED_FORCE, kf=KF, kp=OMEGA**2,
+                friction=FRICTION, integral=True, sliding_direction=(0.0, 0.0, -1.0), mass_scale=1.0):
+    """Steady normal force and tangential error at the states ``q``, ``v`` (one row each).
 
     The contact's force on the robot per newton of normal force is
     -n - mu v_hat at the contact point p + r n (n = +x into the wall, v_hat
     the sliding direction), carried to the task by
-    :func:`~drake_manip.control.hybrid_force.contact_task_force`.
+    :func:`~drake_manip.control.hybrid_force.contact_task_force`.  A model s times the
+    arm adds (s - 1)(mu + p) to the task force (module docstring): on the force row it
+    acts as an extra desired force (s - 1) d / (1 + k_f) of the proportional loop,
+    d = (mu + p)_n - Lambda_nt Lambda_tt^-1 (mu + p)_t, and on the motion rows as the
+    disturbance (s - 1)(mu + p)_t of a servo whose stiffness is s k'_p.
+
+    Args:
+        model: The arm's true model (finalized two-link plant).
+        q: Joint positions, one row per state [rad].
+        v: Joint velocities, as ``q`` (default zero) [rad/s].
+        desired_force: F_d [N].
+        kf: The force loop's k_f.
+        kp: The motion servo's k'_p [1/s^2].
+        friction: The Coulomb coefficient mu of tool and wall.
+        integral: The force loop has an integral term (then F_m = F_d).
+        sliding_direction: v_hat, the tool's direction of motion along the wall.
+        mass_scale: s, the control model's masses over the arm's.
 
     Returns:
         (F_m, e_t) arrays: F_d with the integral term, else
         :func:`~drake_manip.control.hybrid_force.steady_normal_force`; and
-        :func:`~drake_manip.control.hybrid_force.steady_tangential_error`.
+        Lambda_tt^-1 [(s - 1)(mu + p)_t + F_m g_t] / (s k'_p), which is
+        :func:`~drake_manip.control.hybrid_force.steady_tangential_error` for s = 1.
     """
-    n = np.array([1.0, 0.0, 0.0])
-    v = np.asarray(sliding_direction, dtype=float)
+    normal = np.array([1.0, 0.0, 0.0])
+    direction = np.asarray(sliding_direction, dtype=float)
     task = HYBRID_TASK.task
+    n, t = HYBRID_TASK.force_rows[0], list(HYBRID_TASK.motion_rows)
     context = model.CreateDefaultContext()
     frame = model.GetFrameByName("end_effector")
+    q = np.atleast_2d(q)
+    v = np.zeros_like(q) if v is None else np.atleast_2d(v)
     forces, errors = [], []
-    for qi in np.atleast_2d(q):
+    for qi, vi in zip(q, v):
         model.SetPositions(context, qi)
+        model.SetVelocities(context, vi)
         p = frame.CalcPoseInWorld(context).translation()
-        g = contact_task_force(model, context, task, p + TOOL_RADIUS * n, -n - friction * v)
-        Lambda = operational_space_terms(model, context, task).Lambda
-        F = desired_force if integral else steady_normal_force(desired_force, kf, Lambda, HYBRID_TASK, g)
+        g = contact_task_force(model, context, task, p + TOOL_RADIUS * normal,
+                               -normal - friction * direction)
+        terms = operational_space_terms(model, context, task)
+        Lambda, bias = terms.Lambda, terms.mu + terms.p
+        bias_t = np.linalg.solve(Lambda[np.ix_(t, t)], bias[t])  # Lambda_tt^-1 (mu + p)_t
+        extra = (mass_scale - 1.0) * (bias[n] - Lambda[n, t] @ bias_t) / (1.0 + kf)
+        F = desired_force if integral else steady_normal_force(desired_force + extra, kf, Lambda,
+                                                               HYBRID_TASK, g)
         forces.append(F)
-        errors.append(steady_tangential_error(F, Lambda, HYBRID_TASK, g, kp)[0])
+        errors.append((steady_tangential_error(F, Lambda, HYBRID_TASK, g, kp)[0]
+                       + (mass_scale - 1.0) * bias_t[0] / kp) / mass_scale)
     return np.array(forces), np.array(errors)
+
+
+def _mass_scale(mass_scale) -> float:
+    """Fig 7.28's ``mass_scale`` (default 1: the exact model), checked."""
+    return 1.0 if mass_scale is None else check_positive("mass_scale", mass_scale, owner="fig7_28")
 
 
 def _window(t, window, settle):
     return (t >= window[0] + settle) & (t <= window[1])
 
 
-def run(duration=None, omega=None, zeta=None) -> FigureRun:
+def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
     """Simulates Fig 7.28 with a proportional and a proportional-integral force loop.
 
     Args:
         duration: Simulated time [s] (default: the slide and 0.3 s at rest).
         omega: Motion servo frequency [rad/s] (default 20).
         zeta: Its damping ratio (default 1).
+        mass_scale: s, the operational-space portion's masses over the arm's (default 1).
 
     Raises:
         ValueError: A duration too short to contain steady sliding, a
-            non-positive omega, a negative zeta.
+            non-positive omega or mass_scale, a negative zeta.
+
+    Example::
+
+        run(mass_scale=1.2).notes["mass_scale"]   # 1.2
     """
     duration = duration_or_default(duration, FIGURE.default_duration)
     omega = omega_option(omega, OMEGA)
     zeta = zeta_option(zeta, ZETA)
+    scale = _mass_scale(mass_scale)
     _, window = slide()
     settle = 6.0 / (zeta * omega)  # the servo's transient from the start of the cruise
     measured_from = window[0] + settle
@@ -211,7 +281,7 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     results, comparisons, series = {}, [], {}
     q0 = start_configuration()
     for key, ki in (("proportional", 0.0), ("integral", KI)):
-        loop = build(ki=ki, omega=omega, zeta=zeta)
+        loop = build(ki=ki, omega=omega, zeta=zeta, mass_scale=scale)
         result = loop.simulate(duration, positions=q0)
         results[key] = result
         if ki > 0:
@@ -221,8 +291,9 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
         e_t = result["pose"]["z"] - result["desired"]["z"]
         q = result["state"].values[:, :2]
         in_window = _window(t, window, settle)
-        F_pred, e_steady = predictions(loop.info["model"], q[in_window], kp=loop.info["kp"],
-                                       integral=ki > 0)
+        F_pred, e_steady = predictions(loop.info["model"], q[in_window],
+                                       v=result["state"].values[in_window, 2:], kp=loop.info["kp"],
+                                       integral=ki > 0, mass_scale=scale)
         # A slowly changing disturbance is followed with the servo's ramp lag k'_v / k'_p.
         e_pred = e_steady - (2.0 * zeta / omega) * np.gradient(e_steady, t[in_window])
         series[key] = dict(t=t, Fm=Fm, e_t=e_t, window=in_window, F_pred=F_pred, e_pred=e_pred,
@@ -248,9 +319,16 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
             comparisons.append(Comparison(
                 f"{label}: largest |e_t - e_t,pred| / max |e_t,pred| while sliding", 0.0,
                 float(np.max(np.abs(e_t[in_window] - e_pred))) / bound, 0.01, "=", "7.40, 7.41"))
-            comparisons.append(Comparison(
-                f"{label}: largest |e_t| while sliding [m], against max Lambda_tt^-1 F_t / k'_p",
-                bound, float(np.max(np.abs(e_t[in_window]))), 0.05 * bound, "=", "7.40, 7.41"))
+            if scale == 1.0:
+                comparisons.append(Comparison(
+                    f"{label}: largest |e_t| while sliding [m], against max Lambda_tt^-1 F_t / k'_p",
+                    bound, float(np.max(np.abs(e_t[in_window]))), 0.05 * bound, "=", "7.40, 7.41"))
+            else:  # the gravity error can cancel the friction's: the lag is not small against it
+                largest = float(np.max(np.abs(e_pred)))
+                comparisons.append(Comparison(
+                    f"{label}: largest |e_t| while sliding [m], against max |e_t,pred| (s = {scale:g})",
+                    largest, float(np.max(np.abs(e_t[in_window]))), 0.05 * largest, "=",
+                    "7.40, 7.41"))
         W, C = result["wrist"].values, result["contact"].values
         comparisons.append(Comparison(
             f"{label}: largest |wrist sensor - contact results| / largest |contact force|", 0.0,
@@ -269,7 +347,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                    label="F_d +- 2 %")
         ax.set_ylim(0.0, 1.6 * DESIRED_FORCE)
         finish_axes(ax, "normal force F_m [N]", fontsize=7,
-                    title="force-controlled row (x); the impact peak is cut")
+                    title="force-controlled row (x); the impact peak is cut"
+                          + ("" if scale == 1.0 else f"; model {scale:g} x the arm"))
         ax = fig.add_subplot(1, 2, 2)
         for key, label in (("proportional", "P force loop"), ("integral", "PI force loop")):
             s = series[key]
@@ -284,24 +363,29 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
                  contact_stiffness=CONTACT.stiffness, contact_dissipation=CONTACT.dissipation,
                  contact_approximation=CONTACT.approximation, time_step=CONTACT.time_step,
                  desired_force=DESIRED_FORCE, kf=KF, ki=KI, kvf=KVF, integral_limit=INTEGRAL_LIMIT,
-                 omega=omega, zeta=zeta, start_gap=GAP,
+                 omega=omega, zeta=zeta, mass_scale=scale, start_gap=GAP,
                  sliding_speed=abs(SPEED), steady_window=[window[0] + settle, window[1]],
                  force_measured_by="reaction force of the weld joint 'wrist' (tool on wrist)")
     return FigureRun(diagram=main_loop.diagram, results=results, comparisons=comparisons, plot=plot,
                      notes=notes)
 
 
-def diagram(omega=None, zeta=None):
-    """The Diagram of Fig 7.28 (the integral force loop), built without simulating it."""
-    return build(omega=omega_option(omega, OMEGA), zeta=zeta_option(zeta, ZETA)).diagram
+def diagram(omega=None, zeta=None, mass_scale=None):
+    """The Diagram of Fig 7.28 (the integral force loop), built without simulating it.
+
+    ``omega``, ``zeta``, ``mass_scale`` as in :func:`run`.
+    """
+    return build(omega=omega_option(omega, OMEGA), zeta=zeta_option(zeta, ZETA),
+                 mass_scale=_mass_scale(mass_scale)).diagram
 
 
 FIGURE = register(Figure(
     name="fig7_28", number="7.28", title="Hybrid position/force control: pressing on a wall while sliding",
     section="7.7", equations=("7.83", "7.85", "7.40", "7.41"),
-    run=run, options=("omega", "zeta"), default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
+    run=run, options=("omega", "zeta", "mass_scale"),
+    default_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
     min_duration=2 * T_ACCEL + T_CRUISE + T_PRESS + 0.3,
-    diagram=diagram,
+    diagram=diagram, ranges=(("mass_scale", 0.8, 1.25),),
     blocks=("x_d(t): slide along the wall", "F_d",
             "motion servo F' = x''_d - k'_v e' - k'_p e (7.85)",
             "F_force = F_d - k_f (F_m - F_d) - k_i int(F_m - F_d) - k_vf x'",
