@@ -48,6 +48,7 @@ from pydrake.systems.framework import DiagramBuilder_
 from .._checks import (ArgumentTypeError, check_array, check_choice, check_nonnegative, check_period,
                        check_positive)
 from .models import LoadedModel, add_model, default_params, model_urdf
+from .urdf import scale_inertias_in_urdf
 
 __all__ = [
     "ContactParams",
@@ -356,6 +357,11 @@ def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides)
             ``instance_name``, or a ``base_pose`` that is not a RigidTransform or 3 finite
             numbers (ArgumentTypeError, also a TypeError, for a ``plant`` of the wrong type).
     """
+    return _add_placed(plant, name, instance_name, base_pose, overrides, 1.0)
+
+
+def _add_placed(plant, name, instance_name, base_pose, overrides, mass_scale) -> LoadedModel:
+    """:func:`add_arm`, every mass and inertia of the file times ``mass_scale``."""
     if not isinstance(plant, MultibodyPlant):
         raise ArgumentTypeError(f"add_arm.plant must be a MultibodyPlant, got {type(plant).__name__}")
     if plant.is_finalized():
@@ -368,6 +374,8 @@ def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides)
         raise ValueError(f"instance_name {instance_name!r} is in the plant already")
     X = RigidTransform() if base_pose is None else base_pose
     text = _placed_urdf(name, X, overrides)
+    if mass_scale != 1.0:
+        text = scale_inertias_in_urdf(text, mass_scale)
     parser = Parser(plant)
     (instance,) = parser.AddModelsFromString(text, "urdf")
     plant.RenameModelInstance(instance, instance_name)
@@ -382,23 +390,37 @@ def _params(name, overrides):
     return dataclasses.replace(default_params(name), **overrides)
 
 
-def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm", **overrides):
+def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm", mass_scale=1.0,
+                           **overrides):
     """A continuous, finalized plant holding only ``name`` at ``base_pose``: a control model.
+
+    With ``mass_scale`` s every mass and rotational inertia of the model's file is s times the
+    arm's (:func:`~drake_manip.robots.urdf.scale_inertias_in_urdf`): M^ = s M, g^ = s g, and in
+    any task Lambda^ = s Lambda, p^ = s p, the Coriolis part of mu^ s times the arm's (7.65);
+    the joint damping is the arm's.
 
     Args:
         name: One of the placeable models, as for :func:`add_arm`.
         base_pose: The base's pose in the world (a RigidTransform; default the identity).
         instance_name: The model instance's name.
+        mass_scale: s, the model's masses and inertias over the arm's (> 0; default 1).
         **overrides: Fields of the model's parameter class to change.
 
     Returns:
         ``(plant, loaded_model)``.
+
+    Raises:
+        ValueError: As :func:`add_arm`, or a ``mass_scale`` that is not positive and finite.
+
+    Example::
+
+        model, _ = make_arm_control_model("iiwa14", base_pose=[0.0, 0.45, 0.0], mass_scale=1.2)
     """
+    scale = check_positive("mass_scale", mass_scale, owner="make_arm_control_model")
     plant = MultibodyPlant(time_step=0.0)
-    loaded = add_arm(plant, name, instance_name=instance_name, base_pose=base_pose, **overrides)
+    loaded = _add_placed(plant, name, instance_name, base_pose, overrides, scale)
     plant.Finalize()
     return plant, loaded
-
 
 
 @dataclass
