@@ -375,6 +375,10 @@ def run(duration=None, omega=None, mass_scale=None) -> FigureRun:
             plot_simulated(ax, tm, move["X_WO"].values[:, k], f"bar {axis}")
             plot_prediction(ax, move["desired"].time, move["desired"].values[:, k],
                             f"{axis}_d(t)")
+            if s != 1.0:  # x_d + e_pred: where the model error holds the bar
+                desired = np.interp(t_move, move["desired"].time, move["desired"].values[:, k])
+                plot_prediction(ax, t_move, desired + e_move_pred[:, k - 1],
+                                "x_d + e_pred" if axis == "x" else None, color="gray")
         ax.plot([], [], " ", label=f"largest |e|: {np.max(np.abs(e_move[:, 3:])) * 1e3:.3f} mm")
         finish_axes(ax, "bar position [m]", title="move: straight line, orientation held")
 
