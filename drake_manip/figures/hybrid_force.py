@@ -347,14 +347,16 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
                    label="F_d +- 2 %")
         ax.set_ylim(0.0, 1.6 * DESIRED_FORCE)
         finish_axes(ax, "normal force F_m [N]", fontsize=7,
-                    title="force-controlled row (x); the impact peak is cut"
-                          + ("" if scale == 1.0 else f"; model {scale:g} x the arm"))
+                    title="force-controlled row (x); the impact peak is cut" if scale == 1.0
+                    else f"force row (x), model {scale:g} x the arm; impact peak cut")
         ax = fig.add_subplot(1, 2, 2)
         for key, label in (("proportional", "P force loop"), ("integral", "PI force loop")):
             s = series[key]
             plot_simulated(ax, s["t"], 1e3 * s["e_t"], f"e_t, {label}")
             tw = s["t"][s["window"]]
-            plot_prediction(ax, tw, 1e3 * s["e_pred"], f"Lambda_tt^-1 F_t / k'_p with lag, {label}",
+            law = ("Lambda_tt^-1 F_t / k'_p" if scale == 1.0
+                   else "(s - 1)(mu + p)_t + F_t over s Lambda_tt k'_p")
+            plot_prediction(ax, tw, 1e3 * s["e_pred"], f"{law} with lag, {label}",
                             **({} if key == "proportional" else dict(color="grey")))
         finish_axes(ax, "tangential error z - z_d [mm]", fontsize=7,
                     title="motion-controlled row (z)")
