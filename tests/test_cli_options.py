@@ -33,8 +33,8 @@ def test_every_option_is_offered_where_a_figure_takes_it():
     takes = {o: sorted(e.name for e in catalogue() if o in e.options)
              for o in ("period", "mass_scale", "ki")}
     assert takes == {"period": ["fig7_03", "fig7_04", "fig7_12", "fig7_13", "fig7_15", "limit_sampling"],
-                     "mass_scale": ["fig7_11", "fig7_12", "fig7_13", "fig7_15", "fig7_19", "fig7_21",
-                                    "fig7_28"],
+                     "mass_scale": ["fig7_11", "fig7_12", "fig7_13", "fig7_15", "fig7_19", "fig7_20",
+                                    "fig7_21", "fig7_28"],
                      "ki": ["fig7_14"]}
 
 

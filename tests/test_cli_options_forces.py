@@ -108,7 +108,73 @@ def test_mass_scale_of_fig7_28_moves_the_normal_force_and_the_tangential_error_a
     assert np.max(np.abs(F_pi - F_D)) < 0.02 * F_D
 
 
-@pytest.mark.parametrize("figure, value", [("fig7_28", "0"), ("fig7_28", "2"), ("fig7_28", "-1")])
+# Fig 7.20's numbers: two iiwa14 arms with bases at y = +-0.45 m hold a 2 kg bar (0.08 x 0.5 x 0.08 m)
+# at (0.6, 0, 0.45) m, flanges pointing down on its top 0.2 m either side of its centre; the bar's
+# axes servo at omega = 10 rad/s, zeta = 1 (k'_p = 100).
+BAR_MASS, BAR_SIZE, X_WO, GRASP_Y, KP_BAR = 2.0, (0.08, 0.5, 0.08), (0.6, 0.0, 0.45), 0.2, 100.0
+BASES = {"left": 0.45, "right": -0.45}
+
+
+def augmented_object(states, quaternion):
+    """Lambda_+ = Lambda_L + sum Lambda_i and the p_i of each arm at O, p_+ = p_L + sum p_i, with
+    Lambda_i = (J_i M_i^-1 J_i^T)^-1 and p_i = Lambda_i J_i M_i^-1 g_i (7.79-7.82) from a fresh plant of
+    each arm, J_i the spatial Jacobian [w; v] of the bar's centre O as a point of the flange; the
+    bar's Lambda_L = diag(R I_O R^T, m 1) with R its orientation (``quaternion``, w x y z)."""
+    from pydrake.common.eigen_geometry import Quaternion
+    from pydrake.math import RigidTransform, RotationMatrix
+    from drake_manip.robots.scenes import make_arm_control_model
+
+    X_WO_ = RigidTransform(np.array(X_WO))
+    lx, ly, lz = BAR_SIZE
+    I_O = BAR_MASS / 12.0 * np.diag([ly**2 + lz**2, lx**2 + lz**2, lx**2 + ly**2])
+    R = RotationMatrix(Quaternion(np.asarray(quaternion) / np.linalg.norm(quaternion))).matrix()
+    Lambda = np.zeros((6, 6))
+    Lambda[:3, :3], Lambda[3:, 3:] = R @ I_O @ R.T, BAR_MASS * np.eye(3)
+    p_plus, arms = np.array([0, 0, 0, 0, 0, BAR_MASS * 9.81]), {}
+    for name, y in BASES.items():
+        plant, _ = make_arm_control_model("iiwa14", base_pose=[0.0, y, 0.0])
+        context = plant.CreateDefaultContext()
+        plant.SetPositionsAndVelocities(context, states[name])
+        X_WE = RigidTransform(RotationMatrix.MakeXRotation(np.pi),
+                              [0.6, GRASP_Y if name == "left" else -GRASP_Y, X_WO[2] + 0.5 * BAR_SIZE[2]])
+        p_EO = (X_WE.inverse() @ X_WO_).translation()
+        E, W = plant.GetFrameByName("end_effector"), plant.world_frame()
+        J = plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kV, E, p_EO, W, W)
+        M = plant.CalcMassMatrix(context)
+        g = -plant.CalcGravityGeneralizedForces(context)
+        L = np.linalg.inv(J @ np.linalg.solve(M, J.T))
+        arms[name] = (L, L @ J @ np.linalg.solve(M, g))
+        Lambda += L
+        p_plus = p_plus + arms[name][1]
+    return Lambda, p_plus, arms
+
+
+def test_mass_scale_of_fig7_20_sags_the_bar_by_the_gravity_models_error(tmp_path):
+    """Models s times the true ones: at rest F' = -k'_p e and every arm's and the bar's p balance
+    gravity, Lambda_+ x'' + mu_+ + p_+ = s (Lambda_+ F' + mu_+ + p_+) gives
+    e = (s - 1) / (s k'_p) Lambda_+^-1 p_+; arm i's own balance Lambda_i x'' + mu_i + p_i = F_i - W_i
+    with F_i = s (Lambda_i F' + p_i) + W^_i leaves W_i - W^_i = (s - 1) (p_i - Lambda_i Lambda_+^-1 p_+)
+    between the left grasp's weld reaction and its share: an internal wrench."""
+    s = 1.2
+    status, summary, folder = run_cli(tmp_path, "fig7_20", "--mass-scale", str(s))
+    assert status == 0 and summary["notes"]["mass_scale"] == s
+    assert all(c["agrees"] for c in summary["comparisons"])
+    states = {n: log(folder, "regulation", f"state_{n}").values[-1] for n in BASES}
+    Lambda, p_plus, arms = augmented_object(states, log(folder, "regulation", "X_WO").values[-1, :4])
+    sag = (s - 1) / (s * KP_BAR) * np.linalg.solve(Lambda, p_plus)
+    e = log(folder, "regulation", "object_error").values[-1, :6]
+    assert np.max(np.abs(e - sag)) < 2e-3 * np.max(np.abs(sag))
+    assert sag[5] > 0.01  # the heavier model lifts the bar by more than a centimetre
+    L_left, p_left = arms["left"]
+    internal = (s - 1) * (p_left - L_left @ np.linalg.solve(Lambda, p_plus))
+    grasp = log(folder, "regulation", "grasp_left").values[-1]
+    share = log(folder, "regulation", "shares").values[-1, :6]
+    assert np.max(np.abs(grasp - share - internal)) < 0.01 * BAR_MASS * 9.81
+    assert np.max(np.abs(internal)) > 0.05 * BAR_MASS * 9.81  # not the exact model's zero
+
+
+@pytest.mark.parametrize("figure, value", [("fig7_28", "0"), ("fig7_28", "2"), ("fig7_28", "-1"),
+                                           ("fig7_20", "0.5"), ("fig7_20", "1.5")])
 def test_a_mass_scale_outside_the_figures_range_is_refused(tmp_path, capsys, figure, value):
     status = cli.main(["run", figure, "--mass-scale", value, "--out", str(tmp_path)])
     assert status == 2 and "mass" in capsys.readouterr().err
