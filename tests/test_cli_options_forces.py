@@ -76,7 +76,8 @@ def wall_steady_state(q, v, s):
     F, e = [], []
     for qi, vi in zip(q, v):
         L, b, g = wall_terms(plant, context, qi, vi)
-        Fm = ((1 + KF) * F_D + (s - 1) * (b[1] - L[1, 0] / L[0, 0] * b[0])) / (KF + L[1, 0] / L[0, 0] * g[0] - g[1])
+        coupling = L[1, 0] / L[0, 0]  # Lambda_nt Lambda_tt^-1, one motion row
+        Fm = ((1 + KF) * F_D + (s - 1) * (b[1] - coupling * b[0])) / (KF + coupling * g[0] - g[1])
         F.append(Fm)
         e.append(((s - 1) * b[0] + Fm * g[0]) / (L[0, 0] * s * KP))
     return np.array(F), np.array(e)

@@ -337,7 +337,8 @@ def _placed_urdf(name, base_pose, overrides):
     return ET.tostring(root, encoding="unicode")
 
 
-def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides) -> LoadedModel:
+def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, mass_scale=1.0,
+            **overrides) -> LoadedModel:
     """Adds one of the chapter's robots to ``plant`` at ``base_pose``, as model instance ``instance_name``.
 
     Its frames (``end_effector``, ...) are then scoped to the instance.
@@ -347,6 +348,7 @@ def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides)
         name: One of :func:`~drake_manip.robots.models.model_names`.
         instance_name: Model instance name (e.g. ``"left"``).
         base_pose: X_W(base), a RigidTransform or a 3-vector translation (default identity).
+        mass_scale: s, every mass and inertia of the file times s (> 0; default 1).
         **overrides: The model's parameters.
 
     Returns:
@@ -354,14 +356,11 @@ def add_arm(plant, name="iiwa14", *, instance_name, base_pose=None, **overrides)
 
     Raises:
         ValueError: A finalized plant, an unknown ``name``, an empty or taken
-            ``instance_name``, or a ``base_pose`` that is not a RigidTransform or 3 finite
-            numbers (ArgumentTypeError, also a TypeError, for a ``plant`` of the wrong type).
+            ``instance_name``, a non-positive ``mass_scale``, or a ``base_pose`` that is not a
+            RigidTransform or 3 finite numbers (ArgumentTypeError, also a TypeError, for a
+            ``plant`` of the wrong type).
     """
-    return _add_placed(plant, name, instance_name, base_pose, overrides, 1.0)
-
-
-def _add_placed(plant, name, instance_name, base_pose, overrides, mass_scale) -> LoadedModel:
-    """:func:`add_arm`, every mass and inertia of the file times ``mass_scale``."""
+    mass_scale = check_positive("mass_scale", mass_scale, owner="add_arm")
     if not isinstance(plant, MultibodyPlant):
         raise ArgumentTypeError(f"add_arm.plant must be a MultibodyPlant, got {type(plant).__name__}")
     if plant.is_finalized():
@@ -394,10 +393,8 @@ def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm"
                            **overrides):
     """A continuous, finalized plant holding only ``name`` at ``base_pose``: a control model.
 
-    With ``mass_scale`` s every mass and rotational inertia of the model's file is s times the
-    arm's (:func:`~drake_manip.robots.urdf.scale_inertias_in_urdf`): M^ = s M, g^ = s g, and in
-    any task Lambda^ = s Lambda, p^ = s p, the Coriolis part of mu^ s times the arm's (7.65);
-    the joint damping is the arm's.
+    ``mass_scale`` s gives M^ = s M, g^ = s g and in a task Lambda^ = s Lambda, p^ = s p (7.65),
+    the joint damping the arm's; e.g. ``make_arm_control_model(base_pose=[0, 0.45, 0], mass_scale=1.2)``.
 
     Args:
         name: One of the placeable models, as for :func:`add_arm`.
@@ -408,17 +405,10 @@ def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm"
 
     Returns:
         ``(plant, loaded_model)``.
-
-    Raises:
-        ValueError: As :func:`add_arm`, or a ``mass_scale`` that is not positive and finite.
-
-    Example::
-
-        model, _ = make_arm_control_model("iiwa14", base_pose=[0.0, 0.45, 0.0], mass_scale=1.2)
     """
-    scale = check_positive("mass_scale", mass_scale, owner="make_arm_control_model")
     plant = MultibodyPlant(time_step=0.0)
-    loaded = _add_placed(plant, name, instance_name, base_pose, overrides, scale)
+    loaded = add_arm(plant, name, instance_name=instance_name, base_pose=base_pose,
+                     mass_scale=mass_scale, **overrides)
     plant.Finalize()
     return plant, loaded
 
