@@ -35,7 +35,8 @@ Lambda_+ x'' + mu_+ + p_+ = Lambda_+^ F' + mu_+^ + p_+^ (7.83 with a model error
 
 and at rest e = (s - 1) / (s k'_p) Lambda_+^-1 p_+: the gravity model's error sags the
 bar.  Each run's error is compared with that equation solved along the run (r from the
-measured states, :func:`model_error_terms`); the grasp no longer carries exactly its
+measured states, :func:`model_error_terms`; on the orientation rows e' is the angular
+velocity and e the rotation vector, :func:`model_error_motion`); the grasp no longer carries exactly its
 share: arm i's own error, W_i - W^_i = (mu_i^ - mu_i) + (p_i^ - p_i) - Lambda_i r, is
 an internal wrench.
 """
@@ -226,12 +227,25 @@ def model_error_terms(arms, true_arms, states, mass_scale):
     return np.asarray(rs), np.transpose(np.asarray(internal), (1, 0, 2))
 
 
+def _rotation_vector_rate(phi, w):
+    """phi' of the rotation vector phi of R R_d^T (R_d fixed) under the angular velocity w:
+    J_l(phi)^-1 w = w - phi x w / 2 + c phi x (phi x w), c = 1 / theta^2 - (1 + cos theta) /
+    (2 theta sin theta), theta = |phi| (SO(3)'s left Jacobian)."""
+    theta = float(np.linalg.norm(phi))
+    c = (1.0 / 12.0 + theta**2 / 720.0 if theta < 1e-4
+         else 1.0 / theta**2 - (1.0 + np.cos(theta)) / (2.0 * theta * np.sin(theta)))
+    cross = np.cross(phi, w)
+    return w - 0.5 * cross + c * np.cross(phi, cross)
+
+
 def model_error_motion(t, forcing, e0, omega, mass_scale):
-    """e(t) of e'' + s k'_v e' + s k'_p e = u(t) from e0 at rest (7.84, 7.85), per axis.
+    """e(t) of e'' + s k'_v e' + s k'_p e = u(t) from e0 at rest (7.84, 7.85).
 
     k'_p = omega^2, k'_v = 2 omega (zeta = 1); u, here (s - 1) x''_d + r, is taken linear
-    between its samples, so each interval is solved exactly: [e, e', u, u'] follows the
-    matrix exponential of its linear system.
+    between its samples.  Along the positions each interval is solved exactly ([e, e', u, u']
+    follows the matrix exponential of its linear system); along the orientation e_o is the
+    rotation vector of R R_d^T and e' the angular velocity w, so e_o' = J_l(e_o)^-1 w and
+    w' = u - s k'_v w - s k'_p e_o, integrated by fourth-order Runge-Kutta at the sample steps.
 
     Args:
         t: The sample times [s], increasing.
@@ -245,18 +259,30 @@ def model_error_motion(t, forcing, e0, omega, mass_scale):
     """
     kp, kv, s = omega * omega, 2.0 * omega, mass_scale
     t, u = np.asarray(t, dtype=float), np.asarray(forcing, dtype=float)
+    e0 = np.asarray(e0, dtype=float)
     a = np.array([[0.0, 1.0, 0.0, 0.0], [-s * kp, -s * kv, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0],
                   [0.0, 0.0, 0.0, 0.0]])
     steps = np.diff(t)
     phis = {h: expm(a * h) for h in np.unique(np.round(steps, 12))}
     e = np.zeros_like(u)
-    y = np.array([np.asarray(e0, dtype=float), np.zeros(6)])  # rows e, e'
-    e[0] = y[0]
+    y = np.array([e0[3:], np.zeros(3)])  # rows e_p, e_p'
+    z = np.concatenate([e0[:3], np.zeros(3)])  # e_o, w
+    e[0] = e0
+
+    def rate(z, torque):
+        return np.concatenate([_rotation_vector_rate(z[:3], z[3:]),
+                               torque - s * kv * z[3:] - s * kp * z[:3]])
+
     for k, h in enumerate(steps):
         slope = (u[k + 1] - u[k]) / h
-        y = phis[round(float(h), 12)] @ np.vstack([y, u[k], slope])  # [e, e', u, u'] per axis
-        y = y[:2]
-        e[k + 1] = y[0]
+        y = (phis[round(float(h), 12)] @ np.vstack([y, u[k, 3:], slope[3:]]))[:2]
+        mid = u[k, :3] + 0.5 * h * slope[:3]
+        k1 = rate(z, u[k, :3])
+        k2 = rate(z + 0.5 * h * k1, mid)
+        k3 = rate(z + 0.5 * h * k2, mid)
+        k4 = rate(z + h * k3, u[k + 1, :3])
+        z = z + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        e[k + 1] = np.concatenate([z[:3], y[0]])
     return e
 
 
@@ -304,7 +330,9 @@ def run(duration=None, omega=None, mass_scale=None) -> FigureRun:
         comparisons.append(Comparison(
             f"regulation: largest |e_{axis} - {law}| / max|e0|", 0.0,
             float(np.max(np.abs(e[:, j] - predicted[:, j]))) / scale, 0.01, "=", "7.84, 7.85"))
-    if s != 1.0:  # at rest r = (s - 1) Lambda_+^-1 p_+, balanced by s k'_p e
+    # The slowest root of l^2 + 2 s omega l + s omega^2: the run ends at rest after 10 of its times.
+    slowest = omega * (s - np.sqrt(s * s - s)) if s >= 1.0 else s * omega
+    if s != 1.0 and slowest * t[-1] >= 10.0:  # at rest r = (s - 1) Lambda_+^-1 p_+, balanced by s k'_p e
         sag = float(np.linalg.norm(r[-1, 3:])) / (s * omega * omega)
         comparisons.append(Comparison(
             "regulation: rest |e_p| [m], against (s - 1) |Lambda_+^-1 p_+|_p / (s k'_p)", sag,
