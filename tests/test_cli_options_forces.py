@@ -180,3 +180,32 @@ def test_a_mass_scale_outside_the_figures_range_is_refused(tmp_path, capsys, fig
     status = cli.main(["run", figure, "--mass-scale", value, "--out", str(tmp_path)])
     assert status == 2 and "mass" in capsys.readouterr().err
     assert not (tmp_path / figure).exists()
+
+
+def test_a_scaled_arm_control_model_has_s_times_the_mass_matrix_and_gravity_of_the_arm():
+    """scale_inertias_in_urdf multiplies every mass and inertia, centres of mass kept: M^ = s M, g^ = s g,
+    and J (the kinematics) unchanged, at any configuration."""
+    from drake_manip.robots.scenes import make_arm_control_model
+
+    true, _ = make_arm_control_model("iiwa14", base_pose=[0.0, 0.45, 0.0])
+    scaled, _ = make_arm_control_model("iiwa14", base_pose=[0.0, 0.45, 0.0], mass_scale=1.3)
+    q = np.array([0.3, 0.7, -0.2, -1.1, 0.4, 0.9, -0.5])
+    contexts = []
+    for plant in (true, scaled):
+        context = plant.CreateDefaultContext()
+        plant.SetPositions(context, q)
+        contexts.append(context)
+    M, M_hat = (p.CalcMassMatrix(c) for p, c in zip((true, scaled), contexts))
+    g, g_hat = (p.CalcGravityGeneralizedForces(c) for p, c in zip((true, scaled), contexts))
+    assert np.max(np.abs(M_hat - 1.3 * M)) < 1e-12 * np.max(np.abs(M))
+    assert np.max(np.abs(g_hat - 1.3 * g)) < 1e-12 * np.max(np.abs(g))
+    poses = [p.GetFrameByName("end_effector").CalcPoseInWorld(c) for p, c in zip((true, scaled), contexts)]
+    assert np.allclose(poses[0].GetAsMatrix4(), poses[1].GetAsMatrix4(), atol=1e-15)
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0, float("nan")])
+def test_a_scaled_arm_control_model_refuses_a_non_positive_mass_scale(value):
+    from drake_manip.robots.scenes import make_arm_control_model
+
+    with pytest.raises(ValueError, match="mass_scale"):
+        make_arm_control_model("iiwa14", mass_scale=value)
