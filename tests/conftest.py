@@ -98,7 +98,7 @@ SLOW = frozenset([
     "test_cli_options.py::test_mass_scale_of_fig7_11_makes_the_compensated_loop_x_dd_s_f_prime",
     "test_cli_options_figures.py::test_mass_scale_of_fig7_15_scales_every_design_and_the_loop_runs_at_omega_sqrt_s",
     "test_cli_options_figures.py::test_period_of_fig7_15_holds_the_pd_force_and_gives_the_exact_sampled_motion",
-    "test_cli_options_forces.py::test_mass_scale_of_fig7_20_sags_the_bar_by_the_gravity_models_error",
+    "test_cli_options_forces.py::test_mass_scale_of_fig7_20_holds_the_bar_off_its_goal_by_the_gravity_models_error",
     "test_cli_options_forces.py::test_mass_scale_of_fig7_28_moves_the_normal_force_and_the_tangential_error_as_783_predicts",
     "test_cli_options_more.py::test_period_of_fig7_03_holds_each_inverse_kinematics_solution_for_one_period",
     "test_cli_options_more.py::test_mass_scale_of_fig7_21_gives_the_765_motion_in_the_task",

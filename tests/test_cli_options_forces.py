@@ -150,7 +150,7 @@ def augmented_object(states, quaternion):
     return Lambda, p_plus, arms
 
 
-def test_mass_scale_of_fig7_20_sags_the_bar_by_the_gravity_models_error(tmp_path):
+def test_mass_scale_of_fig7_20_holds_the_bar_off_its_goal_by_the_gravity_models_error(tmp_path):
     """Models s times the true ones: at rest F' = -k'_p e and every arm's and the bar's p balance
     gravity, Lambda_+ x'' + mu_+ + p_+ = s (Lambda_+ F' + mu_+ + p_+) gives
     e = (s - 1) / (s k'_p) Lambda_+^-1 p_+; arm i's own balance Lambda_i x'' + mu_i + p_i = F_i - W_i

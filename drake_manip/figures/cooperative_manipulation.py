@@ -28,17 +28,18 @@ coordination is computed anywhere.  Measured against the chapter:
 With the ``mass_scale`` option s the control models of both arms and of the bar are s
 times the true ones (Lambda_+^ = s Lambda_+, p_+^ = s p_+, the Coriolis part of mu_+^
 s times the true one, the joint damping exact).  Summed over the arms as above,
-Lambda_+ x'' + mu_+ + p_+ = Lambda_+^ F' + mu_+^ + p_+^ (7.83 with a model error), so
+Lambda_+ x'' + mu_+ + p_+ = Lambda_+^ F' + mu_+^ + p_+^ ((7.76) under (7.83) with
+estimates, as (7.65) in joint space), so
 
     x'' = s F' + r,   r = Lambda_+^-1 [(mu_+^ - mu_+) + (p_+^ - p_+)],
     e'' + s k'_v e' + s k'_p e = (s - 1) x''_d + r                       (7.84, 7.85)
 
-and at rest e = (s - 1) / (s k'_p) Lambda_+^-1 p_+: the gravity model's error sags the
-bar.  Each run's error is compared with that equation solved along the run (r from the
-measured states, :func:`model_error_terms`; on the orientation rows e' is the angular
-velocity and e the rotation vector, :func:`model_error_motion`); the grasp no longer carries exactly its
-share: arm i's own error, W_i - W^_i = (mu_i^ - mu_i) + (p_i^ - p_i) - Lambda_i r, is
-an internal wrench.
+and at rest e = (s - 1) / (s k'_p) Lambda_+^-1 p_+: the gravity model's error holds the
+bar off its goal (above it for s > 1).  Each run's error is compared with that equation
+solved along the run (r from the measured states, :func:`model_error_terms`; on the
+orientation rows e' is the angular velocity and e the rotation vector,
+:func:`model_error_motion`); the grasp no longer carries exactly its share: arm i's own
+error, W_i - W^_i = (mu_i^ - mu_i) + (p_i^ - p_i) - Lambda_i r, is an internal wrench.
 """
 
 from __future__ import annotations

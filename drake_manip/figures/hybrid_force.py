@@ -33,7 +33,7 @@ wrench to the wrist unchanged).
 With the ``mass_scale`` option s the operational-space portion runs on a two-link
 model s times the arm (Lambda^ = s Lambda, mu^ = s mu, p^ = s p): the force
 rows' Omega_bar F_force is not scaled, so the task dynamics
-Lambda x'' + mu + p = F + F_c on a rigid wall (x''_n = 0) give, in steady sliding,
+Lambda x'' + mu + p = F + F_c (7.76) on a rigid wall (x''_n = 0) give, in steady sliding,
 
     F_m = [(1 + k_f) F_d + (s - 1) d] / (k_f + Lambda_nt Lambda_tt^-1 g_t - g_n),
     d = (mu + p)_n - Lambda_nt Lambda_tt^-1 (mu + p)_t,
