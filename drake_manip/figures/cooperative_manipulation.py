@@ -302,7 +302,7 @@ def run(duration=None, omega=None, mass_scale=None) -> FigureRun:
             (default 1).
 
     Raises:
-        ValueError: A duration below 1.5 s, a non-positive omega or mass_scale.
+        ValueError: A non-positive duration, omega or mass_scale.
 
     Example::
 
