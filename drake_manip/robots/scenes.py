@@ -408,7 +408,8 @@ def make_arm_control_model(name="iiwa14", *, base_pose=None, instance_name="arm"
     """
     plant = MultibodyPlant(time_step=0.0)
     loaded = add_arm(plant, name, instance_name=instance_name, base_pose=base_pose,
-                     mass_scale=mass_scale, **overrides)
+                     mass_scale=check_positive("mass_scale", mass_scale, owner="make_arm_control_model"),
+                     **overrides)
     plant.Finalize()
     return plant, loaded
 
