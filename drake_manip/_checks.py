@@ -100,15 +100,15 @@ def _as_real_array(label: str, value, what: str) -> np.ndarray:
 
 def _check_domain(label: str, arr: np.ndarray, domain: str, unit: str | None) -> None:
     """Raise a ValueError naming the first entry of ``arr`` outside ``domain``."""
-    if domain not in DOMAINS:
-        raise ValueError(f"domain must be one of {DOMAINS}, got {domain!r}")
-    finite = np.isfinite(arr)
-    ok = finite.copy()
-    if domain == "positive":
-        ok &= arr > 0.0
+    if domain == "finite":
+        ok = np.isfinite(arr)
+    elif domain == "positive":
+        ok = np.isfinite(arr) & (arr > 0.0)
     elif domain == "nonnegative":
-        ok &= arr >= 0.0
-    if np.all(ok):
+        ok = np.isfinite(arr) & (arr >= 0.0)
+    else:
+        raise ValueError(f"domain must be one of {DOMAINS}, got {domain!r}")
+    if ok.all():
         return
     index = tuple(int(i) for i in np.argwhere(~ok)[0])
     bad = float(arr[index])

@@ -120,6 +120,7 @@ SLOW_FIXTURES = frozenset([
     "test_hybrid_force.py::slides",
     "test_task_transformation.py::straight_runs",
     "test_fig_workspace_boundary.py::written",
+    "test_workspace_boundary.py::held_posture_run",
 ])
 
 

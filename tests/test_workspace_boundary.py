@@ -156,9 +156,16 @@ def _posture_run(q_posture):
                                       integrator="runge_kutta5", accuracy=1e-9, max_step=1e-2), model
 
 
+@pytest.fixture(scope="module")
+def held_posture_run():
+    """The run with the posture at the start (inside every limit), shared by the cases below."""
+    return _posture_run(wb.IIWA_Q0)
+
+
 @pytest.mark.parametrize("joint, side", [(6, "lower"), (6, "upper")])
-def test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged(joint, side):
-    held, model = _posture_run(wb.IIWA_Q0)
+def test_posture_beyond_a_joint_limit_stops_inside_and_leaves_the_task_unchanged(joint, side,
+                                                                                 held_posture_run):
+    held, model = held_posture_run
     sign = 1.0 if side == "upper" else -1.0
     limit = (model.GetPositionUpperLimits() if side == "upper" else model.GetPositionLowerLimits())[joint]
     asked = wb.IIWA_Q0.copy()

@@ -97,6 +97,7 @@ def JacobianTransposeController_(T):
             self._kp = as_gain_vector("kp", kp, m)
             self._kv = as_gain_vector("kv", kv, m)
             self._kq = as_gain_vector("joint_damping", joint_damping, nv)
+            self._joint_damped = bool(np.any(self._kq != 0.0))
             self._gravity = bool(gravity_compensation)
             self._period = check_sampling_period(sampling_period)
             self._args = dict(kp=self._kp, kv=self._kv, gravity_compensation=self._gravity,
@@ -151,7 +152,7 @@ def JacobianTransposeController_(T):
             e, xdot = self._frame.errors(X, J6, v, self._goal.Eval(context))
             F = -self._kp * e - self._kv * xdot
             tau = self._frame.select(J6).T @ F
-            if np.any(self._kq != 0.0):
+            if self._joint_damped:
                 tau = tau - self._kq * v
             if self._gravity:
                 tau = tau - self._control_model.CalcGravityGeneralizedForces(c)

@@ -139,9 +139,13 @@ def _pair(name, value, unit):
     return arr
 
 
+_DEFAULT_PARAMS = TwoLinkParams()
+"""The model's default parameters (the dataclass is frozen, so one instance serves every call)."""
+
+
 def _params(params):
     if params is None:
-        return TwoLinkParams()
+        return _DEFAULT_PARAMS
     if not isinstance(params, TwoLinkParams):
         raise ArgumentTypeError(f"params must be a TwoLinkParams, got {type(params).__name__}")
     return params
