@@ -50,6 +50,28 @@ STANDARD_GRAVITY = 9.81
 """|g| [m/s^2], MultibodyPlant's default gravity field."""
 
 
+def _immutable(*values) -> bool:
+    """Every value a Python number or a tuple of them (what a per-axis vector may be kept for)."""
+    return all(isinstance(v, (int, float)) or (isinstance(v, tuple)
+                                               and all(isinstance(e, (int, float)) for e in v))
+               for v in values)
+
+
+def _per_axis(term, n: int, make, *fields):
+    """``make(n)``, the term's per-axis vectors for n axes, made once per n and kept on the term
+    when its ``fields`` are numbers or tuples (they cannot change); made on every call otherwise."""
+    kept = term.__dict__.get("_per_axis_vectors")
+    if kept is not None and n in kept:
+        return kept[n]
+    value = make(n)
+    if _immutable(*(getattr(term, f) for f in fields)):
+        if kept is None:
+            kept = {}
+            object.__setattr__(term, "_per_axis_vectors", kept)
+        kept[n] = value
+    return value
+
+
 @dataclass(frozen=True)
 class SpringTerm:
     """beta = k^ (x - x_0): the estimate of a spring to ground.
@@ -66,10 +88,16 @@ class SpringTerm:
         check_array("stiffness", self.stiffness, "nonnegative", unit="N/m", owner="SpringTerm")
         check_array("reference", self.reference, "finite", unit="m", owner="SpringTerm")
 
+    def _vectors(self, n):
+        k = as_gain_vector("stiffness", self.stiffness, n)
+        k.setflags(write=False)
+        x0 = check_per_joint("reference", self.reference, n, "finite")
+        x0.setflags(write=False)
+        return k, x0
+
     def __call__(self, x, xdot):
-        n = np.size(x)
-        return (as_gain_vector("stiffness", self.stiffness, n)
-                * (np.asarray(x) - check_per_joint("reference", self.reference, n, "finite")))
+        k, x0 = _per_axis(self, np.size(x), self._vectors, "stiffness", "reference")
+        return k * (np.asarray(x) - x0)
 
 
 @dataclass(frozen=True)
@@ -85,8 +113,13 @@ class ViscousTerm:
     def __post_init__(self):
         check_array("damping", self.damping, "nonnegative", unit="N s/m", owner="ViscousTerm")
 
+    def _vector(self, n):
+        b = as_gain_vector("damping", self.damping, n)
+        b.setflags(write=False)
+        return b
+
     def __call__(self, x, xdot):
-        return as_gain_vector("damping", self.damping, np.size(xdot)) * np.asarray(xdot)
+        return _per_axis(self, np.size(xdot), self._vector, "damping") * np.asarray(xdot)
 
 
 @dataclass(frozen=True)
@@ -133,10 +166,14 @@ class GravityTerm:
             raise ValueError(f"GravityTerm.axis_up must lie in [-1, 1], got {self.axis_up!r}")
         check_array("gravity", self.gravity, "nonnegative", unit="m/s^2", owner="GravityTerm")
 
+    def _weight(self, n):
+        w = (as_gain_vector("mass", self.mass, n) * check_per_joint("axis_up", self.axis_up, n, "finite")
+             * float(self.gravity))
+        w.setflags(write=False)
+        return w
+
     def __call__(self, x, xdot):
-        n = np.size(x)
-        return (as_gain_vector("mass", self.mass, n) * check_per_joint("axis_up", self.axis_up, n, "finite")
-                * float(self.gravity)) + 0.0 * np.asarray(x)
+        return _per_axis(self, np.size(x), self._weight, "mass", "axis_up", "gravity") + 0.0 * np.asarray(x)
 
 
 def plant_beta(params) -> tuple:
