@@ -33,6 +33,7 @@ Example::
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar, Union
@@ -133,6 +134,10 @@ class TwoLinkTerms:
 
 def _pair(name, value, unit):
     """(q1, q2)-like argument: two finite numbers."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (2,):
+        arr = value.copy()
+        if np.isfinite(arr).all():  # already two finite floats: check_array's result
+            return arr
     arr = check_array(name, value, unit=unit)
     if arr.shape != (2,):
         raise ValueError(f"{name} must be 2 numbers ({unit}), got shape {arr.shape}")
@@ -141,6 +146,13 @@ def _pair(name, value, unit):
 
 _DEFAULT_PARAMS = TwoLinkParams()
 """The model's default parameters (the dataclass is frozen, so one instance serves every call)."""
+
+
+def _gravity(gravity):
+    """The gravity argument checked as by ``check_nonnegative``, a finite float as it is."""
+    if type(gravity) is float and 0.0 <= gravity < math.inf:
+        return gravity
+    return check_nonnegative("gravity", gravity, unit="m/s^2")
 
 
 def _params(params):
@@ -170,7 +182,7 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
     p = _params(params)
     q1, q2 = _pair("q", q, "rad")
     w1, w2 = _pair("qdot", qdot, "rad/s")
-    gravity = check_nonnegative("gravity", gravity, unit="m/s^2")
+    gravity = _gravity(gravity)
     m1, m2, l1, l2 = p.m1, p.m2, p.l1, p.l2
     c2, s2 = np.cos(q2), np.sin(q2)
     rotor = np.asarray(p.gear_ratio) ** 2 * np.asarray(p.rotor_inertia)
@@ -186,9 +198,10 @@ def two_link_terms(q, qdot=(0.0, 0.0), params: TwoLinkParams | None = None, *,
         g = gravity * np.array([(m1 + m2) * l1 * c1 + m2 * l2 * c12, m2 * l2 * c12])
     else:
         g = np.zeros(2)
-    given = {"q": q, "qdot": qdot, "gravity": gravity}
-    v = np.asarray(check_result("v", v, {**given, "qdot": np.asarray(qdot)}))
-    g = np.asarray(check_result("g", g, {**given, "q": np.asarray(q)}))
+    if not (np.isfinite(v).all() and np.isfinite(g).all()):  # an overflow: check_result names it
+        given = {"q": q, "qdot": qdot, "gravity": gravity}
+        v = np.asarray(check_result("v", v, {**given, "qdot": np.asarray(qdot)}))
+        g = np.asarray(check_result("g", g, {**given, "q": np.asarray(q)}))
     return TwoLinkTerms(M=M, m112=float(m112), m122=float(m122), v=v, g=g)
 
 
@@ -203,7 +216,7 @@ def two_link_potential_energy(q, params: TwoLinkParams | None = None, *,
     """
     p = _params(params)
     q1, q2 = _pair("q", q, "rad")
-    gravity = check_nonnegative("gravity", gravity, unit="m/s^2")
+    gravity = _gravity(gravity)
     if p.plane != "vertical":
         return 0.0
     return float(gravity * (p.m1 * p.l1 * np.sin(q1)
