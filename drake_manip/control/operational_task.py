@@ -28,6 +28,7 @@ of R_WE R_WD^T (:mod:`drake_manip.control.orientation`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -267,16 +268,12 @@ class TaskFrame:
         self.frame = task.find_frame(plant)
         self.world = plant.world_frame()
         self.point = np.asarray(task.point)
-        self.has_point = bool(np.any(self.point != 0.0))
+        self.has_point = any(x != 0.0 for x in task.point)
         self.point_floats = tuple(self.point.tolist())
         S = task.selection
         self.S = S
-        m = task.num_axes
-        # Axis-aligned tasks pick rows instead of multiplying by S.
-        aligned = bool(np.all(np.count_nonzero(S, axis=1) == 1) and np.all(np.abs(S).sum(axis=1) == 1))
-        self.rows = np.array([int(np.flatnonzero(row)[0]) for row in S]) if aligned else None
-        self.full = aligned and m == 6 and np.array_equal(self.rows, np.arange(6))
-        self.scalar_is_float = type(plant) is MultibodyPlant_[float]
+        self.rows, self.full = _row_map(S.shape, S.tobytes())
+        self.scalar_is_float = type(plant) is _FLOAT_PLANT
 
     @property
     def num_axes(self) -> int:
@@ -352,6 +349,22 @@ class TaskFrame:
         if self.full:
             return self.spatial_error(X, x_desired), V6
         return self.select(self.spatial_error(X, x_desired)), self.select(V6)
+
+
+_FLOAT_PLANT = MultibodyPlant_[float]
+
+
+@functools.lru_cache(maxsize=64)
+def _row_map(shape, data):
+    """(rows, full) of a selection matrix S given by its shape and bytes: an axis-aligned S picks
+    the rows ``rows`` of a spatial vector (None otherwise), and ``full`` means S = I (6 axes)."""
+    S = np.frombuffer(data, dtype=float).reshape(shape)
+    aligned = bool(np.all(np.count_nonzero(S, axis=1) == 1) and np.all(np.abs(S).sum(axis=1) == 1))
+    rows = np.array([int(np.flatnonzero(row)[0]) for row in S]) if aligned else None
+    if rows is not None:
+        rows.setflags(write=False)
+    full = aligned and shape[0] == 6 and np.array_equal(rows, np.arange(6))
+    return rows, full
 
 
 def task_rows(task, axes, *, name="force_axes") -> tuple:
