@@ -33,6 +33,7 @@ Example::
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -98,6 +99,17 @@ def _as_real_array(label: str, value, what: str) -> np.ndarray:
     return raw.astype(float)
 
 
+def _float_in_domain(value, domain: str) -> bool:
+    """Whether ``value`` is a Python float in ``domain`` (what the checks return as it is)."""
+    if type(value) is not float or not math.isfinite(value):
+        return False
+    if domain == "finite":
+        return True
+    if domain == "positive":
+        return value > 0.0
+    return domain == "nonnegative" and value >= 0.0
+
+
 def _check_domain(label: str, arr: np.ndarray, domain: str, unit: str | None) -> None:
     """Raise a ValueError naming the first entry of ``arr`` outside ``domain``."""
     if domain == "finite":
@@ -134,6 +146,8 @@ def check_number(name: str, value, domain: str = "finite", *, unit: str | None =
         ArgumentTypeError: ``value`` is not a real number (a bool is not).
         ValueError: ``value`` is an array, or outside ``domain``.
     """
+    if _float_in_domain(value, domain):
+        return value
     label = _label(name, owner)
     if isinstance(value, (bool, np.bool_)):
         raise ArgumentTypeError(f"{label} must be a real number, got {value!r}")
@@ -200,6 +214,8 @@ def check_per_joint(name: str, value, size: int, domain: str = "nonnegative", *,
         ArgumentTypeError: ``value`` is not real numbers.
         ValueError: Wrong length, or an entry outside ``domain``.
     """
+    if _float_in_domain(value, domain):
+        return np.full(size, value)
     label = _label(name, owner)
     if isinstance(value, (bool, np.bool_)):
         raise ArgumentTypeError(f"{label} must be a real number or {size} real numbers, got {value!r}")
