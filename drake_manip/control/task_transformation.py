@@ -70,10 +70,10 @@ def singularity_damping(singular_values, damping: float, threshold: float) -> fl
         threshold: r_0, the inverse condition number below which damping starts.
     """
     s = np.asarray(singular_values, dtype=float)
-    s_max = float(np.max(s)) if s.size else 0.0
+    s_max = float(s.max()) if s.size else 0.0
     if s_max <= 0.0 or damping == 0.0:
         return 0.0
-    r = float(np.min(s)) / s_max
+    r = float(s.min()) / s_max
     return damping * s_max * singularity_window(r * r, threshold * threshold)
 
 
@@ -112,6 +112,10 @@ def _damped_pseudoinverse(J: np.ndarray, damping: float, threshold: float):
     lam = singularity_damping(s, damping, threshold)
     gains = np.divide(s, s * s + lam * lam, out=np.zeros_like(s), where=s > 0.0)
     return (Vt.T * gains) @ U.T, lam
+
+
+_ORIGIN = np.zeros(3)
+_ORIGIN.setflags(write=False)
 
 
 def _axes(axes):
@@ -196,6 +200,7 @@ def ResolvedMotionRateTransformation_(T):
             n = _check_square(plant)
             self._frame_index = _frame(plant, frame_E)
             self._axes = _axes(axes)
+            self._rows = list(self._axes)
             self._damping = check_nonnegative("damping", damping)
             self._threshold = check_positive("singularity_threshold", singularity_threshold)
             self._period = check_sampling_period(sampling_period)
@@ -242,10 +247,10 @@ def ResolvedMotionRateTransformation_(T):
             """(x, J) of the selected axes at the context's estimated state."""
             plant, plant_context = self._control_model, self._control_context(context)
             W = plant.world_frame()
-            p = plant.CalcPointsPositions(plant_context, self._frame_E, np.zeros(3), W)[:, 0]
+            p = plant.CalcPointsPositions(plant_context, self._frame_E, _ORIGIN, W)[:, 0]
             J = plant.CalcJacobianTranslationalVelocity(
-                plant_context, JacobianWrtVariable.kV, self._frame_E, np.zeros(3), W, W)
-            rows = list(self._axes)
+                plant_context, JacobianWrtVariable.kV, self._frame_E, _ORIGIN, W, W)
+            rows = self._rows
             return p[rows], J[rows, :]
 
         def _pseudoinverse(self, J):
@@ -257,7 +262,7 @@ def ResolvedMotionRateTransformation_(T):
             return J.T @ inv(J @ J.T + (lam * lam) * np.eye(m))
 
         def _law(self, context):
-            n, rows = self._n, list(self._axes)
+            n, rows = self._n, self._rows
             x, J = self.task(context)
             J_plus = self._pseudoinverse(J)
             q = self._estimated_state.Eval(context)[:n]
