@@ -105,7 +105,7 @@ def EnergyMonitor_(T):
             kinetic = self._control_model.CalcKineticEnergy(plant_context)
             potential = self._control_model.CalcPotentialEnergy(plant_context)
             e = self._estimated_state.Eval(context)[:self._n] - self._desired_state.Eval(context)[:self._n]
-            controller = 0.5 * np.sum(self._kp * e * e)
+            controller = 0.5 * (self._kp * e * e).sum()
             output.SetFromVector(
                 np.array([kinetic, potential, controller, kinetic + potential + controller]))
 
