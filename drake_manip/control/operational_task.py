@@ -273,6 +273,9 @@ class TaskFrame:
         S = task.selection
         self.S = S
         self.rows, self.full = _row_map(S.shape, S.tobytes())
+        # Position-only axis-aligned tasks: their rows of [e_o; e_p] index e_p alone.
+        self.position_rows = (self.rows - 3 if self.rows is not None and self.rows.min() >= 3
+                              else None)
         self.scalar_is_float = type(plant) is _FLOAT_PLANT
 
     @property
@@ -318,8 +321,9 @@ class TaskFrame:
         qd = qd / np.sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
         return np.concatenate([relative_rotation_vector(q, qd), self.position(X) - x_desired[4:]])
 
-    def _spatial_error_floats(self, X, x_desired) -> list:
-        """:meth:`spatial_error` as a list of six Python floats (float plant and pose).
+    def _spatial_error_floats(self, X, x_desired, orientation=True) -> list:
+        """:meth:`spatial_error` as a list of six Python floats (float plant and pose), or of the
+        three of p_WP - p_d without ``orientation``.
 
         Scalar arithmetic on Python floats is several times faster than numpy's
         on arrays of three or four entries.
@@ -331,7 +335,9 @@ class TaskFrame:
                 "X_WE_desired must start with a nonzero quaternion (qw, qx, qy, qz), "
                 f"got {[wd, xd, yd, zd]}")
         R = X.GetAsMatrix34().tolist()  # [R_WE | p_WE], one call
-        e = list(_offset_rotation_vector_floats(R, (wd / n, xd / n, yd / n, zd / n)))
+        e = []
+        if orientation:
+            e += _offset_rotation_vector_floats(R, (wd / n, xd / n, yd / n, zd / n))
         if self.has_point:
             a, b, c = self.point_floats
             e += (R[0][3] + R[0][0] * a + R[0][1] * b + R[0][2] * c - px,
@@ -348,6 +354,9 @@ class TaskFrame:
             V6 -= V_desired
         if self.full:
             return self.spatial_error(X, x_desired), V6
+        if self.position_rows is not None and x_desired.dtype != object and self.scalar_is_float:
+            e = np.array(self._spatial_error_floats(X, x_desired, orientation=False))
+            return e[self.position_rows], self.select(V6)
         return self.select(self.spatial_error(X, x_desired)), self.select(V6)
 
 
