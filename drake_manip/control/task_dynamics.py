@@ -28,6 +28,7 @@ the values (their derivatives are dropped, which is exact where delta^2 = 0).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -101,9 +102,11 @@ def task_scaling(Lambda_inv, selection) -> np.ndarray:
     Returns:
         d, length m.
     """
-    w_rot = np.sqrt(np.sum(selection[:, :3] ** 2, axis=1))
-    w_trans = np.sqrt(np.sum(selection[:, 3:] ** 2, axis=1))
-    if not (np.any(w_rot > 0.0) and np.any(w_trans > 0.0)):
+    if isinstance(selection, np.ndarray) and selection.dtype == np.float64:
+        w_rot, w_trans, mixed = _axis_weights(selection.shape, selection.tobytes())
+    else:
+        w_rot, w_trans, mixed = _axis_weights_of(selection)
+    if not mixed:
         return np.ones(selection.shape[0])
     diag = np.diag(Lambda_inv)
     tr_rot = (w_rot**2) @ diag / np.sum(w_rot**2)
@@ -111,6 +114,23 @@ def task_scaling(Lambda_inv, selection) -> np.ndarray:
     if not (tr_rot > 0.0 and tr_trans > 0.0):
         return np.ones(selection.shape[0])
     return w_rot * np.sqrt(tr_trans / tr_rot) + w_trans
+
+
+def _axis_weights_of(selection):
+    """(w_rot, w_trans, mixed): each task axis's rotational and translational weight, and whether
+    the task has both kinds of axis."""
+    w_rot = np.sqrt(np.sum(selection[:, :3] ** 2, axis=1))
+    w_trans = np.sqrt(np.sum(selection[:, 3:] ** 2, axis=1))
+    return w_rot, w_trans, bool(np.any(w_rot > 0.0) and np.any(w_trans > 0.0))
+
+
+@functools.lru_cache(maxsize=64)
+def _axis_weights(shape, data):
+    """:func:`_axis_weights_of` a float selection matrix given by its shape and bytes, kept."""
+    w_rot, w_trans, mixed = _axis_weights_of(np.frombuffer(data, dtype=np.float64).reshape(shape))
+    w_rot.setflags(write=False)
+    w_trans.setflags(write=False)
+    return w_rot, w_trans, mixed
 
 
 def _cholesky_solve(A, B):
