@@ -33,6 +33,7 @@ Example::
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -98,17 +99,28 @@ def _as_real_array(label: str, value, what: str) -> np.ndarray:
     return raw.astype(float)
 
 
+def _float_in_domain(value, domain: str) -> bool:
+    """Whether ``value`` is a Python float in ``domain`` (what the checks return as it is)."""
+    if type(value) is not float or not math.isfinite(value):
+        return False
+    if domain == "finite":
+        return True
+    if domain == "positive":
+        return value > 0.0
+    return domain == "nonnegative" and value >= 0.0
+
+
 def _check_domain(label: str, arr: np.ndarray, domain: str, unit: str | None) -> None:
     """Raise a ValueError naming the first entry of ``arr`` outside ``domain``."""
-    if domain not in DOMAINS:
-        raise ValueError(f"domain must be one of {DOMAINS}, got {domain!r}")
-    finite = np.isfinite(arr)
-    ok = finite.copy()
-    if domain == "positive":
-        ok &= arr > 0.0
+    if domain == "finite":
+        ok = np.isfinite(arr)
+    elif domain == "positive":
+        ok = np.isfinite(arr) & (arr > 0.0)
     elif domain == "nonnegative":
-        ok &= arr >= 0.0
-    if np.all(ok):
+        ok = np.isfinite(arr) & (arr >= 0.0)
+    else:
+        raise ValueError(f"domain must be one of {DOMAINS}, got {domain!r}")
+    if ok.all():
         return
     index = tuple(int(i) for i in np.argwhere(~ok)[0])
     bad = float(arr[index])
@@ -134,6 +146,8 @@ def check_number(name: str, value, domain: str = "finite", *, unit: str | None =
         ArgumentTypeError: ``value`` is not a real number (a bool is not).
         ValueError: ``value`` is an array, or outside ``domain``.
     """
+    if _float_in_domain(value, domain):
+        return value
     label = _label(name, owner)
     if isinstance(value, (bool, np.bool_)):
         raise ArgumentTypeError(f"{label} must be a real number, got {value!r}")
@@ -200,6 +214,8 @@ def check_per_joint(name: str, value, size: int, domain: str = "nonnegative", *,
         ArgumentTypeError: ``value`` is not real numbers.
         ValueError: Wrong length, or an entry outside ``domain``.
     """
+    if _float_in_domain(value, domain):
+        return np.full(size, value)
     label = _label(name, owner)
     if isinstance(value, (bool, np.bool_)):
         raise ArgumentTypeError(f"{label} must be a real number or {size} real numbers, got {value!r}")
