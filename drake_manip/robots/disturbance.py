@@ -149,6 +149,21 @@ class Noise:
 _COMPONENTS = (Constant, Step, Sinusoid, Noise)
 
 
+def _term(component, size):
+    """f(t) of one component at ``size``, its vector checked and copied once (as ``evaluate``)."""
+    if isinstance(component, Constant):
+        value = _vector("value", component.value, size)
+        return lambda t: value
+    if isinstance(component, Step):
+        value = _vector("value", component.value, size)
+        zero = 0.0 * value
+        return lambda t: value if t >= component.time else zero
+    if isinstance(component, Sinusoid):
+        amplitude = _vector("amplitude", component.amplitude, size)
+        return lambda t: amplitude * math.sin(component.frequency * t + component.phase)
+    return lambda t: component.evaluate(t, size)
+
+
 @TemplateSystem.define("DisturbanceSource_", T_list=[float, AutoDiffXd])
 def DisturbanceSource_(T):
     class Impl(LeafSystem_[T]):
@@ -183,6 +198,7 @@ def DisturbanceSource_(T):
                         f"got {type(c).__name__}")
                 c.evaluate(0.0, n)  # raises when the component's size does not fit
             self._n, self._components = n, tuple(components)
+            self._terms = tuple(_term(c, n) for c in components)
             self._output = self.DeclareVectorOutputPort(
                 "generalized_force", n, self._calc,
                 prerequisites_of_calc={self.time_ticket()})
@@ -200,8 +216,8 @@ def DisturbanceSource_(T):
         def value(self, t: float) -> np.ndarray:
             """f_dist(t) as a float vector at time ``t`` in s, for plotting and prediction."""
             total = np.zeros(self._n)
-            for c in self._components:
-                total = total + c.evaluate(t, self._n)
+            for term in self._terms:
+                total = total + term(t)
             return total
 
         def _calc(self, context, output):
