@@ -3,7 +3,6 @@
 against the chapter's equations solved here independently (scipy, by hand), never against a
 previous run of the code."""
 
-import json
 import math
 
 import numpy as np
@@ -11,22 +10,12 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from drake_manip import cli
 from drake_manip.design.two_link import two_link_terms
 from drake_manip.figures import catalogue, get_figure
-from drake_manip.loops.simulation import SimulationResult
+
+from cli_runs import log, run_cli
 
 TIGHT = dict(rtol=1e-11, atol=1e-13)
-
-
-def run_cli(tmp_path, *argv):
-    status = cli.main(["run", *argv, "--out", str(tmp_path)])
-    folder = tmp_path / argv[0]
-    return status, json.loads((folder / "summary.json").read_text()), folder
-
-
-def log(folder, run, signal):
-    return SimulationResult.load_npz(folder / f"{run}.npz")[signal]
 
 
 def test_every_option_is_offered_where_a_figure_takes_it():

@@ -5,7 +5,6 @@ the chapter's equations solved in the test (scipy), never against a previous run
 The numbers of Fig 7.15: I_L = 1 kg, I_m = 2e-6 kg m^2, a 5 mm lead (eta = 2 pi / 0.005 rad/m),
 b_m = 2e-6 N m s/rad, a 1 cm step, omega = 8 rad/s and zeta = 0.5 by default."""
 
-import json
 import math
 
 import numpy as np
@@ -14,22 +13,13 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from drake_manip import cli
-from drake_manip.loops.simulation import SimulationResult
+
+from cli_runs import log, run_cli
 
 TIGHT = dict(rtol=1e-11, atol=1e-14)
 I_L, I_M, ETA, B_M, STEP = 1.0, 2e-6, 2 * math.pi / 0.005, 2e-6, 0.01
 I_EFF = I_L + ETA**2 * I_M  # (7.50)
 OMEGA, ZETA = 8.0, 0.5
-
-
-def run_cli(tmp_path, *argv):
-    status = cli.main(["run", *argv, "--out", str(tmp_path)])
-    folder = tmp_path / argv[0]
-    return status, json.loads((folder / "summary.json").read_text()), folder
-
-
-def log(folder, run, signal):
-    return SimulationResult.load_npz(folder / f"{run}.npz")[signal]
 
 
 def step_response(t, inertia, damping, kp, kv):

@@ -5,25 +5,15 @@ against the steady states of the operational-space dynamics Lambda x'' + mu + p 
 with a model-based portion s times the true one, derived here and evaluated on the M, J, g of fresh
 MultibodyPlants, never against a previous run of the code."""
 
-import json
 
 import numpy as np
 import pytest
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_manip import cli
-from drake_manip.loops.simulation import SimulationResult
 from drake_manip.robots.models import make_plant
 
-
-def run_cli(tmp_path, *argv):
-    status = cli.main(["run", *argv, "--out", str(tmp_path)])
-    folder = tmp_path / argv[0]
-    return status, json.loads((folder / "summary.json").read_text()), folder
-
-
-def log(folder, run, signal):
-    return SimulationResult.load_npz(folder / f"{run}.npz")[signal]
+from cli_runs import log, run_cli
 
 
 # Fig 7.28's numbers: wall face x = 1.5 m, tool radius 1 cm, Coulomb mu = 0.3, F_d = 10 N, k_f = 0.5,

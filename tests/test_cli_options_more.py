@@ -3,28 +3,17 @@
 run`` (in process) and against the chapter's equations solved here independently (closed forms,
 scipy), never against a previous run of the code."""
 
-import json
 import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from drake_manip import cli
 from drake_manip.design.two_link import TwoLinkParams
-from drake_manip.loops.simulation import SimulationResult
+
+from cli_runs import log, run_cli
 
 TIGHT = dict(rtol=1e-11, atol=1e-13)
 ARM = TwoLinkParams()  # the two_link_arm model: l1 = l2 = 1 m, point masses m1 = 2, m2 = 1 kg
-
-
-def run_cli(tmp_path, *argv):
-    status = cli.main(["run", *argv, "--out", str(tmp_path)])
-    folder = tmp_path / argv[0]
-    return status, json.loads((folder / "summary.json").read_text()), folder
-
-
-def log(folder, run, signal):
-    return SimulationResult.load_npz(folder / f"{run}.npz")[signal]
 
 
 def tip(q):
