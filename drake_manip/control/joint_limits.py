@@ -115,12 +115,11 @@ class _Zone:
 
     def __init__(self, lower, upper, width, omega, barrier=False):
         self.barrier = barrier
-        # q_j is in the zone only where q_j < lower_j + width_j or q_j > upper_j - width_j.
-        self.inner_lower, self.inner_upper = lower + width, upper - width
         # Per joint as Python floats: a step tests 7 numbers, not 7-vectors (numpy's per-call cost).
         n = np.broadcast(lower, upper, width).shape[0] if np.ndim(lower) else 1
         as_list = lambda a: np.broadcast_to(np.asarray(a, dtype=float), (n,)).tolist()  # noqa: E731
-        self.low, self.high = as_list(self.inner_lower), as_list(self.inner_upper)
+        # q_j is in the zone only where q_j < low_j = lower_j + width_j or q_j > high_j = upper_j - width_j.
+        self.low, self.high = as_list(lower + width), as_list(upper - width)
         self._rows = list(zip(as_list(width), as_list(np.square(omega)), as_list(2.0 * np.asarray(omega))))
         self._n = n
 
@@ -134,17 +133,14 @@ class _Zone:
         low, high = self.low, self.high
         return [i for i in (range(self._n) if joints is None else joints) if not low[i] <= q[i] <= high[i]]
 
-    def acceleration(self, q, v, joints=None):
-        """The zone acceleration, or None while every joint is outside its zones.
+    def acceleration(self, q, v, hits):
+        """The zone acceleration of the joints ``hits`` (zero on the others).
 
         Args:
             q: Joint positions (a list of floats; entries past the joints are ignored).
             v: Joint velocities (a list of floats).
-            joints: Indices of the joints to test (default: all).
+            hits: The joints inside their zone (:meth:`hits`).
         """
-        hits = self.hits(q, joints)
-        if not hits:
-            return None
         low, high = self.low, self.high
         a = [0.0] * self._n
         for i in hits:
@@ -175,8 +171,6 @@ class JointLimitTerms:
     def __init__(self, plant, handling):
         lower, upper = position_limits(plant)
         span = upper - lower
-        limited = np.isfinite(span) | np.isfinite(lower) | np.isfinite(upper)
-        self.active = bool(np.any(limited))
         self.nq = plant.num_positions()
         cap = np.where(np.isfinite(span), span, np.inf)
         self.avoidance = _Zone(lower, upper, np.minimum(handling.avoidance_zone, cap / 4.0),
@@ -184,7 +178,6 @@ class JointLimitTerms:
         # The guard zone lies inside the avoidance zone (z_g < z_a, and its cap is half as wide).
         self.guard = _Zone(lower, upper, np.minimum(handling.guard_zone, cap / 8.0),
                            handling.guard_omega, barrier=True)
-        self._low, self._high = self.avoidance.low, self.avoidance.high
 
     def accelerations(self, x):
         """(a_a, a_g) at [q; v], each None outside its zones; None while every joint is outside every zone.
@@ -194,10 +187,12 @@ class JointLimitTerms:
         Args:
             x: [q; v] as a list of floats.
         """
-        if all(map(_le, self._low, x)) and all(map(_le, x, self._high)):
+        zone = self.avoidance
+        if all(map(_le, zone.low, x)) and all(map(_le, x, zone.high)):  # the usual step: no test per joint
             return None
-        hits = self.avoidance.hits(x)
+        hits = zone.hits(x)
         if not hits:
             return None
         v = x[self.nq:]
-        return self.avoidance.acceleration(x, v, hits), self.guard.acceleration(x, v, hits)
+        guarded = self.guard.hits(x, hits)
+        return zone.acceleration(x, v, hits), self.guard.acceleration(x, v, guarded) if guarded else None
