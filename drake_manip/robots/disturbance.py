@@ -39,15 +39,21 @@ def _vector(name, value, size=None, domain="finite", unit="N or N m", owner=None
     return arr
 
 
-_EVALUATE_ARGS = """
+class _Component:
+    """What every component has: f_dist(t) at a size, as a function (:meth:`at_size`) or a value."""
+
+    def evaluate(self, t: float, size: int) -> np.ndarray:
+        """f_dist(t) as a vector of ``size``.
+
         Args:
             t: Time in s.
             size: The disturbance's size; a scalar component is applied to every coordinate.
-"""
+        """
+        return self.at_size(size)(t)
 
 
 @dataclass(frozen=True)
-class Constant:
+class Constant(_Component):
     """f_dist(t) = value for all t (the chapter's constant disturbance, 7.39).
 
     Args:
@@ -59,14 +65,18 @@ class Constant:
     def __post_init__(self):
         _vector("value", self.value, owner="Constant")
 
-    def evaluate(self, t: float, size: int) -> np.ndarray:
-        return _vector("value", self.value, size)
+    def at_size(self, size: int):
+        """f_dist as a function of t for ``size`` coordinates, the value checked and sized once.
 
-    evaluate.__doc__ = "f_dist(t) as a vector of ``size``.\n" + _EVALUATE_ARGS
+        Args:
+            size: The disturbance's size.
+        """
+        value = _vector("value", self.value, size)
+        return lambda t: value
 
 
 @dataclass(frozen=True)
-class Step:
+class Step(_Component):
     """f_dist(t) = value for t >= time, zero before.
 
     Args:
@@ -81,15 +91,19 @@ class Step:
         check_nonnegative("time", self.time, unit="s", owner="Step")
         _vector("value", self.value, owner="Step")
 
-    def evaluate(self, t: float, size: int) -> np.ndarray:
-        v = _vector("value", self.value, size)
-        return v if t >= self.time else 0.0 * v
+    def at_size(self, size: int):
+        """f_dist as a function of t for ``size`` coordinates, the value checked and sized once.
 
-    evaluate.__doc__ = Constant.evaluate.__doc__
+        Args:
+            size: The disturbance's size.
+        """
+        value = _vector("value", self.value, size)
+        zero = 0.0 * value
+        return lambda t: value if t >= self.time else zero
 
 
 @dataclass(frozen=True)
-class Sinusoid:
+class Sinusoid(_Component):
     """f_dist(t) = amplitude sin(frequency t + phase).
 
     Args:
@@ -107,14 +121,18 @@ class Sinusoid:
         check_number("phase", self.phase, unit="rad", owner="Sinusoid")
         _vector("amplitude", self.amplitude, owner="Sinusoid")
 
-    def evaluate(self, t: float, size: int) -> np.ndarray:
-        return _vector("amplitude", self.amplitude, size) * math.sin(self.frequency * t + self.phase)
+    def at_size(self, size: int):
+        """f_dist as a function of t for ``size`` coordinates, the amplitude checked and sized once.
 
-    evaluate.__doc__ = Constant.evaluate.__doc__
+        Args:
+            size: The disturbance's size.
+        """
+        amplitude = _vector("amplitude", self.amplitude, size)
+        return lambda t: amplitude * math.sin(self.frequency * t + self.phase)
 
 
 @dataclass(frozen=True)
-class Noise:
+class Noise(_Component):
     """Zero-mean Gaussian noise, held constant over each ``period``.
 
     The sample of interval k = floor(t / period) is drawn from a generator seeded by (seed, k),
@@ -137,31 +155,23 @@ class Noise:
             raise ValueError(f"Noise.seed must be a non-negative integer, got {self.seed!r}")
         _vector("std", self.std, domain="nonnegative", owner="Noise")
 
-    def evaluate(self, t: float, size: int) -> np.ndarray:
-        std = _vector("std", self.std, size)
-        k = int(math.floor(t / self.period + 1e-9))
-        rng = np.random.default_rng([self.seed, max(k, 0)])
-        return std * rng.standard_normal(std.shape[0])
+    def at_size(self, size: int):
+        """f_dist as a function of t for ``size`` coordinates, the deviation checked and sized once.
 
-    evaluate.__doc__ = Constant.evaluate.__doc__
+        Args:
+            size: The disturbance's size.
+        """
+        std = _vector("std", self.std, size)
+
+        def noise(t):
+            k = int(math.floor(t / self.period + 1e-9))
+            return std * np.random.default_rng([self.seed, max(k, 0)]).standard_normal(size)
+
+        return noise
 
 
 _COMPONENTS = (Constant, Step, Sinusoid, Noise)
 
-
-def _term(component, size):
-    """f(t) of one component at ``size``, its vector checked and copied once (as ``evaluate``)."""
-    if isinstance(component, Constant):
-        value = _vector("value", component.value, size)
-        return lambda t: value
-    if isinstance(component, Step):
-        value = _vector("value", component.value, size)
-        zero = 0.0 * value
-        return lambda t: value if t >= component.time else zero
-    if isinstance(component, Sinusoid):
-        amplitude = _vector("amplitude", component.amplitude, size)
-        return lambda t: amplitude * math.sin(component.frequency * t + component.phase)
-    return lambda t: component.evaluate(t, size)
 
 
 @TemplateSystem.define("DisturbanceSource_", T_list=[float, AutoDiffXd])
@@ -196,9 +206,9 @@ def DisturbanceSource_(T):
                     raise ValueError(
                         "components must be Constant, Step, Sinusoid or Noise, "
                         f"got {type(c).__name__}")
-                c.evaluate(0.0, n)  # raises when the component's size does not fit
             self._n, self._components = n, tuple(components)
-            self._terms = tuple(_term(c, n) for c in components)
+            # Raises when a component's size does not fit.
+            self._terms = tuple(c.at_size(n) for c in components)
             self._output = self.DeclareVectorOutputPort(
                 "generalized_force", n, self._calc,
                 prerequisites_of_calc={self.time_ticket()})
