@@ -26,7 +26,6 @@ Example::
     run = get_figure("fig7_09").run()                         # Fig 7.9 against (7.22)
 """
 
-from . import _template_scope  # noqa: F401  (first: before any template system is defined)
 from ._lazy import lazy_exports
 from ._version import __version__
 # Each public name and the subpackage it is imported from on first use (module __getattr__).

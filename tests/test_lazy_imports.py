@@ -15,6 +15,7 @@ CHECK = """
 import sys
 import drake_manip
 before = sorted(m for m in sys.modules if m.startswith("drake_manip."))
+drake_before = sorted(m for m in sys.modules if m.startswith(("pydrake", "matplotlib")))
 from drake_manip import PDController, build_one_dof_loop
 print(before)
 print("drake_manip.control" in sys.modules, "drake_manip.figures" in sys.modules)
@@ -22,6 +23,7 @@ from drake_manip.figures import get_figure
 get_figure('fig7_09')
 print(sorted(m for m in sys.modules if m.startswith('drake_manip.figures.')
              and not m.split('.')[-1].startswith('_')))
+print(drake_before)
 """
 
 
@@ -35,8 +37,9 @@ def fresh_interpreter():
 
 def test_importing_the_package_loads_only_what_a_name_needs(fresh_interpreter):
     out = fresh_interpreter
-    assert out[0] == "['drake_manip._lazy', 'drake_manip._template_scope', 'drake_manip._version']"
+    assert out[0] == "['drake_manip._lazy', 'drake_manip._version']"
     assert out[1] == "True False"
+    assert out[3] == "[]"  # neither pydrake nor matplotlib: `run` forks its plot worker after it
 
 
 def test_every_public_name_resolves_to_its_subpackage_object():

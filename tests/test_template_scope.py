@@ -1,6 +1,11 @@
 # pydrake's template classes record the module that defines them, found from one frame.
 import inspect
+import os
+import subprocess
 import sys
+from pathlib import Path
+
+import pytest
 
 import pydrake.common.cpp_template as cpp_template
 import pydrake.systems.scalar_conversion as scalar_conversion
@@ -9,6 +14,8 @@ import drake_manip  # noqa: F401  (installs the frame lookup)
 from drake_manip._template_scope import module_from_frame
 from drake_manip.control.pd import PDController_
 from drake_manip.control.servo import UnitMassServo_
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _from_stack(frame=2):
@@ -49,3 +56,17 @@ def test_a_template_defined_here_records_this_module():
 
     assert Here_._scope is sys.modules[__name__]
     assert isinstance(Here_[float](), LeafSystem_[float])
+
+
+
+@pytest.mark.parametrize("module, name", [("drake_manip.robots.friction", "JointFriction"),
+                                          ("drake_manip.control.pd", "PDController"),
+                                          ("drake_manip.loops.trajectories",
+                                           "DesiredTrajectorySource")])
+def test_a_system_module_imported_first_has_the_lookup_and_real_names(module, name):
+    """``import drake_manip`` no longer installs the lookup: each package of systems does."""
+    check = (f"import {module} as m, pydrake.common.cpp_template as t\n"
+             f"print(t._get_module_from_stack.__module__, m.{name}.__name__, m.{name}_._scope is m)")
+    out = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, timeout=120,
+                         check=True, env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.split()
+    assert out == ["drake_manip._template_scope", name, "True"]

@@ -32,15 +32,32 @@ from ..output.plotting import finish_axes, plot_prediction, plot_simulated
 from . import Comparison, Figure, FigureRun, register
 from ._options import PRECISE, design_options, duration_or_default
 
-__all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "diagram", "run"]
+__all__ = ["FIGURE", "build", "closed_loop_poles", "design_poles", "diagram", "log_period", "run"]
 
 MASS = 2.0  # kg
 GOAL = 1.0  # m
 X0 = 0.0  # m
 
 
+def log_period(omega: float) -> float:
+    """The sample period of the figure's logs [s]: 50 samples per radian of the closed loop.
+
+    omega h = 0.02 keeps the local-cubic reads of the zero crossings and extrema
+    (:mod:`~drake_manip.analysis.measurements`) within about 1e-7 of omega and zeta, and the
+    integrator's steps (which end on every sample) short enough for the spring-only energy
+    (7.15) to stay within 1e-7 J of constant over 6 s, a tenth of its tolerance, for omega up
+    to 20 rad/s.  Held between 1 ms and 5 ms: the chapter's omega = 4 rad/s is logged every
+    5 ms (600 samples in 3 s).
+
+    Args:
+        omega: The closed-loop frequency [rad/s].
+    """
+    return min(5e-3, max(1e-3, 0.02 / omega))
+
+
 def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, spring_only=False):
-    """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16).
+    """The PD goal loop of Fig 7.9 (``spring_only``: k_v = 0, the loop of 7.16), logged every
+    :func:`log_period` ``(omega)``.
 
     Both loops are built from Drake's C++ blocks (``primitives=True``: a simulation step costs
     no Python call); the loop analysis reads the design from the ``PD controller`` gain
@@ -57,10 +74,10 @@ def build(omega: float, zeta: float, *, mass: float = MASS, goal: float = GOAL, 
         kp, _ = physical_gains(mass, omega, zeta)  # (7.25)
         return build_one_dof_loop(name="Fig 7.9 spring only (7.16)", controller="pd",
                                   plant_params=dict(mass=mass), kp=kp, kv=0.0, desired=goal,
-                                  primitives=True)
+                                  primitives=True, log_period=log_period(omega))
     return build_one_dof_loop(name="Fig 7.9 simple goal control", controller="pd",
                               plant_params=dict(mass=mass), omega=omega, zeta=zeta, desired=goal,
-                              primitives=True)
+                              primitives=True, log_period=log_period(omega))
 
 
 def closed_loop_poles(loop, goal: float = GOAL) -> np.ndarray:
@@ -162,7 +179,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     return FigureRun(diagram=loop.diagram, results=dict(pd=result, spring_only=result_spring),
                      comparisons=comparisons, plot=plot,
                      notes=dict(mass=MASS, goal=GOAL, x0=X0, omega=omega, zeta=zeta, kp=kp, kv=kv,
-                                poles=[str(p) for p in poles], measured=measured, **PRECISE))
+                                poles=[str(p) for p in poles], measured=measured,
+                                log_period=log_period(omega), **PRECISE))
 
 
 FIGURE = register(Figure(
