@@ -71,8 +71,13 @@ print(json.dumps({"import pydrake.multibody.plant": t1 - t0, "import drake_manip
 
 
 def _env():
+    """The timed commands' environment: this checkout first on the path, and Python's bytecode
+    cache as a user's Python keeps it (a PYTHONDONTWRITEBYTECODE of the calling shell would
+    make every timed process compile the library from source; the untimed warm-up writes it).
+    """
     env = dict(os.environ)
     env["PYTHONPATH"] = str(ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     return env
 
 

@@ -7,7 +7,9 @@ Each repetition runs, as separate processes and in a shuffled order,
 --duration 3``.  The ratio of each command's time to the reference of the
 same repetition is the measurement (median and quartiles over the
 repetitions), against :data:`TARGETS`.  One more process measures where the
-time of ``run`` goes.
+time of ``run`` goes.  The timed processes keep Python's bytecode cache (a
+``PYTHONDONTWRITEBYTECODE`` of the calling shell is dropped): the untimed warm-up
+writes it, as a user's first run does.
 
 Usage::
 
@@ -46,26 +48,36 @@ _PHASES = r"""
 import json, time
 from pathlib import Path
 t0 = time.perf_counter()
-import pydrake.multibody.plant
+from drake_manip.output.plot_worker import PlotWorker
+worker = PlotWorker.start()
 t1 = time.perf_counter()
+import pydrake.multibody.plant
+t2 = time.perf_counter()
 import drake_manip
 from drake_manip.cli import main
-t2 = time.perf_counter()
+t3 = time.perf_counter()
 from drake_manip.figures import get_figure
 figure = get_figure("fig7_09")
-t3 = time.perf_counter()
-run = figure.run(3.0)
 t4 = time.perf_counter()
-from drake_manip.figures.runner import write_figure
+run = figure.run(3.0)
 t5 = time.perf_counter()
-write_figure(figure, run, Path(OUT) / figure.name, analysis=False)
+from drake_manip.figures.runner import write_figure
 t6 = time.perf_counter()
-print(json.dumps({"import pydrake.multibody.plant": t1 - t0,
-                  "import drake_manip and its command line": t2 - t1,
-                  "import the figure's module (get_figure)": t3 - t2,
-                  "build and simulate (figure.run)": t4 - t3,
-                  "import the writer (figures.runner)": t5 - t4,
-                  "write diagram, plot, logs, summary (write_figure, as run does)": t6 - t5}))
+write_figure(figure, run, Path(OUT) / figure.name, analysis=False, plot_worker=worker)
+t7 = time.perf_counter()
+worker.close()
+from drake_manip.output.plot_worker import draw_png
+t8 = time.perf_counter()
+draw_png(run.plot, Path(OUT) / "here.png", title="Fig 7.9")
+t9 = time.perf_counter()
+print(json.dumps({"fork the plot worker (it imports matplotlib meanwhile)": t1 - t0,
+                  "import pydrake.multibody.plant": t2 - t1,
+                  "import drake_manip and its command line": t3 - t2,
+                  "import the figure's module (get_figure)": t4 - t3,
+                  "build and simulate (figure.run)": t5 - t4,
+                  "import the writer (figures.runner)": t6 - t5,
+                  "write diagram, logs, summary; wait for the worker's plot (write_figure, as run does)": t7 - t6,
+                  "not in run: import matplotlib and draw the plot in this process": t9 - t8}))
 """
 
 
@@ -105,7 +117,9 @@ def render_section(results: dict) -> str:
              f"{results['timing']['repetitions']} repetitions, load average before "
              f"{', '.join(f'{x:.2f}' for x in results['load_before'])}. Each repetition runs every "
              "command as its own process in a shuffled order; a ratio divides a command's time by "
-             "the reference `python -c \"import pydrake.multibody.plant\"` of the same repetition.", "",
+             "the reference `python -c \"import pydrake.multibody.plant\"` of the same repetition. "
+             "Python's bytecode cache is on, as on a user's machine (one untimed warm-up run of "
+             "each command first).", "",
              "| command | seconds, median (q1-q3) | ratio to the reference, median (q1-q3) | target | met |",
              "|---|---|---|---|---|"]
     s, r = results["timing"]["seconds"], results["timing"]["ratios"]
@@ -117,7 +131,10 @@ def render_section(results: dict) -> str:
         lines.append(f"| `drake-manip {name}` | {s[name]['median']:.2f} "
                      f"({s[name]['q1']:.2f}-{s[name]['q3']:.2f}) | {ratio['median']:.2f} "
                      f"({ratio['q1']:.2f}-{ratio['q3']:.2f}) | <= {TARGETS[name]:g} | {met} |")
-    lines += ["", "Where the time of `drake-manip run fig7_09 --duration 3` goes (one process):", "",
+    lines += ["", "Where the time of `drake-manip run fig7_09 --duration 3` goes (one process and "
+              "the plot worker it forks first, which imports matplotlib while the process imports "
+              "Drake and simulates, then draws response.png; the last row is the work the worker "
+              "takes off the command's path):", "",
               "| phase | seconds |", "|---|---|"]
     lines += [f"| {k} | {v:.3f} |" for k, v in results["phases"].items()]
     phases = results["phases"]

@@ -1,4 +1,4 @@
 # `python -m drake_manip`: the command line.
-from .cli import main
+from .cli import main_process
 
-raise SystemExit(main())
+main_process()

@@ -330,3 +330,25 @@ def test_an_unpadded_figure_number_suggests_the_padded_name(capsys):
     # fig7_9 is Fig 7.9, registered as fig7_09; the closest spelling (fig7_19) is another figure.
     assert cli.main(["run", "fig7_9"]) == 2
     assert "did you mean fig7_09?" in one_error_line(capsys)
+
+
+def test_run_hands_its_plot_to_a_worker_started_first_and_closes_it(toys, tmp_path, monkeypatch):
+    from drake_manip.output import plot_worker
+
+    events = []
+
+    class RecordingWorker:
+        def submit(self, plot, path, *, title):
+            events.append(("submit", Path(path).name, title))
+            return False  # drawn by the command itself
+
+        def close(self):
+            events.append(("close",))
+
+    monkeypatch.setattr(plot_worker.PlotWorker, "start", classmethod(
+        lambda cls: events.append(("start",)) or RecordingWorker()))
+    figure = toys(pd_goal_figure())
+    assert cli.main(["run", figure.name, "--out", str(tmp_path), "--duration", "0.5"]) == 0
+    assert events == [("start",), ("submit", "response.png", f"Fig {figure.number}: {figure.title}"),
+                      ("close",)]
+    assert (tmp_path / figure.name / "response.png").is_file()

@@ -70,3 +70,14 @@ def test_a_system_module_imported_first_has_the_lookup_and_real_names(module, na
     out = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, timeout=120,
                          check=True, env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.split()
     assert out == ["drake_manip._template_scope", name, "True"]
+
+
+def test_every_module_that_defines_templates_installs_the_lookup_first():
+    package = ROOT / "drake_manip"
+    defining = [p for p in package.rglob("*.py")
+                if 'define("' in p.read_text() and p.name != "_template_scope.py"]
+    assert len(defining) >= 16
+    for path in defining:
+        text = path.read_text()
+        assert "from .. import _template_scope" in text, path
+        assert text.index("from .. import _template_scope") < text.index('define("'), path

@@ -41,7 +41,9 @@ Errors are one line on stderr.
 
 from __future__ import annotations
 
+import os
 import sys
+from typing import NoReturn
 
 from .analysis_commands import cmd_analyze
 from .common import EXIT_FAILED, EXIT_USAGE, PROG, CommandError, one_line
@@ -49,7 +51,7 @@ from .figure_commands import cmd_demo, cmd_diagram, cmd_list, cmd_run, figures_m
 from .parser import build_parser
 from .study_commands import cmd_scenarios, cmd_sweep
 
-__all__ = ["figures_markdown", "main"]
+__all__ = ["figures_markdown", "main", "main_process"]
 
 _COMMANDS = {"list": cmd_list, "run": cmd_run, "diagram": cmd_diagram, "analyze": cmd_analyze,
              "demo": cmd_demo, "sweep": cmd_sweep, "scenarios": cmd_scenarios}
@@ -89,6 +91,24 @@ def main(argv=None) -> int:
     sys.stdout.flush()
     print(f"{PROG} {args.command}: error: {message}", file=sys.stderr)
     return status
+
+
+def main_process() -> NoReturn:
+    """The ``drake-manip`` program: :func:`main`, then the process ends with its status.
+
+    Everything a command writes is complete when :func:`main` returns (each file written and
+    closed, the plot worker reaped), so the process ends with ``os._exit`` after flushing
+    stdout and stderr instead of tearing the interpreter down: unloading Drake's and numpy's
+    modules takes 0.1 to 0.2 s, a fifth of a short ``run``.  An exception out of :func:`main`
+    ends the process the usual way.
+    """
+    status = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe (``| head``): nothing more can be written
+            pass
+    os._exit(status)
 
 
 def _named_figure(argv):

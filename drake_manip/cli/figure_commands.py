@@ -62,13 +62,21 @@ def cmd_run(args) -> int:
     options = entry.given_options(figure_options(args))
     duration = entry.check_duration(args.duration)
     out = writable_dir(args.out, create=False)
-    from ..figures.runner import run_figure, write_figure
+    from ..output.plot_worker import PlotWorker
 
-    figure = find_figure(args.figure)
-    with wall_time_limit(args.max_wall_time):
-        output = run_figure(figure, None, duration=duration, **options)
-    folder = out / figure.name
-    files = write_figure(figure, output.run, folder, analysis=args.analysis, csv=args.csv)
+    worker = PlotWorker.start()  # imports matplotlib while this process imports Drake and simulates
+    try:
+        from ..figures.runner import run_figure, write_figure
+
+        figure = find_figure(args.figure)
+        with wall_time_limit(args.max_wall_time):
+            output = run_figure(figure, None, duration=duration, **options)
+        folder = out / figure.name
+        files = write_figure(figure, output.run, folder, analysis=args.analysis, csv=args.csv,
+                             plot_worker=worker)
+    finally:
+        if worker is not None:
+            worker.close()
     written = [f"csv/{k[4:]}/" if k.startswith("csv:") else Path(p).name for k, p in files.items()]
     print(heading(figure))
     for c in output.run.comparisons:

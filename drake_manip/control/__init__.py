@@ -8,7 +8,6 @@ hybrid position/force control (Fig 7.28), cooperating arms (Fig 7.20), inverse k
 resolved-rate task transformation (Fig 7.3, 7.4), and energy monitoring.
 """
 
-from .. import _template_scope  # noqa: F401  (before this package defines a template system)
 from .._lazy import lazy_exports
 
 # Each public name and the module it is imported from on first use (module __getattr__), so that

@@ -38,6 +38,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import as_gain_vector, check_array, check_per_joint, check_sampling_period, check_size
 from ..robots.friction import FrictionModel
 from ..robots.parameters import PrismaticParams

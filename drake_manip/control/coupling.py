@@ -29,6 +29,7 @@ from pydrake.multibody.tree import MultibodyForces_
 from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import as_gain_vector, check_array, check_result, overflow_checked
 from ..robots.control_model import check_control_model
 from .law_system import ControlLawSystem

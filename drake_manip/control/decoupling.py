@@ -34,6 +34,7 @@ from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder_, Diagram_
 from pydrake.systems.primitives import MatrixGain_, ZeroOrderHold_
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import check_sampling_period
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
 

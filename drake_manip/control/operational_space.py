@@ -29,6 +29,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from ..robots.control_model import actuation_pseudoinverse
 from .law_system import ControlLawSystem
 from .operational_space_law import OperationalSpaceLaw, OperationalSpaceOptions

@@ -19,6 +19,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import as_gain_vector, check_sampling_period, check_size
 from ..robots.control_model import actuation_pseudoinverse, check_control_model
 from .law_system import ControlLawSystem

@@ -38,6 +38,7 @@ from pydrake.systems.framework import DiagramBuilder_, Diagram_, LeafSystem_
 from pydrake.systems.primitives import MatrixGain_, Multiplexer_, PassThrough_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import as_gain_vector, check_sampling_period, check_size
 from ..design import unit_mass_gains
 from ._elementwise import clamp

@@ -42,6 +42,7 @@ from pydrake.solvers import SnoptSolver, Solve, SolverOptions
 from pydrake.systems.framework import LeafSystem, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import (check_array, check_nonnegative, check_period, check_positive, check_result,
                        check_sampling_period)
 from ..robots.control_model import check_control_model

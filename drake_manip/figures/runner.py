@@ -26,6 +26,7 @@ from ..design.limits import GainLimitError, GainLimitWarning, check_gain_limits
 from ..loops.divergence import ActuatorSaturationWarning
 from ..loops.results import percent
 from ..output.control_picture import control_diagram
+from ..output.plot_worker import draw_png
 from . import Figure, FigureRun
 
 __all__ = ["DIAGRAM_DEPTH", "FigureOutput", "run_figure", "saturation_note", "write_figure"]
@@ -147,7 +148,7 @@ def _check_gain_limits(omega, limits: dict) -> str | None:
 
 
 def write_figure(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool = True,
-                 csv: bool = False) -> dict:
+                 csv: bool = False, plot_worker=None) -> dict:
     """Writes the files of one figure run into ``folder``; returns them by kind.
 
     The files are written into a temporary folder beside ``folder``, each through
@@ -162,6 +163,9 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool
         analysis: Also write the loop analysis (``analysis.json``, ``bode.png``, ``poles.png``)
             of a loop Drake can linearize.
         csv: Also write every logged signal as CSV in ``csv/<run>/``.
+        plot_worker: A :class:`~drake_manip.output.plot_worker.PlotWorker` that draws
+            ``response.png`` while the other files are written (None: drawn here).  A plot it
+            cannot take or fails to draw is drawn here instead, so the files are the same.
     """
     import shutil
     import tempfile
@@ -170,7 +174,7 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool
     folder.parent.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".partial", dir=folder.parent))
     try:
-        names = _write_files(figure, run, work, analysis=analysis, csv=csv)
+        names = _write_files(figure, run, work, analysis=analysis, csv=csv, plot_worker=plot_worker)
         if folder.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".old",
                                         dir=folder.parent))
@@ -185,26 +189,21 @@ def write_figure(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool
     return {kind: folder / name for kind, name in names.items()}
 
 
-def _write_files(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool, csv: bool) -> dict:
+def _write_files(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool, csv: bool,
+                 plot_worker) -> dict:
     """Writes the run's files into the existing ``folder``, the summary last; their names by kind."""
-    # A bare matplotlib Figure draws with the Agg canvas without touching
-    # pyplot's global backend, so a notebook's inline plots keep working.
-    from matplotlib.figure import Figure as PlotFigure
-
     from .._files import atomic_path, atomic_write_bytes, atomic_write_text
 
     files = {}
+    png, title = folder / "response.png", f"Fig {figure.number}: {figure.title}"
+    drawing = plot_worker is not None and plot_worker.submit(run.plot, png, title=title)
+    if not drawing:
+        draw_png(run.plot, png, title=title)
+
     picture = control_diagram(run.diagram, depth=DIAGRAM_DEPTH)
     files["dot"] = atomic_write_text(folder / "diagram.dot", picture.string())
     files["svg"] = atomic_write_bytes(folder / "diagram.svg", picture.draw(format="svg", prog="dot"))
-
-    fig = PlotFigure(figsize=(8, 5))
-    run.plot(fig)
-    fig.suptitle(f"Fig {figure.number}: {figure.title}", fontsize=11)
-    fig.tight_layout()
-    files["plot"] = folder / "response.png"
-    with atomic_path(files["plot"]) as tmp:
-        fig.savefig(tmp, dpi=110)
+    files["plot"] = png
 
     for name, result in run.results.items():
         files[f"log:{name}"] = folder / f"{name}.npz"
@@ -231,6 +230,9 @@ def _write_files(figure: Figure, run: FigureRun, folder: Path, *, analysis: bool
         else:
             atomic_write_text(path, content)
         files[f"attachment:{name}"] = path
+
+    if drawing and plot_worker.wait() is not None:  # the worker could not draw it: draw it here
+        draw_png(run.plot, png, title=title)
 
     summary = dict(name=figure.name, number=figure.number, title=figure.title,
                    section=figure.section, equations=list(figure.equations),

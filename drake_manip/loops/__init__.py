@@ -5,7 +5,6 @@ LoopBuilder and SimulationResult, the 1-DOF and joint-space loop builders, joint
 trajectories, and the wiring of controllers to a plant.
 """
 
-from .. import _template_scope  # noqa: F401  (before this package defines a template system)
 from .._lazy import lazy_exports
 
 # Each public name and the module it is imported from on first use (module __getattr__), so that

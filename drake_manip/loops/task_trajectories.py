@@ -32,6 +32,7 @@ from pydrake.systems.primitives import AffineSystem, TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial, PiecewiseQuaternionSlerp
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import ArgumentTypeError, check_array, check_period, check_positive, check_size
 from ..control.task_space import POSE_SIZE
 from .trajectories import check_breaks, check_trajectory, quintic_segment

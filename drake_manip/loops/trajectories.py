@@ -18,6 +18,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import MIN_PERIOD, ArgumentTypeError, check_array, check_number
 
 __all__ = [

@@ -7,7 +7,6 @@ reduction, friction, disturbances, force sensing, and control models (the plant 
 controller uses).
 """
 
-from .. import _template_scope  # noqa: F401  (before this package defines a template system)
 from .._lazy import lazy_exports
 
 # Each public name and the module it is imported from on first use (module __getattr__), so that

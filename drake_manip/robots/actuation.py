@@ -34,6 +34,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import ArgumentTypeError, as_gain_vector, check_result
 from .control_model import check_control_model
 

@@ -23,6 +23,7 @@ from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
 from .._checks import check_array, check_nonnegative, check_number, check_period, check_size
 
 __all__ = ["Constant", "Step", "Sinusoid", "Noise", "DisturbanceSource", "DisturbanceSource_"]

@@ -37,6 +37,8 @@ from pydrake.multibody.plant import ContactResults_
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from .. import _template_scope  # noqa: F401  (before the template systems below)
+
 __all__ = ["ContactForceSensor", "ContactForceSensor_", "WristForceSensor", "WristForceSensor_"]
 
 

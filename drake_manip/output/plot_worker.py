@@ -1,0 +1,241 @@
+# A figure's response plot drawn to PNG, here or in a forked process that imported matplotlib early.
+"""A figure's response plot as a PNG, and a process that draws it while the figure simulates.
+
+:func:`draw_png` draws a figure run's ``plot(fig)`` on a bare matplotlib Figure and
+writes the PNG.  Importing matplotlib and drawing take about as long as a short
+figure's whole simulation, so ``drake-manip run`` first starts a :class:`PlotWorker`:
+a forked process that imports matplotlib while the command imports Drake and
+simulates.  The command then sends the run's ``plot`` (pickled with cloudpickle, its
+closed-over signals included), writes its other files while the worker draws, and
+waits for the PNG.  The worker calls the same :func:`draw_png`, so the picture is the
+one the command would have drawn itself; where the worker cannot help (no ``fork``,
+matplotlib already imported, a plot that cannot be pickled, a failed draw) the
+command draws in its own process.
+
+Example::
+
+    worker = PlotWorker.start()              # first, before importing Drake
+    ...                                      # build and simulate
+    if worker is None or not worker.submit(run.plot, "out/response.png", title="Fig 7.9"):
+        draw_png(run.plot, "out/response.png", title="Fig 7.9")
+    ...                                      # other files
+    if worker is not None and worker.wait() is not None:   # the worker's draw failed
+        draw_png(run.plot, "out/response.png", title="Fig 7.9")
+    worker.close()
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import struct
+import sys
+import threading
+from pathlib import Path
+
+__all__ = ["DPI", "FIGSIZE", "PlotWorker", "draw_png"]
+
+FIGSIZE = (8.0, 5.0)
+"""Size of a response plot [in]."""
+DPI = 110
+"""Resolution of a response plot [dots per inch]: 880 x 550 pixels."""
+
+_LENGTH = struct.Struct("!Q")  # each message: its length, then its bytes
+
+_RC = {"axes.titley": 1.0}
+"""Axes titles at the axes' top edge.  matplotlib's automatic title position (None) moves a
+title above ticks on top of the axes, which no figure has, at a tenth of the drawing time."""
+
+
+def draw_png(plot, path, *, title: str, figsize=FIGSIZE, dpi: int = DPI) -> Path:
+    """Draws ``plot(fig)`` under ``title`` and writes it to ``path`` as a PNG (atomically).
+
+    A bare matplotlib Figure draws with the Agg canvas without touching pyplot's global
+    backend, so a notebook's inline plots keep working.
+
+    Args:
+        plot: A callable that draws on the matplotlib Figure it is given (a
+            :class:`~drake_manip.figures.FigureRun`'s ``plot``).
+        path: The PNG file to write (its folder must exist).
+        title: The figure's title (``suptitle``).
+        figsize: Size [in].
+        dpi: Resolution [dots per inch].
+    """
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from .._files import atomic_path
+
+    with matplotlib.rc_context(_RC):
+        fig = Figure(figsize=figsize)
+        plot(fig)
+        fig.suptitle(title, fontsize=11)
+        fig.tight_layout()
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format="png")
+    return Path(path)
+
+
+class PlotWorker:
+    """A forked process that draws response plots with :func:`draw_png`.
+
+    Made by :meth:`start`.  One plot at a time: :meth:`submit`, then :meth:`wait`.
+    :meth:`close` (or leaving a ``with`` block) ends the process.
+    """
+
+    def __init__(self, pid: int, requests: int, replies: int):
+        self._pid, self._requests, self._replies = pid, requests, replies
+        self._sending: threading.Thread | None = None
+        self._send_error: BaseException | None = None
+
+    @classmethod
+    def start(cls) -> "PlotWorker | None":
+        """Forks the worker, which starts importing matplotlib at once.
+
+        Returns None where a worker gains nothing or is not safe to fork: no ``os.fork``
+        (only Linux is used), matplotlib imported already, or other threads running.
+        """
+        if not sys.platform.startswith("linux") or "matplotlib" in sys.modules:
+            return None
+        if threading.active_count() > 1:
+            return None
+        requests_in, requests_out = os.pipe()
+        replies_in, replies_out = os.pipe()
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:  # the worker: never returns
+            os.close(requests_out)
+            os.close(replies_in)
+            status = 1
+            try:
+                _serve(requests_in, replies_out)
+                status = 0
+            finally:
+                os._exit(status)
+        os.close(requests_in)
+        os.close(replies_out)
+        return cls(pid, requests_out, replies_in)
+
+    @property
+    def pid(self) -> int:
+        """The worker's process id."""
+        return self._pid
+
+    def submit(self, plot, path, *, title: str, figsize=FIGSIZE, dpi: int = DPI) -> bool:
+        """Sends a plot to draw into ``path``; False if it cannot be pickled (draw it here then).
+
+        The message goes from a thread, so a worker still importing matplotlib does not
+        hold this process up.  Arguments as for :func:`draw_png`.
+
+        Raises:
+            RuntimeError: A plot is already submitted and not waited for, or the worker is
+                closed.
+        """
+        if self._requests is None:
+            raise RuntimeError("the plot worker is closed")
+        if self._sending is not None:
+            raise RuntimeError("a plot is already submitted: wait() for it first")
+        import cloudpickle
+
+        try:
+            message = cloudpickle.dumps((plot, os.fspath(path), str(title), tuple(figsize), int(dpi)))
+        except Exception:  # a plot that holds Drake objects, a lock, a file
+            return False
+        self._send_error = None
+        self._sending = threading.Thread(target=self._send, args=(message,), daemon=True,
+                                         name="plot worker request")
+        self._sending.start()
+        return True
+
+    def wait(self) -> str | None:
+        """Waits for the submitted plot: None when its PNG is written, else why it is not.
+
+        Raises:
+            RuntimeError: Nothing was submitted.
+        """
+        if self._sending is None:
+            raise RuntimeError("no plot was submitted")
+        self._sending.join()
+        self._sending = None
+        if self._send_error is not None:
+            return f"the plot could not be sent: {self._send_error}"
+        reply = _receive(self._replies)
+        if reply is None:
+            return "the plot worker ended before replying"
+        return reply.decode() or None
+
+    def close(self) -> None:
+        """Ends the worker and reaps it (also when a plot is still being drawn)."""
+        if self._requests is None:
+            return
+        if self._sending is not None:
+            self._sending.join()
+            self._sending = None
+        for fd in (self._requests, self._replies):
+            os.close(fd)
+        self._requests = self._replies = None
+        try:
+            os.kill(self._pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+        os.waitpid(self._pid, 0)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _send(self, message: bytes) -> None:
+        try:
+            _write_all(self._requests, _LENGTH.pack(len(message)) + message)
+        except OSError as err:  # the worker is gone: wait() says so
+            self._send_error = err
+
+
+def _serve(requests: int, replies: int) -> None:
+    """The worker's loop: each request drawn with :func:`draw_png`, its reply "" or the error."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the command's; this ends with its pipe
+    import matplotlib.backends.backend_agg  # noqa: F401  (the reason for the worker)
+    import matplotlib.figure  # noqa: F401
+
+    import cloudpickle  # noqa: F401  (its functions rebuild the plot)
+
+    from ..loops import results  # noqa: F401  (the signals a plot holds)
+    from . import plotting  # noqa: F401  (what the figures' plots call)
+
+    while (message := _receive(requests)) is not None:
+        try:
+            plot, path, title, figsize, dpi = pickle.loads(message)
+            draw_png(plot, path, title=title, figsize=figsize, dpi=dpi)
+            reply = b""
+        except Exception as err:  # told to the command, which draws the plot itself
+            reply = f"{type(err).__name__}: {err}".encode()
+        _write_all(replies, _LENGTH.pack(len(reply)) + reply)
+
+
+def _receive(fd: int) -> bytes | None:
+    """One message from ``fd``, or None at the end of the pipe."""
+    head = _read_exactly(fd, _LENGTH.size)
+    if head is None:
+        return None
+    return _read_exactly(fd, _LENGTH.unpack(head)[0])
+
+
+def _read_exactly(fd: int, size: int) -> bytes | None:
+    chunks, left = [], size
+    while left:
+        chunk = os.read(fd, min(left, 1 << 20))
+        if not chunk:
+            return None
+        chunks.append(chunk)
+        left -= len(chunk)
+    return b"".join(chunks)
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
