@@ -75,6 +75,31 @@ def test_figure_run_agrees(tmp_path):
         assert name in svg
 
 
+@pytest.mark.parametrize("omega", [0.5, 4.0, 20.0])
+def test_pole_tolerance_holds_the_eigenvalues_of_the_design(omega):
+    """s^2 + 2 zeta omega s + omega^2 as a matrix in other coordinates (T A T^-1, as a
+    linearization gives it), eigenvalues by numpy: a simple pair within 1e-9 rad/s, the double
+    pole of zeta = 1 (about 3e-8 off at omega = 4) within 1e-6 omega."""
+    from drake_manip.design import pole_tolerance
+
+    t = np.array([[1.0, 0.3], [0.7, 2.0]])
+    for zeta in (0.3, 0.9, 1.0, 1.0005, 2.0):
+        a = t @ np.array([[0.0, 1.0], [-omega**2, -2.0 * zeta * omega]]) @ np.linalg.inv(t)
+        root = np.sqrt(complex(zeta**2 - 1.0))
+        expected = np.sort_complex([-zeta * omega - omega * root, -zeta * omega + omega * root])
+        error = np.max(np.abs(np.sort_complex(np.linalg.eigvals(a)) - expected))
+        assert error <= pole_tolerance(omega, zeta), (zeta, error)
+    assert pole_tolerance(omega, 0.5) == 1e-9 and pole_tolerance(omega, 1.0) == 1e-6 * omega
+
+
+def test_the_critically_damped_design_meets_every_prediction():
+    """zeta = 1, the chapter's usual design: the Linearize poles meet the double pole -omega."""
+    run = get_figure("fig7_09").run(3.0, zeta=1.0)
+    assert all(c.agrees for c in run.comparisons), [c for c in run.comparisons if not c.agrees]
+    pole = next(c for c in run.comparisons if "Linearize" in c.quantity)
+    assert pole.tolerance == pytest.approx(4e-6)
+
+
 def test_servo_loop_names_its_blocks():
     loop = build_one_dof_loop(controller="servo", omega=3.0, friction=FrictionModel(coulomb=1.0),
                               friction_estimate=FrictionModel(coulomb=1.0), disturbance=(),

@@ -14,7 +14,7 @@
 from .gains import effective_damping, effective_inertia, geared_gains, physical_gains, unit_mass_gains
 from .limits import GainLimit, GainLimitError, GainLimitWarning, check_gain_limits, max_admissible_omega
 from .second_order import (SecondOrderResponse, analyze_second_order, disturbance_steady_state_error,
-                           pid_characteristic_roots, pid_is_stable)
+                           pid_characteristic_roots, pid_is_stable, pole_tolerance)
 from .two_link import (DEFAULT_EFFORT_LIMIT, PLANES, STANDARD_GRAVITY, TwoLinkParams, TwoLinkTerms,
                        two_link_jacobian, two_link_position, two_link_potential_energy, two_link_terms)
 
@@ -22,5 +22,6 @@ __all__ = ['DEFAULT_EFFORT_LIMIT', 'GainLimit', 'GainLimitError', 'GainLimitWarn
            'STANDARD_GRAVITY', 'SecondOrderResponse', 'TwoLinkParams', 'TwoLinkTerms',
            'analyze_second_order', 'check_gain_limits', 'disturbance_steady_state_error',
            'effective_damping', 'effective_inertia', 'geared_gains', 'max_admissible_omega',
-           'physical_gains', 'pid_characteristic_roots', 'pid_is_stable', 'two_link_jacobian',
+           'physical_gains', 'pid_characteristic_roots', 'pid_is_stable', 'pole_tolerance',
+           'two_link_jacobian',
            'two_link_position', 'two_link_potential_energy', 'two_link_terms', 'unit_mass_gains']

@@ -29,6 +29,7 @@ __all__ = [
     "disturbance_steady_state_error",
     "pid_characteristic_roots",
     "pid_is_stable",
+    "pole_tolerance",
 ]
 
 #: Relative tolerance on |zeta - 1| under which a system is classified as critically damped.
@@ -488,3 +489,23 @@ def pid_is_stable(kp_prime: float, kv_prime: float, ki_prime: float) -> bool:
     kp_, kv_, ki_ = _pid_coefficients(kp_prime, kv_prime, ki_prime)
     # k'v > k'i / k'p is k'v k'p > k'i without the product overflowing.
     return bool(kp_ > 0 and kv_ > 0 and ki_ > 0 and kv_ > ki_ / kp_)
+
+
+def pole_tolerance(omega: float, zeta: float) -> float:
+    """How closely an eigenvalue solver gives the poles of a second-order design [rad/s].
+
+    A simple pole comes to about machine epsilon times the loop's scale: 1e-9 rad/s is accepted.
+    A double pole (zeta within 1e-3 of 1: the critically damped design) comes only to about the
+    square root of machine epsilon relative, since a perturbation d of the matrix moves it by
+    sqrt(d): 1e-6 omega is accepted.
+
+    Args:
+        omega: The design's closed-loop frequency [rad/s].
+        zeta: Its damping ratio.
+
+    Example::
+
+        pole_tolerance(4.0, 0.5)   # 1e-9
+        pole_tolerance(4.0, 1.0)   # 4e-6
+    """
+    return 1e-6 * float(omega) if abs(float(zeta) - 1.0) <= 1e-3 else 1e-9

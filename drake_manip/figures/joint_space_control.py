@@ -32,7 +32,7 @@ from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
 from .._checks import check_positive
-from ..design import analyze_second_order, unit_mass_gains
+from ..design import analyze_second_order, pole_tolerance, unit_mass_gains
 from ..loops.joint_loops import build_computed_torque_loop, build_independent_pd_loop
 from ..robots.models import make_plant
 from ..output.plotting import finish_axes, plot_prediction, plot_simulated
@@ -185,9 +185,8 @@ def run(duration=None, omega=None, zeta=None, mass_scale=None) -> FigureRun:
     comparisons = [
         Comparison("perfect model: max |e_i - closed form of (7.68)| [rad]", 0.0,
                    float(np.max(np.abs(e - e_pred))), 1e-6, "=", "7.66-7.68"),
-        # A double pole (zeta = 1) is computed only to about sqrt(machine epsilon) relative.
         Comparison("perfect model: max |pole of Linearize - designed pole| [rad/s]", 0.0,
-                   pole_error, 1e-9 if abs(zeta - 1.0) > 1e-3 else 1e-6 * omega, "=", "7.68"),
+                   pole_error, pole_tolerance(omega, zeta), "=", "7.68"),
         Comparison(f"{error}, no friction: max |x - (7.65) integrated| [rad, rad/s]", 0.0,
                    model_gap, 1e-6, "=", "7.65"),
         Comparison("Drake's InverseDynamicsController, same gains: max |x - ours| [rad, rad/s]",

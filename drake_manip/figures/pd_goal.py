@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.systems.framework import InputPortSelection, OutputPortSelection
 from pydrake.systems.primitives import Linearize
 
-from ..design import analyze_second_order, physical_gains
+from ..design import analyze_second_order, physical_gains, pole_tolerance
 from ..analysis.measurements import (crossing_times, damped_frequency, damping_ratio_from_extrema,
                             extrema)
 from ..loops.one_dof import build_one_dof_loop
@@ -151,7 +151,8 @@ def run(duration=None, omega=None, zeta=None) -> FigureRun:
     poles = closed_loop_poles(loop)
     expected = design_poles(omega, zeta)
     comparisons.append(Comparison("max |pole of Linearize(closed loop) - design pole| [rad/s]", 0.0,
-                                  float(np.max(np.abs(poles - expected))), 1e-9, "=", "7.22-7.24"))
+                                  float(np.max(np.abs(poles - expected))),
+                                  pole_tolerance(omega, zeta), "=", "7.22-7.24"))
     energy_drift = float(np.ptp(0.5 * MASS * sp["xdot"]**2 + 0.5 * kp * (sp["x"] - GOAL)**2))
     comparisons.append(Comparison("spring only: variation of K + V_d (7.15) [J]", 0.0, energy_drift,
                                   1e-6, "=", "7.15, 7.16"))

@@ -51,8 +51,10 @@ title above ticks on top of the axes, which no figure has, at a tenth of the dra
 def draw_png(plot, path, *, title: str, figsize=FIGSIZE, dpi: int = DPI) -> Path:
     """Draws ``plot(fig)`` under ``title`` and writes it to ``path`` as a PNG (atomically).
 
-    A bare matplotlib Figure draws with the Agg canvas without touching pyplot's global
-    backend, so a notebook's inline plots keep working.
+    A bare matplotlib Figure on its own Agg canvas, made at the PNG's resolution and written
+    with the canvas's ``print_png``: the pixels ``savefig(dpi=dpi)`` gives, without its
+    resolution switch and second set-up, and without touching pyplot's global backend (a
+    notebook's inline plots keep working).
 
     Args:
         plot: A callable that draws on the matplotlib Figure it is given (a
@@ -63,17 +65,19 @@ def draw_png(plot, path, *, title: str, figsize=FIGSIZE, dpi: int = DPI) -> Path
         dpi: Resolution [dots per inch].
     """
     import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     from .._files import atomic_path
 
     with matplotlib.rc_context(_RC):
-        fig = Figure(figsize=figsize)
+        fig = Figure(figsize=figsize, dpi=dpi)
+        canvas = FigureCanvasAgg(fig)  # drawn once at the PNG's dpi: no savefig round trip
         plot(fig)
         fig.suptitle(title, fontsize=11)
         fig.tight_layout()
         with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=dpi, format="png")
+            canvas.print_png(tmp)
     return Path(path)
 
 
