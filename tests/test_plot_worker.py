@@ -41,6 +41,13 @@ SCRIPT = textwrap.dedent("""
     print("unpicklable", worker.submit(holds_a_lock, f"{out}/lock.png", title="Fig 0"))
     print("broken", worker.submit(broken, f"{out}/broken.png", title="Fig 0"))
     print("reply", worker.wait())
+
+    def slow(fig):
+        import time
+        time.sleep(30.0)
+
+    print("slow", worker.submit(slow, f"{out}/slow.png", title="Fig 0"))
+    print("hung", worker.wait(timeout=0.5))
     pid = worker.pid
     worker.close()
     try:
@@ -141,3 +148,10 @@ def test_run_writes_the_same_picture_as_drawing_in_this_process(tmp_path):
     assert np.array_equal(_pixels(tmp_path / "cli" / "fig7_09" / "response.png"),
                           _pixels(tmp_path / "here" / "fig7_09" / "response.png"))
 
+
+
+def test_a_hung_draw_is_stopped_after_the_timeout(worker_run):
+    out, said = worker_run
+    assert said["slow"] == "True"
+    assert said["hung"] == "the plot worker did not answer within 0.5 s"
+    assert said["reaped"] == "True" and not (out / "slow.png").exists()

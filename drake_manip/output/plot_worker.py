@@ -28,18 +28,23 @@ from __future__ import annotations
 
 import os
 import pickle
+import select
 import signal
 import struct
 import sys
 import threading
+import time
 from pathlib import Path
 
-__all__ = ["DPI", "FIGSIZE", "PlotWorker", "draw_png"]
+__all__ = ["DPI", "FIGSIZE", "PlotWorker", "WAIT_SECONDS", "draw_png"]
 
 FIGSIZE = (8.0, 5.0)
 """Size of a response plot [in]."""
 DPI = 110
 """Resolution of a response plot [dots per inch]: 880 x 550 pixels."""
+
+WAIT_SECONDS = 60.0
+"""How long :meth:`PlotWorker.wait` waits for a drawing before it stops the worker [s]."""
 
 _LENGTH = struct.Struct("!Q")  # each message: its length, then its bytes
 
@@ -153,15 +158,24 @@ class PlotWorker:
         self._sending.start()
         return True
 
-    def wait(self) -> str | None:
+    def wait(self, timeout: float = WAIT_SECONDS) -> str | None:
         """Waits for the submitted plot: None when its PNG is written, else why it is not.
+
+        A worker that has not answered within ``timeout`` seconds is stopped (and this worker
+        closed), so a hung draw costs the command that long and no more.
 
         Raises:
             RuntimeError: Nothing was submitted.
         """
         if self._sending is None:
             raise RuntimeError("no plot was submitted")
-        self._sending.join()
+        deadline = time.monotonic() + timeout
+        self._sending.join(timeout)
+        answered = not self._sending.is_alive() and bool(
+            select.select([self._replies], [], [], max(0.0, deadline - time.monotonic()))[0])
+        if not answered:
+            self._stop()
+            return f"the plot worker did not answer within {timeout:g} s"
         self._sending = None
         if self._send_error is not None:
             return f"the plot could not be sent: {self._send_error}"
@@ -172,19 +186,21 @@ class PlotWorker:
 
     def close(self) -> None:
         """Ends the worker and reaps it (also when a plot is still being drawn)."""
-        if self._requests is None:
-            return
-        if self._sending is not None:
+        if self._requests is not None:
+            self._stop()
+
+    def _stop(self) -> None:
+        try:
+            os.kill(self._pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        os.waitpid(self._pid, 0)
+        if self._sending is not None:  # its write ends on the broken pipe
             self._sending.join()
             self._sending = None
         for fd in (self._requests, self._replies):
             os.close(fd)
         self._requests = self._replies = None
-        try:
-            os.kill(self._pid, signal.SIGTERM)
-        except ProcessLookupError:
-            pass
-        os.waitpid(self._pid, 0)
 
     def __enter__(self):
         return self
