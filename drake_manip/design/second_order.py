@@ -21,7 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._checks import check_array, check_broadcast, check_number, check_result, overflow_checked
+from .._checks import (check_array, check_broadcast, check_nonnegative, check_number, check_positive,
+                      check_result, overflow_checked)
 
 __all__ = [
     "SecondOrderResponse",
@@ -494,18 +495,27 @@ def pid_is_stable(kp_prime: float, kv_prime: float, ki_prime: float) -> bool:
 def pole_tolerance(omega: float, zeta: float) -> float:
     """How closely an eigenvalue solver gives the poles of a second-order design [rad/s].
 
-    A simple pole comes to about machine epsilon times the loop's scale: 1e-9 rad/s is accepted.
-    A double pole (zeta within 1e-3 of 1: the critically damped design) comes only to about the
-    square root of machine epsilon relative, since a perturbation d of the matrix moves it by
-    sqrt(d): 1e-6 omega is accepted.
+    The design's poles are -zeta omega +- omega sqrt(zeta^2 - 1) (7.22-7.24).  A simple pole
+    comes to about machine epsilon times the loop's scale: 1e-9 rad/s is accepted.  A double
+    pole (zeta within 1e-3 of 1: the critically damped design) comes only to about the square
+    root of machine epsilon relative, since a perturbation d of the matrix moves it by sqrt(d):
+    1e-6 omega is accepted.
 
     Args:
-        omega: The design's closed-loop frequency [rad/s].
-        zeta: Its damping ratio.
+        omega: The design's closed-loop frequency [rad/s], positive.
+        zeta: Its damping ratio, non-negative.
+
+    Returns:
+        The accepted distance between a computed pole and the design's [rad/s].
+
+    Raises:
+        ValueError: A non-positive omega or a negative zeta.
 
     Example::
 
         pole_tolerance(4.0, 0.5)   # 1e-9
         pole_tolerance(4.0, 1.0)   # 4e-6
     """
-    return 1e-6 * float(omega) if abs(float(zeta) - 1.0) <= 1e-3 else 1e-9
+    omega = check_positive("omega", omega, unit="rad/s")
+    zeta = check_nonnegative("zeta", zeta)
+    return 1e-6 * omega if abs(zeta - 1.0) <= 1e-3 else 1e-9
