@@ -45,8 +45,9 @@ TARGETS = {"list": 1.5, "run fig7_09 --duration 3": 3.0}
 BEGIN, END = "<!-- startup timing: begin -->", "<!-- startup timing: end -->"
 
 _PHASES = r"""
-import json, time
+import json, os, time
 from pathlib import Path
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as run does
 t0 = time.perf_counter()
 from drake_manip.output.plot_worker import PlotWorker
 worker = PlotWorker.start()

@@ -2,6 +2,7 @@
 import html
 import json
 import math
+import os
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -352,3 +353,14 @@ def test_run_hands_its_plot_to_a_worker_started_first_and_closes_it(toys, tmp_pa
     assert events == [("start",), ("submit", "response.png", f"Fig {figure.number}: {figure.title}"),
                       ("close",)]
     assert (tmp_path / figure.name / "response.png").is_file()
+
+
+def test_run_asks_for_one_blas_thread_unless_the_user_chose(toys, tmp_path, monkeypatch):
+    figure = toys(pd_goal_figure())
+    argv = ["run", figure.name, "--out", str(tmp_path), "--duration", "0.5"]
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    assert cli.main(argv) == 0
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
+    assert cli.main(argv) == 0
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "2"
