@@ -9,7 +9,7 @@ simulates.  The command then sends the run's ``plot`` (pickled with cloudpickle,
 closed-over signals included), writes its other files while the worker draws, and
 waits for the PNG.  The worker calls the same :func:`draw_png`, so the picture is the
 one the command would have drawn itself; where the worker cannot help (no ``fork``,
-matplotlib already imported, a plot that cannot be pickled, a failed draw) the
+matplotlib already imported, a plot that cannot be pickled, a failed or hung draw) the
 command draws in its own process.
 
 Example::
@@ -21,7 +21,8 @@ Example::
     ...                                      # other files
     if worker is not None and worker.wait() is not None:   # the worker's draw failed
         draw_png(run.plot, "out/response.png", title="Fig 7.9")
-    worker.close()
+    if worker is not None:
+        worker.close()
 """
 
 from __future__ import annotations
@@ -49,8 +50,8 @@ WAIT_SECONDS = 60.0
 _LENGTH = struct.Struct("!Q")  # each message: its length, then its bytes
 
 _RC = {"axes.titley": 1.0}
-"""Axes titles at the axes' top edge.  matplotlib's automatic title position (None) moves a
-title above ticks on top of the axes, which no figure has, at a tenth of the drawing time."""
+"""Axes titles at the axes' top edge.  matplotlib's automatic title position (None) lifts a
+title over ticks on top of the axes, which no figure has; skipping it saves a tenth of a draw."""
 
 
 def draw_png(plot, path, *, title: str, figsize=FIGSIZE, dpi: int = DPI) -> Path:
