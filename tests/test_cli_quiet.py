@@ -75,3 +75,18 @@ def test_options_are_offered_and_taken_exactly_where_a_figure_takes_them(tmp_pat
     model = drake_manip("run", "fig7_09", "--model", "two_link_arm", cwd=tmp_path)
     assert model.returncode == 2 and "unrecognized arguments: --model" in model.stderr
     assert not (tmp_path / "fig7_09").exists()
+
+
+def test_output_read_in_part_ends_the_command_quietly():
+    """`drake-manip list | head`: the reader closes the pipe first; no error line, status 0."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONUNBUFFERED="1")  # every line written at once: the write fails
+    proc = subprocess.Popen([sys.executable, "-m", "drake_manip", "list"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, env=env)
+    proc.stdout.close()  # before the command writes its first line
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 0
+    assert err == ""

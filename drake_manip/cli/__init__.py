@@ -36,17 +36,19 @@ Commands:
 Exit status: 0 when everything ran and every prediction was met, 1 when a
 prediction was not met or a simulation failed, 2 for a bad command line (an
 unknown figure, a bad number, an output folder that cannot be written).
-Errors are one line on stderr.
+Errors are one line on stderr.  Output read only in part (``| head``) ends the
+command quietly.
 """
 
 from __future__ import annotations
 
 import os
+import select
 import sys
 from typing import NoReturn
 
 from .analysis_commands import cmd_analyze
-from .common import EXIT_FAILED, EXIT_USAGE, PROG, CommandError, one_line
+from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, PROG, CommandError, one_line
 from .figure_commands import cmd_demo, cmd_diagram, cmd_list, cmd_run, figures_markdown
 from .parser import build_parser
 from .study_commands import cmd_scenarios, cmd_sweep
@@ -79,6 +81,8 @@ def main(argv=None) -> int:
     except ValueError as err:
         message, status = one_line(err), EXIT_USAGE
     except OSError as err:
+        if isinstance(err, BrokenPipeError) and _reader_gone(sys.stdout):
+            return EXIT_OK  # the reader (``| head``) has what it wanted
         where = f": {err.filename}" if err.filename else ""
         message, status = f"{err.strerror or one_line(err)}{where}", EXIT_USAGE
     except KeyboardInterrupt:
@@ -109,6 +113,16 @@ def main_process() -> NoReturn:
         except (OSError, ValueError):  # a closed pipe (``| head``): nothing more can be written
             pass
     os._exit(status)
+
+
+def _reader_gone(stream) -> bool:
+    """Whether ``stream`` is a pipe whose reader has closed it (``drake-manip list | head``)."""
+    try:
+        poll = select.poll()
+        poll.register(stream.fileno(), select.POLLOUT)
+        return any(events & select.POLLERR for _, events in poll.poll(0))
+    except (AttributeError, OSError, ValueError):  # no descriptor (captured), or no poll()
+        return False
 
 
 def _named_figure(argv):
