@@ -355,12 +355,17 @@ def test_run_hands_its_plot_to_a_worker_started_first_and_closes_it(toys, tmp_pa
     assert (tmp_path / figure.name / "response.png").is_file()
 
 
-def test_run_asks_for_one_blas_thread_unless_the_user_chose(toys, tmp_path, monkeypatch):
-    figure = toys(pd_goal_figure())
-    argv = ["run", figure.name, "--out", str(tmp_path), "--duration", "0.5"]
-    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
-    assert cli.main(argv) == 0
-    assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
-    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
-    assert cli.main(argv) == 0
-    assert os.environ["OPENBLAS_NUM_THREADS"] == "2"
+
+@pytest.mark.parametrize("given, expected", [(None, "1"), ("2", "2")])
+def test_run_asks_for_one_blas_thread_unless_the_user_chose(tmp_path, given, expected):
+    """In a fresh process (numpy not yet imported) `run` sets OPENBLAS_NUM_THREADS=1 if unset."""
+    check = ("import os\nfrom drake_manip.cli import main\n"
+             f"status = main(['run', 'fig7_09', '--duration', '2', '--out', {str(tmp_path)!r}])\n"
+             "print(status, os.environ.get('OPENBLAS_NUM_THREADS'))")
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    env["PYTHONPATH"] = str(Path(__file__).resolve().parents[1])
+    if given is not None:
+        env["OPENBLAS_NUM_THREADS"] = given
+    out = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, env=env,
+                         timeout=300, check=True).stdout.split()
+    assert out[-2:] == ["0", expected]

@@ -65,10 +65,11 @@ def cmd_run(args) -> int:
     out = writable_dir(args.out, create=False)
     from ..output.plot_worker import PlotWorker
 
-    # One BLAS thread (unless the user chose): a figure's matrices are at most 14 x 14, and the
-    # thread pools numpy starts in this process and in the plot worker spin about 0.1 s of CPU
-    # each, taken from the other process on a 2-core machine.
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    # One BLAS thread (unless the user chose), in a process whose numpy is still to start: a
+    # figure's matrices are at most 14 x 14, and the thread pools numpy starts in this process
+    # and in the plot worker spin about 0.1 s of CPU each, taken from the other on 2 cores.
+    if "numpy" not in sys.modules:
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     worker = PlotWorker.start()  # imports matplotlib while this process imports Drake and simulates
     try:
         from ..figures.runner import run_figure, write_figure

@@ -104,11 +104,13 @@ class PlotWorker:
         """Forks the worker, which starts importing matplotlib at once.
 
         Returns None where a worker gains nothing or is not safe to fork: no ``os.fork``
-        (only Linux is used), matplotlib imported already, or other threads running.
+        (only Linux is used), matplotlib imported already, or other threads running, Python's
+        or native ones (a BLAS pool, a Meshcat server: a lock one of them holds at the fork
+        would stay locked in the worker).
         """
         if not sys.platform.startswith("linux") or "matplotlib" in sys.modules:
             return None
-        if threading.active_count() > 1:
+        if threading.active_count() > 1 or len(os.listdir("/proc/self/task")) > 1:
             return None
         requests_in, requests_out = os.pipe()
         replies_in, replies_out = os.pipe()
