@@ -64,8 +64,9 @@ SCRIPT = textwrap.dedent("""
 def worker_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("plot_worker")
     lines = subprocess.run([sys.executable, "-c", SCRIPT, str(out)], capture_output=True, text=True,
-                           timeout=300, check=True,
-                           env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.splitlines()
+                           timeout=300, check=True,  # one BLAS thread, as `run` asks
+                           env=dict(os.environ, PYTHONPATH=str(ROOT),
+                                    OPENBLAS_NUM_THREADS="1")).stdout.splitlines()
     return out, dict(line.split(" ", 1) for line in lines)
 
 
@@ -102,6 +103,16 @@ def test_a_failed_draw_is_told_with_its_error_and_the_worker_is_reaped(worker_ru
 
 def test_no_worker_once_matplotlib_is_imported(worker_run):
     assert worker_run[1]["after_matplotlib"] == "None"
+
+
+def test_no_worker_while_a_native_thread_runs():
+    """A thread Python's threading module does not know (as a BLAS pool or a Meshcat server)."""
+    check = ("import _thread, time\nfrom drake_manip.output.plot_worker import PlotWorker\n"
+             "_thread.start_new_thread(time.sleep, (5.0,))\ntime.sleep(0.05)\n"
+             "import threading\nprint(threading.active_count(), PlotWorker.start())")
+    out = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, timeout=120,
+                         check=True, env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.split()
+    assert out == ["1", "None"]
 
 
 def test_a_failed_worker_draw_is_drawn_here_and_its_error_raised(tmp_path):
