@@ -355,7 +355,6 @@ def test_run_hands_its_plot_to_a_worker_started_first_and_closes_it(toys, tmp_pa
     assert (tmp_path / figure.name / "response.png").is_file()
 
 
-
 @pytest.mark.parametrize("given, expected", [(None, "1"), ("2", "2")])
 def test_run_asks_for_one_blas_thread_unless_the_user_chose(tmp_path, given, expected):
     """In a fresh process (numpy not yet imported) `run` sets OPENBLAS_NUM_THREADS=1 if unset."""

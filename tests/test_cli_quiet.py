@@ -79,11 +79,7 @@ def test_options_are_offered_and_taken_exactly_where_a_figure_takes_them(tmp_pat
 
 def test_output_read_in_part_ends_the_command_quietly():
     """`drake-manip list | head`: the reader closes the pipe first; no error line, status 0."""
-    import os
-    import subprocess
-    import sys
-
-    env = dict(os.environ, PYTHONUNBUFFERED="1")  # every line written at once: the write fails
+    env = dict(os.environ, PYTHONPATH=str(ROOT), PYTHONUNBUFFERED="1")  # every line written at once: the write fails
     proc = subprocess.Popen([sys.executable, "-m", "drake_manip", "list"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, env=env)
     proc.stdout.close()  # before the command writes its first line

@@ -39,7 +39,7 @@ def test_importing_the_package_loads_only_what_a_name_needs(fresh_interpreter):
     out = fresh_interpreter
     assert out[0] == "['drake_manip._lazy', 'drake_manip._version']"
     assert out[1] == "True False"
-    assert out[3] == "[]"  # neither pydrake nor matplotlib: `run` forks its plot worker after it
+    assert out[3] == "[]"  # no pydrake, no matplotlib: `run` can fork its plot worker before Drake
 
 
 def test_every_public_name_resolves_to_its_subpackage_object():
