@@ -54,7 +54,4 @@ class _Package(types.ModuleType):
 sys.modules[__name__].__class__ = _Package
 
 
-__all__ = ['Design', 'DesignCheck', 'Margins', 'Mode', 'closed_loop', 'crossing_times', 'damped_frequency',
-           'damping_ratio_from_extrema', 'design_check', 'design_of', 'extrema', 'find_plant',
-           'interpolate_cubic', 'loop_transfer', 'margins', 'mode_of',
-           'operating_context', 'overshoot', 'rule_against_exact', 'spectral_abscissa', 'stability_limit', 'step_metrics']
+__all__ = sorted(_HOMES)  # the public names are the table's

@@ -61,27 +61,4 @@ _HOMES = {
 __getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
-__all__ = ['ANTI_WINDUP', 'AXIS_NAMES', 'AugmentedObjectTerms', 'COUPLING_TERMS',
-           'ComputedTorqueController', 'CooperatingArm', 'CooperativeController',
-           'DEFAULT_SINGULARITY_THRESHOLD', 'DISTRIBUTIONS', 'ENERGY_LABELS', 'EnergyMonitor',
-           'EnergyMonitor_', 'ForceServo', 'ForceServo_', 'FrictionTerm', 'GraspedObject',
-           'GravityTerm', 'HybridForceMotionController', 'HybridTask',
-           'InverseKinematicsTransformation', 'JacobianTransposeController',
-           'JacobianTransposeController_', 'JointCoupling', 'JointCoupling_',
-           'JointLimitHandling', 'JointSpaceDecoupling', 'JointSpaceDecoupling_',
-           'LinearUnitMassServo', 'LinearUnitMassServo_', 'MassFrictionCompensation',
-           'MassFrictionCompensation_', 'OperationalSpaceController',
-           'OperationalSpaceController_', 'OperationalSpaceDecoupling',
-           'OperationalSpaceDecoupling_', 'OperationalSpaceOptions', 'OperationalSpaceTerms',
-           'OperationalTask', 'PDController', 'PDController_', 'POSE_SIZE', 'PositionToPose',
-           'ResolvedMotionRateTransformation', 'ResolvedMotionRateTransformation_',
-           'SingularityHandling', 'SpringTerm', 'TaskFrame', 'TaskKinematics',
-           'TaskKinematics_', 'TaskSpaceServo', 'TaskSpaceServo_', 'UnitMassServo',
-           'UnitMassServo_', 'ViscousTerm', 'actuator_effort_limits', 'as_beta',
-           'augmented_object_terms', 'contact_task_force', 'damped_pseudoinverse',
-           'distribute_wrench', 'effort_limits', 'grasp_matrix', 'grasping_positions',
-           'independent_joint_gains', 'integral_authority_limit', 'joint_inertias',
-           'linear_beta', 'mid_range_posture', 'object_dynamics', 'operational_space_terms',
-           'orientation_error', 'plant_beta', 'pose_error', 'pose_from_vector', 'pose_vector',
-           'quaternion_error', 'relative_rotation_vector', 'rotation_vector_from_quaternion',
-           'servo_gains', 'steady_normal_force', 'steady_tangential_error', 'task_scaling']
+__all__ = sorted(_HOMES)  # the public names are the table's

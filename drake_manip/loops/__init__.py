@@ -29,11 +29,4 @@ _HOMES = {
 __getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
-__all__ = ['ActuatorSaturationWarning', 'CONTROLLERS', 'ControlLoop', 'DesiredTrajectorySource',
-           'DesiredTrajectorySource_', 'LoopBuilder', 'NonFiniteInput', 'ONE_DOF_MODELS',
-           'Signal', 'SimulationDiverged', 'SimulationResult', 'TaskTrajectorySource',
-           'TaskTrajectorySource_', 'UnconnectedInput', 'build_computed_torque_loop',
-           'build_independent_pd_loop', 'build_one_dof_loop', 'circle', 'connect_actuation',
-           'connect_applied_forces', 'connect_task_space_servo', 'controlled_inertia',
-           'cubic_segment', 'quintic_segment', 'set_point', 'simulation_limits',
-           'straight_line', 'via_points']
+__all__ = sorted(_HOMES)  # the public names are the table's

@@ -21,8 +21,4 @@ _HOMES = {
 __getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
-__all__ = ['GALLERY_FILE', 'PREDICTED_STYLE', 'PREVIEW_DURATION', 'REPLAY_FILE', 'Replay',
-           'control_diagram', 'diagram_dot', 'diagram_picture', 'export_figure_diagram',
-           'figure_diagram', 'figure_picture', 'finish_axes', 'gallery_html', 'load_summaries',
-           'mermaid', 'plot_prediction', 'plot_simulated', 'render_dot', 'save_diagram',
-           'shared_meshcat', 'write_gallery']
+__all__ = sorted(_HOMES)  # the public names are the table's

@@ -52,20 +52,4 @@ _HOMES = {
 __getattr__, __dir__ = lazy_exports(__name__, _HOMES)
 
 
-__all__ = ['COLLISION_MESH_EXTENSIONS', 'Constant', 'ContactForceSensor', 'ContactForceSensor_',
-           'ContactParams', 'CooperativeScene', 'DEFAULT_EFFORT_LIMIT', 'DisturbanceSource',
-           'DisturbanceSource_', 'END_EFFECTOR_FRAME', 'FlexibleJointParams', 'FrictionModel',
-           'GEOMETRY_MODES', 'GearReduction', 'GearReduction_', 'IIWA14_JOINTS',
-           'IMPLICIT_DAMPING_APPROXIMATIONS', 'Iiwa14Params', 'JointFriction', 'JointFriction_',
-           'LoadedModel', 'MODELS_DIR', 'ModelParams', 'Noise', 'PACKAGE_NAME', 'PLANES',
-           'PackageResolver', 'PrismaticParams', 'RPParams', 'Sinusoid', 'Step', 'TwoLinkParams',
-           'UserRobot', 'UserRobotWarning', 'VISUAL_MESH_EXTENSIONS', 'WallScene',
-           'WristForceSensor', 'WristForceSensor_', 'actuation_pseudoinverse',
-           'actuator_gear_ratios', 'actuator_rotor_inertias', 'add_arm', 'add_implicit_damping',
-           'add_model', 'add_model_to_builder', 'add_tool', 'add_user_robot',
-           'add_user_robot_to_builder', 'add_wall', 'check_control_model', 'default_params',
-           'find_frame', 'flexible_joint_resonance', 'frame_names', 'frame_not_found_message',
-           'frame_pose', 'implicit_damping_step', 'make_arm_control_model', 'make_control_model',
-           'make_cooperative_scene', 'make_plant', 'make_user_plant', 'make_wall_scene',
-           'match_discrete_plant', 'model_names', 'model_path', 'model_urdf', 'reflected_inertias',
-           'scale_inertias_in_urdf']
+__all__ = sorted(_HOMES)  # the public names are the table's

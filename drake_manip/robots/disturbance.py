@@ -174,7 +174,6 @@ class Noise(_Component):
 _COMPONENTS = (Constant, Step, Sinusoid, Noise)
 
 
-
 @TemplateSystem.define("DisturbanceSource_", T_list=[float, AutoDiffXd])
 def DisturbanceSource_(T):
     class Impl(LeafSystem_[T]):
